@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(LIVE VERSION 0.1.0 DESCRIPTION "Co-operative and concurrent blending of motion generators"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LIVE_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+include(GNUInstallDirs)
+
+# Programs go to bin/ and plugins to lib/live/plugins/, in the build tree as in an install, so
+# `live` finds its plugins at <bin>/../lib/live/plugins either way.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(LIVE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/live/plugins)
+set(LIVE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/live/plugins)
+
+# Warnings are part of the build: every target of the tree is -Wall -Wextra clean.
+add_compile_options(-Wall -Wextra)
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+add_subdirectory(sdk)
+add_subdirectory(host)
+add_subdirectory(plugins)
+
+if(LIVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,52 @@
+# The host: a Qt-free library (skeleton, tasks, scheduler, blending, plugin loading, scene and
+# task files, outputs) and the `live` program.
+configure_file(include/live/host/version.hpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/live/host/version.hpp @ONLY)
+
+set(_demo ${PROJECT_SOURCE_DIR}/assets/demo/tasks.json)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${_demo}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp
+          -DFUNCTION=live::embedded_demo_tasks -DHEADER=live/host/demo.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed.cmake
+  DEPENDS ${_demo} ${CMAKE_CURRENT_SOURCE_DIR}/cmake_embed.cmake
+  COMMENT "Embedding the demo task file")
+
+add_library(live_host STATIC
+  src/blend.cpp
+  src/euler.cpp
+  src/files.cpp
+  src/forward_kinematics.cpp
+  src/humanoid.cpp
+  src/math.cpp
+  src/params.cpp
+  src/plugins.cpp
+  src/pose_csv.cpp
+  src/scene.cpp
+  src/scheduler.cpp
+  src/session.cpp
+  src/skeleton.cpp
+  src/task.cpp
+  src/task_file.cpp
+  src/timeline.cpp
+  src/validator.cpp
+  src/weight.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp)
+add_library(Live::host ALIAS live_host)
+target_include_directories(live_host PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(live_host
+  PUBLIC LiveSDK::sdk glm::glm nlohmann_json::nlohmann_json
+  PRIVATE Boost::headers ${CMAKE_DL_LIBS})
+target_compile_definitions(live_host PRIVATE
+  LIVE_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/live/plugins")
+set_target_properties(live_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(live
+  cli/common.cpp
+  cli/main.cpp
+  cli/plugins_command.cpp
+  cli/run_command.cpp
+  cli/validate_command.cpp)
+target_link_libraries(live PRIVATE live_host Boost::program_options)
+install(TARGETS live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

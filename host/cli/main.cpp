@@ -1,0 +1,61 @@
+// `live`: run tasks on a scene, list and check plugins.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <live/version.h>
+
+#include "commands.hpp"
+#include "live/host/version.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(Usage: live <command> [options]
+
+LIVE animates articulated characters by running several motion generators (MCMs) at once and
+blending them per bone by priority and weight.
+
+Commands:
+  run                 run tasks on a scene; write the poses, the timeline and a summary
+  plugins             list the plugins found, and those skipped and why
+  plugin validate F   check the plugin library F (in a child process)
+
+Options:
+  -h, --help          this help; `live <command> --help` for a command's options
+  --version           the program's and the plugin ABI's versions
+
+Exit codes: 0 success, 1 failure (bad input, refused task, failed check), 2 usage error.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << kUsage;
+    return live::cli::kExitUsage;
+  }
+  const std::string command = args.front();
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "-h" || command == "--help" || command == "help") {
+    std::cout << kUsage;
+    return live::cli::kExitOk;
+  }
+  if (command == "--version") {
+    std::cout << "live " << live::kVersion << " (plugin ABI " << LIVE_ABI_VERSION_MAJOR << "."
+              << LIVE_ABI_VERSION_MINOR << ")\n";
+    return live::cli::kExitOk;
+  }
+  if (command == "run") return live::cli::run_command(rest);
+  if (command == "plugins") return live::cli::plugins_command(rest);
+  if (command == "plugin") {
+    if (!rest.empty() && rest.front() == "validate") {
+      return live::cli::plugin_validate_command(std::vector<std::string>(rest.begin() + 1, rest.end()));
+    }
+    std::cerr << "live plugin: expected `live plugin validate FILE`\n";
+    return live::cli::kExitUsage;
+  }
+  std::cerr << "live: unknown command '" << command << "'; expected run, plugins or plugin validate\n"
+            << "Try `live --help`.\n";
+  return live::cli::kExitUsage;
+}

@@ -1,0 +1,222 @@
+// `live run`: tasks on a scene for a duration at a frame rate; writes the poses, the timeline
+// (JSON and SVG) and a summary under one folder.
+#include <live/cpp/params.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include <boost/program_options.hpp>
+
+#include "commands.hpp"
+#include "live/host/demo.hpp"
+#include "live/host/files.hpp"
+#include "live/host/pose_csv.hpp"
+#include "live/host/scene.hpp"
+#include "live/host/session.hpp"
+#include "live/host/task_file.hpp"
+#include "live/host/timeline.hpp"
+
+namespace live::cli {
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kMaxFps = 1000.0;
+constexpr double kMaxDuration = 1e5;  // seconds: more than a day of animation is a typo
+
+struct RunOptions {
+  std::string scene;
+  std::string tasks;
+  double duration = 0.0;  // 0: from the tasks
+  double fps = 30.0;
+  std::string blend_mode;
+  std::string output = "live-output";
+  std::string dump_poses;
+  std::string timeline;
+  std::vector<std::string> plugin_paths;
+  bool quiet = false;
+};
+
+// The end of the last finite task (or kill), plus two seconds to show the ends; ten seconds when
+// every task is open-ended.
+double default_duration(const TaskFile& file) {
+  double last = 0.0;
+  for (const TaskSpec& task : file.tasks) {
+    if (std::isfinite(task.end)) last = std::max(last, task.end);
+    if (std::isfinite(task.kill_at)) last = std::max(last, task.kill_at + task.fade_out);
+    last = std::max(last, task.start);
+  }
+  return last > 0.0 ? last + 2.0 : 10.0;
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(uint64_t total, bool enabled) : total_(total), enabled_(enabled && total > 0) {}
+  void update(uint64_t done) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(100 * done / total_);
+    if (percent == last_percent_) return;
+    last_percent_ = percent;
+    const int filled = percent / 4;
+    std::cerr << "\r[" << std::string(filled, '#') << std::string(25 - filled, ' ') << "] "
+              << percent << "% " << std::flush;
+  }
+  void done() {
+    if (enabled_) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+  }
+
+ private:
+  uint64_t total_;
+  bool enabled_;
+  int last_percent_ = -1;
+};
+
+int fail(const std::string& message) {
+  std::cerr << "error: " << message << "\n";
+  return kExitFailure;
+}
+
+Status write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) return Error{file.string() + ": writing failed"};
+  return success();
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  RunOptions options;
+  po::options_description described("Usage: live run [options]\n\nOptions");
+  described.add_options()
+      ("help,h", "this help")
+      ("scene", po::value(&options.scene), "scene file (JSON); default: the embedded scene "
+                                           "(built-in humanoid, red box, chair)")
+      ("tasks", po::value(&options.tasks), "task file (JSON); default: the embedded demo")
+      ("duration", po::value(&options.duration), "seconds to run; default: the last task's end + 2 s")
+      ("fps", po::value(&options.fps)->default_value(30.0), "frames per second")
+      ("blend-mode", po::value(&options.blend_mode),
+       "quaternion or euler; default: the task file's, else quaternion")
+      ("output,o", po::value(&options.output)->default_value("live-output"),
+       "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")
+      ("dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")
+      ("timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")
+      ("plugin-path", po::value(&options.plugin_paths)->composing(),
+       "a folder (or file) of plugins, searched first; repeatable")
+      ("quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+  po::variables_map values;
+  try {
+    po::store(po::command_line_parser(args).options(described).run(), values);
+    po::notify(values);
+  } catch (const po::error& e) {
+    std::cerr << "live run: " << e.what() << "\nTry `live run --help`.\n";
+    return kExitUsage;
+  }
+  if (values.count("help")) {
+    std::cout << described << "\n";
+    return kExitOk;
+  }
+  if (!(options.fps > 0.0 && options.fps <= kMaxFps)) {
+    std::cerr << "live run: --fps: expected a number in (0, " << kMaxFps << "], found "
+              << options.fps << "\n";
+    return kExitUsage;
+  }
+  if (values.count("duration") && !(options.duration > 0.0 && options.duration <= kMaxDuration)) {
+    std::cerr << "live run: --duration: expected seconds in (0, " << kMaxDuration << "], found "
+              << options.duration << "\n";
+    return kExitUsage;
+  }
+  std::optional<BlendMode> blend_mode;
+  if (!options.blend_mode.empty()) {
+    blend_mode = parse_blend_mode(options.blend_mode);
+    if (!blend_mode) {
+      std::cerr << "live run: --blend-mode: expected quaternion or euler, found '"
+                << options.blend_mode << "'\n";
+      return kExitUsage;
+    }
+  }
+
+  // Everything is read and checked before anything is written.
+  PluginRegistry plugins;
+  load_plugins(plugins, options.plugin_paths, true);
+
+  Result<Scene> scene = options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene);
+  if (!scene) return fail(scene.error().message);
+
+  Result<TaskFile> tasks = options.tasks.empty()
+                               ? parse_task_file(embedded_demo_tasks(), kEmbeddedDemoName, plugins)
+                               : load_task_file(options.tasks, plugins);
+  if (!tasks) return fail(tasks.error().message);
+
+  SessionSettings settings;
+  settings.fps = options.fps;
+  settings.blend_mode = blend_mode.value_or(tasks.value().blend_mode.value_or(BlendMode::quaternion));
+  settings.euler_order = tasks.value().euler_order.value_or(EulerOrder::XYZ);
+  const std::string scene_name = scene.value().source;
+  Session session(std::move(scene.value()), plugins, settings);
+  auto added = add_tasks(session, tasks.value());
+  if (!added) return fail(added.error().message);
+
+  const double duration = values.count("duration") ? options.duration : default_duration(tasks.value());
+  const uint64_t frames = static_cast<uint64_t>(std::floor(duration * options.fps + 1e-9)) + 1;
+
+  const fs::path output_dir = options.output;
+  const fs::path poses_path = options.dump_poses.empty() ? output_dir / "poses.csv" : fs::path(options.dump_poses);
+  const fs::path timeline_path = options.timeline.empty() ? output_dir / "timeline.json" : fs::path(options.timeline);
+  const fs::path svg_path = output_dir / "timeline.svg";
+  const fs::path summary_path = output_dir / "summary.txt";
+  OutputFiles outputs;
+  std::vector<fs::path> temporary;
+  for (const fs::path& path : {poses_path, timeline_path, svg_path, summary_path}) {
+    auto added_output = outputs.add(path);
+    if (!added_output) return fail(added_output.error().message);
+    temporary.push_back(added_output.value());
+  }
+  PoseCsvWriter poses;
+  if (Status opened = poses.open(temporary[0]); !opened) return fail(opened.error().message);
+
+  TimelineRecorder timeline(session);
+  ProgressBar progress(frames, ::isatty(STDERR_FILENO) && frames > 300);
+  for (uint64_t frame = 0; frame < frames; ++frame) {
+    session.step();
+    timeline.record();
+    poses.write_frame(session);
+    progress.update(frame + 1);
+  }
+  progress.done();
+  session.finish();
+  timeline.finish(session.time());
+  if (Status closed = poses.close(); !closed) return fail(closed.error().message);
+
+  std::string summary = "LIVE run: scene " + scene_name + ", tasks " + tasks.value().source + "\n" +
+                        std::to_string(frames) + " frames at " + sdk::format_number(options.fps) +
+                        " fps (" + sdk::format_number(session.time()) + " s), " +
+                        blend_mode_name(settings.blend_mode) + " blending\n" +
+                        run_summary(timeline, settings.euler_order);
+  for (auto [path, text] : {std::pair{temporary[1], timeline.to_json()},
+                            std::pair{temporary[2], timeline.to_svg()},
+                            std::pair{temporary[3], summary}}) {
+    if (Status written = write_text(path, text); !written) return fail(written.error().message);
+  }
+  if (Status committed = outputs.commit(); !committed) return fail(committed.error().message);
+
+  if (!options.quiet) std::cout << summary;
+  std::cout << "Outputs: " << poses_path.string() << ", " << timeline_path.string() << ", "
+            << svg_path.string() << ", " << summary_path.string() << "\n";
+
+  int failed = 0;
+  for (const TaskTimeline& task : timeline.tasks()) {
+    if (!task.error.empty()) {
+      std::cerr << "error: task " << task.id << " failed: " << task.error << "\n";
+      ++failed;
+    }
+  }
+  return failed == 0 ? kExitOk : kExitFailure;
+}
+
+}  // namespace live::cli

@@ -1,0 +1,92 @@
+// The blending layer: which tasks win each bone, and how their outputs combine.
+//
+// Per bone, each frame (DESIGN.md, "Blending"): the tasks that drive the bone are grouped by
+// priority; a level whose tasks are fully faded in hides every level below it; within a level,
+// one task passes through and several are averaged by weight; a level that is fading in moves the
+// bone from the result below it towards its own result by its fade.
+//
+// Two jobs, in the ozz-animation manner (plain inputs, caller-owned outputs, validate() then
+// run()): ResolveJob decides before any generator runs which tasks drive at least one bone (the
+// others are in STANDBY and are not evaluated); BlendJob combines the generators' outputs.
+#ifndef LIVE_HOST_BLEND_HPP
+#define LIVE_HOST_BLEND_HPP
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "live/host/euler.hpp"
+#include "live/host/math.hpp"
+
+namespace live {
+
+enum class BlendMode {
+  quaternion,  // sign-aligned, normalised averages of unit quaternions; slerp for two inputs
+  euler        // the paper's formula on Euler angles: ori = sum(w_i ori_i) / sum(w_i)
+};
+
+std::optional<BlendMode> parse_blend_mode(std::string_view name);
+const char* blend_mode_name(BlendMode mode);
+
+// One task as the jobs see it in one frame.
+struct TaskFrame {
+  uint8_t priority = 0;  // a live_priority
+  bool active = false;   // started and not ended: it may drive its bones
+  float fade = 1.0f;     // coverage in [0, 1] from its fade-in and fade-out
+  float weight = 1.0f;   // its weight function at this frame
+  const live_quat* rotations = nullptr;           // its pose buffer, one entry per task bone
+  const glm::vec3* root_translation = nullptr;    // set when the task drives bone 0
+};
+
+// For each bone, the tasks that drive it and where the bone sits in each task's buffer, in
+// ascending priority. Built when the task set changes, read every frame.
+struct BoneTaskMap {
+  struct Entry {
+    uint32_t task;  // index into the TaskFrame span
+    uint32_t slot;  // index of the bone in that task's buffer
+  };
+  std::vector<uint32_t> offsets;  // [bone_count + 1]: entries of bone b are [offsets[b], offsets[b+1])
+  std::vector<Entry> entries;
+
+  // `task_bones[t]` lists the bones of task t (ascending); `priorities[t]` its priority.
+  static BoneTaskMap build(uint32_t bone_count, std::span<const std::vector<uint32_t>> task_bones,
+                           std::span<const uint8_t> priorities);
+};
+
+// Which tasks drive at least one bone this frame.
+struct ResolveJob {
+  const BoneTaskMap* map = nullptr;
+  std::span<const TaskFrame> tasks;
+
+  // Out, per bone: the highest priority held by a fully faded-in active task, or -1. Levels below
+  // it are hidden.
+  std::span<int8_t> floor_levels;
+  // Out, per task: 1 when the task drives at least one bone (RUN), 0 when it is hidden on every
+  // bone (STANDBY) or inactive.
+  std::span<uint8_t> task_drives;
+
+  bool validate() const;
+  bool run() const;
+};
+
+struct BlendJob {
+  BlendMode mode = BlendMode::quaternion;
+  EulerOrder euler_order = EulerOrder::XYZ;  // of the euler mode
+  const BoneTaskMap* map = nullptr;
+  std::span<const TaskFrame> tasks;
+  std::span<const int8_t> floor_levels;       // from ResolveJob
+  std::span<const live_quat> rest_rotations;  // a bone no task drives takes its rest rotation
+  glm::vec3 rest_root_translation{0.0f};
+
+  std::span<live_quat> rotations;  // out, [bone_count]
+  glm::vec3* root_translation = nullptr;  // out
+
+  bool validate() const;
+  bool run() const;
+};
+
+}  // namespace live
+
+#endif  // LIVE_HOST_BLEND_HPP

@@ -1,0 +1,23 @@
+// The built-in humanoid: a 21-bone character that needs no file, LIVE's embedded default.
+//
+// It stands in a T-pose facing +Z (glTF's front), Y up, so its left is +X. Hips are at 0.95 m.
+#ifndef LIVE_HOST_HUMANOID_HPP
+#define LIVE_HOST_HUMANOID_HPP
+
+#include <memory>
+
+#include "live/host/skeleton.hpp"
+
+namespace live {
+
+SkeletonSettings humanoid_settings();
+
+// Built once; shared by every character that uses it.
+std::shared_ptr<const Skeleton> builtin_humanoid();
+
+// Where the humanoid's root stands at rest.
+inline constexpr glm::vec3 kHumanoidRootHeight{0.0f, 0.95f, 0.0f};
+
+}  // namespace live
+
+#endif  // LIVE_HOST_HUMANOID_HPP

@@ -1,0 +1,36 @@
+// The host's math: GLM, and the conversions to and from the SDK's plain C types.
+#ifndef LIVE_HOST_MATH_HPP
+#define LIVE_HOST_MATH_HPP
+
+#include <live/common.h>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace live {
+
+inline glm::quat to_glm(const live_quat& q) { return glm::quat(q.w, q.x, q.y, q.z); }
+inline live_quat to_live(const glm::quat& q) { return live_quat{q.x, q.y, q.z, q.w}; }
+inline glm::vec3 to_glm(const live_vec3& v) { return glm::vec3(v.x, v.y, v.z); }
+inline live_vec3 to_live(const glm::vec3& v) { return live_vec3{v.x, v.y, v.z}; }
+
+inline constexpr live_quat kIdentityQuat = {0.0f, 0.0f, 0.0f, 1.0f};
+
+inline float dot(const live_quat& a, const live_quat& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+}
+
+// Spherical linear interpolation along the shortest arc, from `a` (t = 0) to `b` (t = 1).
+//
+// It uses Eberly's polynomial form ("A Fast and Accurate Algorithm for Computing SLERP", 2011)
+// instead of acos and sin: the blending layer calls it for every contested bone every frame, and
+// the polynomial is several times faster while staying within 1e-6 of glm::slerp (the tests hold
+// it to that).
+live_quat slerp(const live_quat& a, const live_quat& b, float t);
+
+// The unit quaternion in the direction of q; identity when q is (nearly) zero.
+live_quat normalize(const live_quat& q);
+
+}  // namespace live
+
+#endif  // LIVE_HOST_MATH_HPP

@@ -1,0 +1,138 @@
+// The scheduler of one character: its tasks' state machine, the per-bone winners, the calls into
+// the generators, the blending and the forward kinematics, once per frame.
+//
+// step() does, in this order and without allocating:
+//   1. states: WAIT -> START (start_task) ... -> KILL (end_task), kill commands, fades, weights;
+//   2. ResolveJob: which tasks drive at least one bone; the others go to STANDBY;
+//   3. one evaluate() per driving task, into the task's own buffer;
+//   4. BlendJob: the final local pose;
+//   5. LocalToWorldJob: world transforms.
+#ifndef LIVE_HOST_SCHEDULER_HPP
+#define LIVE_HOST_SCHEDULER_HPP
+
+#include <live/mcm.h>
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "live/host/blend.hpp"
+#include "live/host/skeleton.hpp"
+#include "live/host/task.hpp"
+
+namespace live {
+
+struct TaskEvent {
+  uint64_t frame = 0;
+  double time = 0.0;
+  uint32_t task = 0;  // the scheduler's task index
+  live_task_state from = LIVE_TASK_WAIT;
+  live_task_state to = LIVE_TASK_WAIT;
+};
+
+// A whole character's pose for one frame.
+struct Pose {
+  std::vector<live_quat> local_rotations;
+  glm::vec3 root_translation{0.0f};
+  std::vector<glm::quat> world_rotations;
+  std::vector<glm::vec3> world_positions;
+  std::vector<live_mat4> world_matrices;
+
+  void resize(uint32_t bone_count);
+  live_pose_snapshot snapshot() const;
+};
+
+class Scheduler {
+ public:
+  struct Settings {
+    std::shared_ptr<const Skeleton> skeleton;
+    uint32_t character_index = 0;          // what the host services call this character
+    glm::vec3 rest_root_translation{0.0f};  // where bone 0 stands when no task moves it
+    BlendMode blend_mode = BlendMode::quaternion;
+    EulerOrder euler_order = EulerOrder::XYZ;
+  };
+
+  explicit Scheduler(Settings settings);
+  ~Scheduler();  // ends the tasks still running (LIVE_END_SHUTDOWN)
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  // Adds a checked task: `bones` resolved to indices (ascending, unique), `mcm` the instance that
+  // runs it (not owned; it must outlive the scheduler). Allocates; not for the frame loop.
+  uint32_t add_task(const TaskSpec& spec, std::vector<uint32_t> bones, const live_mcm* mcm);
+
+  // A kill command for task `task` at `time` (seconds). A task that has not started never will;
+  // a running one fades out over its fade_out from `time`, then ends.
+  void kill(uint32_t task, double time);
+
+  // Computes frame `frame` at `time` (= frame / fps).
+  void step(uint64_t frame, double time, double dt);
+
+  // Ends every task still running, as at shutdown.
+  void end_all(uint64_t frame, double time, double dt);
+
+  const Settings& settings() const { return settings_; }
+  const Skeleton& skeleton() const { return *settings_.skeleton; }
+  uint32_t task_count() const { return static_cast<uint32_t>(tasks_.size()); }
+  const TaskSpec& task_spec(uint32_t task) const { return tasks_[task].spec; }
+  std::span<const uint32_t> task_bones(uint32_t task) const { return tasks_[task].bones; }
+  live_task_state task_state(uint32_t task) const { return tasks_[task].state; }
+  // Why the task failed, or empty.
+  const std::string& task_error(uint32_t task) const { return tasks_[task].error; }
+  const TaskFrame& task_frame(uint32_t task) const { return frames_[task]; }
+
+  // The state changes of the last step() (and of end_all() after it), in order.
+  std::span<const TaskEvent> events() const { return events_; }
+
+  // The pose of the last step(), and of the step before it (what plugins see as "current").
+  const Pose& pose() const { return poses_[current_]; }
+  const Pose& previous_pose() const { return poses_[1 - current_]; }
+
+  // The tasks that drove `bone` in the last step, ascending.
+  void bone_winners(uint32_t bone, std::vector<uint32_t>& out) const;
+
+ private:
+  struct Slot {
+    TaskSpec spec;
+    const live_mcm* mcm = nullptr;
+    std::vector<uint32_t> bones;
+    std::vector<live_quat> buffer;  // the task's output, one rotation per bone
+    glm::vec3 root{0.0f};           // its root translation, when it drives bone 0
+    bool drives_root = false;
+    void* task_data = nullptr;
+    live_task_state state = LIVE_TASK_WAIT;
+    bool started = false;
+    uint64_t start_frame = 0;
+    bool killed = false;          // a kill command has been applied
+    double kill_time = kOpenEnd;  // the earliest kill command
+    double end_time = kOpenEnd;   // when it ends: its end, or a kill plus its fade-out
+    std::string error;
+  };
+
+  live_task_info task_info(const Slot& slot) const;
+  live_eval_context context(const Slot& slot, uint64_t frame, double time, double dt) const;
+  void change_state(uint32_t task, live_task_state to, uint64_t frame, double time);
+  void end_task(uint32_t task, live_end_reason reason, uint64_t frame, double time, double dt);
+  void fail_task(uint32_t task, const live_error& error, const char* during, uint64_t frame,
+                 double time);
+  void update_states(uint64_t frame, double time, double dt);
+  void evaluate_tasks(uint64_t frame, double time, double dt);
+  void refresh_frame_pointers();
+
+  Settings settings_;
+  std::vector<Slot> tasks_;
+  std::vector<TaskFrame> frames_;
+  std::vector<uint8_t> drives_;
+  std::vector<int8_t> floor_levels_;
+  BoneTaskMap map_;
+  std::vector<TaskEvent> events_;
+  Pose poses_[2];
+  int current_ = 0;
+  uint64_t last_frame_ = 0;
+  double last_time_ = 0.0;
+};
+
+}  // namespace live
+
+#endif  // LIVE_HOST_SCHEDULER_HPP

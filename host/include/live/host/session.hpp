@@ -1,0 +1,106 @@
+// A session: a scene, its characters' schedulers, the MCM instances that run their tasks, the
+// host services plugins call, and the fixed-rate clock. What `live run` and the GUI drive.
+#ifndef LIVE_HOST_SESSION_HPP
+#define LIVE_HOST_SESSION_HPP
+
+#include <live/host.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "live/host/blend.hpp"
+#include "live/host/plugins.hpp"
+#include "live/host/result.hpp"
+#include "live/host/scene.hpp"
+#include "live/host/scheduler.hpp"
+#include "live/host/task.hpp"
+
+namespace live {
+
+struct SessionSettings {
+  double fps = 30.0;
+  BlendMode blend_mode = BlendMode::quaternion;
+  EulerOrder euler_order = EulerOrder::XYZ;
+};
+
+// Where a task of the session lives.
+struct TaskRef {
+  uint32_t character = 0;
+  uint32_t task = 0;  // index in that character's scheduler
+};
+
+class Session {
+ public:
+  // Log lines from plugins and from the session: level, text.
+  using LogSink = std::function<void(live_log_level, const std::string&)>;
+
+  Session(Scene scene, const PluginRegistry& plugins, SessionSettings settings,
+          LogSink log = nullptr);
+  ~Session();  // ends every task, then destroys the MCM instances
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // Checks a task against the scene and its MCM (character, bones, parameters: the MCM's own
+  // validate_task) and adds it. An error's `where` names the field ("bones[1]", "params.speed").
+  Result<TaskRef> add_task(const TaskSpec& spec);
+  // The same checks, without adding.
+  Status check_task(const TaskSpec& spec);
+
+  void kill(TaskRef task, double time);
+
+  // Computes the next frame; the first step() computes frame 0 at time 0.
+  void step();
+  // Ends the tasks still running (at the end of a run).
+  void finish();
+
+  uint64_t frame() const { return next_frame_ == 0 ? 0 : next_frame_ - 1; }  // last computed
+  uint64_t frames_computed() const { return next_frame_; }
+  double time() const { return static_cast<double>(frame()) / settings_.fps; }
+  double dt() const { return 1.0 / settings_.fps; }
+  const SessionSettings& settings() const { return settings_; }
+  const Scene& scene() const { return scene_; }
+
+  uint32_t character_count() const { return static_cast<uint32_t>(schedulers_.size()); }
+  Scheduler& scheduler(uint32_t character) { return *schedulers_[character]; }
+  const Scheduler& scheduler(uint32_t character) const { return *schedulers_[character]; }
+
+  const live_host* host() const { return &host_; }
+  void log(live_log_level level, const std::string& message) const;
+
+ private:
+  struct Resolved {
+    uint32_t character = 0;
+    std::vector<uint32_t> bones;
+    const live_mcm* mcm = nullptr;
+  };
+  Result<Resolved> resolve(const TaskSpec& spec);
+  Result<const live_mcm*> instance(uint32_t character, const std::string& mcm_id);
+
+  static Session& self(const live_host* host);
+  static const void* host_get_extension(const live_host*, const char*);
+  static void host_log(const live_host*, uint32_t, const char*);
+  static const live_skeleton* host_get_skeleton(const live_host*, uint32_t);
+  static live_status host_get_previous_pose(const live_host*, uint32_t, live_pose_snapshot*);
+  static uint32_t host_object_count(const live_host*);
+  static live_status host_get_object(const live_host*, uint32_t, live_scene_object*);
+  static live_status host_find_object(const live_host*, const char*, live_scene_object*);
+  static void host_get_clock(const live_host*, live_clock*);
+
+  Scene scene_;
+  const PluginRegistry& plugins_;
+  SessionSettings settings_;
+  LogSink log_;
+  live_host host_{};
+  std::vector<live_character> characters_;  // the C views given to MCM instances
+  std::vector<std::unique_ptr<Scheduler>> schedulers_;
+  std::map<std::pair<uint32_t, std::string>, const live_mcm*> instances_;
+  uint64_t next_frame_ = 0;
+  uint64_t clock_frame_ = 0;  // the frame being computed, for host_get_clock
+};
+
+}  // namespace live
+
+#endif  // LIVE_HOST_SESSION_HPP

@@ -1,0 +1,41 @@
+// A task as a task file, a script or the GUI describes it: the settings the scheduler runs.
+#ifndef LIVE_HOST_TASK_HPP
+#define LIVE_HOST_TASK_HPP
+
+#include <live/task.h>
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "live/host/params.hpp"
+#include "live/host/weight.hpp"
+
+namespace live {
+
+inline constexpr double kOpenEnd = std::numeric_limits<double>::infinity();
+
+struct TaskSpec {
+  std::string id;
+  std::string mcm;        // the MCM's id
+  std::string character;  // empty: the scene's first character
+  std::vector<std::string> bones;  // bone and group names
+  double start = 0.0;
+  double end = kOpenEnd;
+  live_priority priority = LIVE_PRIORITY_LOW;
+  WeightFunction weight;
+  double fade_in = 0.0;
+  double fade_out = 0.0;
+  double kill_at = kOpenEnd;  // a kill command at this time
+  ParamSet params;            // complete, in the MCM's declaration order
+};
+
+std::optional<live_priority> parse_priority(std::string_view name);
+const char* priority_name(live_priority priority);
+const char* task_state_name(live_task_state state);
+
+}  // namespace live
+
+#endif  // LIVE_HOST_TASK_HPP

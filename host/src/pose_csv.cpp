@@ -1,0 +1,69 @@
+#include "live/host/pose_csv.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+
+namespace live {
+
+namespace {
+
+template <class T>
+void append_number(std::string& line, T value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  line.append(buffer, result.ptr);
+}
+
+}  // namespace
+
+PoseCsvWriter::~PoseCsvWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+Status PoseCsvWriter::open(const std::filesystem::path& file) {
+  file_ = std::fopen(file.c_str(), "wb");
+  if (file_ == nullptr) return Error{file.string() + ": cannot be written: " + std::strerror(errno)};
+  path_ = file;
+  std::fputs(kPoseCsvHeader, file_);
+  std::fputc('\n', file_);
+  return success();
+}
+
+void PoseCsvWriter::write_frame(const Session& session) {
+  if (file_ == nullptr) return;
+  for (uint32_t c = 0; c < session.character_count(); ++c) {
+    const Scheduler& scheduler = session.scheduler(c);
+    const Pose& pose = scheduler.pose();
+    const std::string& character = session.scene().characters[c].name;
+    for (uint32_t b = 0; b < scheduler.skeleton().bone_count(); ++b) {
+      line_.clear();
+      append_number(line_, session.frame());
+      line_ += ',';
+      append_number(line_, session.time());
+      line_ += ',';
+      line_ += character;
+      line_ += ',';
+      line_ += scheduler.skeleton().bone_name(b);
+      const live_quat& q = pose.local_rotations[b];
+      const glm::vec3& p = pose.world_positions[b];
+      for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {
+        line_ += ',';
+        append_number(line_, x);
+      }
+      line_ += '\n';
+      std::fwrite(line_.data(), 1, line_.size(), file_);
+    }
+  }
+}
+
+Status PoseCsvWriter::close() {
+  if (file_ == nullptr) return success();
+  const bool failed = std::ferror(file_) != 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (failed || !closed) return Error{path_.string() + ": writing failed"};
+  return success();
+}
+
+}  // namespace live

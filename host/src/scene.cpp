@@ -1,0 +1,195 @@
+#include "live/host/scene.hpp"
+
+#include "json_reader.hpp"
+#include "live/host/euler.hpp"
+#include "live/host/files.hpp"
+#include "live/host/humanoid.hpp"
+
+namespace live {
+
+namespace {
+
+constexpr const char* kBuiltinHumanoid = "builtin:humanoid";
+constexpr float kMaxCoordinate = 1e4f;  // metres: a scene larger than 10 km is a typo
+
+SceneCharacter humanoid_character(std::string name, glm::vec3 position) {
+  SceneCharacter character;
+  character.name = std::move(name);
+  character.model = kBuiltinHumanoid;
+  character.skeleton = builtin_humanoid();
+  character.position = position;
+  character.rest_root_translation = position + kHumanoidRootHeight;
+  return character;
+}
+
+SceneObject object(std::string name, live_shape shape, glm::vec3 size, glm::vec4 color,
+                   glm::vec3 position) {
+  SceneObject o;
+  o.name = std::move(name);
+  o.shape = shape;
+  o.size = size;
+  o.color = color;
+  o.position = position;
+  return o;
+}
+
+std::optional<live_shape> parse_shape(std::string_view name) {
+  if (name == "box") return LIVE_SHAPE_BOX;
+  if (name == "sphere") return LIVE_SHAPE_SPHERE;
+  if (name == "capsule") return LIVE_SHAPE_CAPSULE;
+  return std::nullopt;
+}
+
+// Reads an array of `count` numbers within [min_value, max_value].
+template <int N>
+Result<glm::vec<N, float>> read_vector(const jsonio::Reader& reader, const nlohmann::json& value,
+                                       const std::string& path, float min_value, float max_value) {
+  if (!value.is_array() || value.size() != N) {
+    return reader.expected(path, "an array of " + std::to_string(N) + " numbers", value);
+  }
+  glm::vec<N, float> v(0.0f);
+  for (int i = 0; i < N; ++i) {
+    auto x = reader.number(value[i], jsonio::index_path(path, i), min_value, max_value);
+    if (!x) return x.error();
+    v[i] = static_cast<float>(x.value());
+  }
+  return v;
+}
+
+}  // namespace
+
+const SceneCharacter* Scene::find_character(std::string_view name) const {
+  const int index = character_index(name);
+  return index < 0 ? nullptr : &characters[index];
+}
+
+int Scene::character_index(std::string_view name) const {
+  for (size_t i = 0; i < characters.size(); ++i) {
+    if (characters[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const SceneObject* Scene::find_object(std::string_view name) const {
+  for (const SceneObject& o : objects) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+Scene default_scene() {
+  Scene scene;
+  scene.source = "<embedded default>";
+  scene.characters.push_back(humanoid_character("humanoid", glm::vec3(0.0f)));
+  // In front of the character (+Z): a table-high stand with the red box on it, and a chair.
+  scene.objects.push_back(object("stand", LIVE_SHAPE_BOX, {0.5f, 0.75f, 0.5f},
+                                 {0.55f, 0.45f, 0.35f, 1.0f}, {0.3f, 0.375f, 1.6f}));
+  scene.objects.push_back(object("red box", LIVE_SHAPE_BOX, {0.2f, 0.2f, 0.2f},
+                                 {0.8f, 0.1f, 0.1f, 1.0f}, {0.3f, 0.85f, 1.6f}));
+  scene.objects.push_back(object("chair", LIVE_SHAPE_BOX, {0.45f, 0.45f, 0.45f},
+                                 {0.3f, 0.3f, 0.6f, 1.0f}, {-1.2f, 0.225f, 1.5f}));
+  return scene;
+}
+
+Result<Scene> parse_scene(std::string_view text, const std::string& source) {
+  const jsonio::Reader reader(source);
+  auto parsed = reader.parse(text);
+  if (!parsed) return parsed.error();
+  const nlohmann::json& root = parsed.value();
+  if (!root.is_object()) return reader.expected("", "a JSON object", root);
+  if (auto bad = reader.check_keys(root, "", {"characters", "objects"})) return *bad;
+
+  Scene scene;
+  scene.source = source;
+  const nlohmann::json characters = root.value("characters", nlohmann::json::array());
+  if (!characters.is_array() || characters.empty()) {
+    return reader.expected("characters", "an array of at least one character", characters);
+  }
+  for (size_t i = 0; i < characters.size(); ++i) {
+    const std::string path = jsonio::index_path("characters", i);
+    const nlohmann::json& item = characters[i];
+    if (!item.is_object()) return reader.expected(path, "an object", item);
+    if (auto bad = reader.check_keys(item, path, {"name", "model", "position"})) return *bad;
+    if (!item.contains("name")) return reader.fail(path, "a character needs a \"name\"");
+    auto name = reader.text(item["name"], jsonio::key_path(path, "name"));
+    if (!name) return name.error();
+    if (name.value().empty() || scene.find_character(name.value()) != nullptr) {
+      return reader.expected(jsonio::key_path(path, "name"), "a name no other character has",
+                             item["name"]);
+    }
+    const nlohmann::json model = item.value("model", nlohmann::json(kBuiltinHumanoid));
+    if (!model.is_string() || model.get<std::string>() != kBuiltinHumanoid) {
+      return reader.expected(jsonio::key_path(path, "model"),
+                             std::string("\"") + kBuiltinHumanoid + "\"", model);
+    }
+    glm::vec3 position(0.0f);
+    if (item.contains("position")) {
+      auto p = read_vector<3>(reader, item["position"], jsonio::key_path(path, "position"),
+                              -kMaxCoordinate, kMaxCoordinate);
+      if (!p) return p.error();
+      position = p.value();
+    }
+    scene.characters.push_back(humanoid_character(name.value(), position));
+  }
+
+  const nlohmann::json objects = root.value("objects", nlohmann::json::array());
+  if (!objects.is_array()) return reader.expected("objects", "an array", objects);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const std::string path = jsonio::index_path("objects", i);
+    const nlohmann::json& item = objects[i];
+    if (!item.is_object()) return reader.expected(path, "an object", item);
+    if (auto bad = reader.check_keys(item, path,
+                                     {"name", "shape", "size", "color", "position", "rotation_deg"})) {
+      return *bad;
+    }
+    SceneObject o;
+    if (!item.contains("name")) return reader.fail(path, "an object needs a \"name\"");
+    auto name = reader.text(item["name"], jsonio::key_path(path, "name"));
+    if (!name) return name.error();
+    if (name.value().empty() || scene.find_object(name.value()) != nullptr) {
+      return reader.expected(jsonio::key_path(path, "name"), "a name no other object has",
+                             item["name"]);
+    }
+    o.name = name.value();
+    const nlohmann::json shape = item.value("shape", nlohmann::json("box"));
+    const auto parsed_shape = shape.is_string() ? parse_shape(shape.get<std::string>()) : std::nullopt;
+    if (!parsed_shape) {
+      return reader.expected(jsonio::key_path(path, "shape"), "box, sphere or capsule", shape);
+    }
+    o.shape = *parsed_shape;
+    if (item.contains("size")) {
+      auto size = read_vector<3>(reader, item["size"], jsonio::key_path(path, "size"), 0.0f,
+                                 kMaxCoordinate);
+      if (!size) return size.error();
+      o.size = size.value();
+    }
+    if (item.contains("color")) {
+      auto color = read_vector<4>(reader, item["color"], jsonio::key_path(path, "color"), 0.0f, 1.0f);
+      if (!color) return color.error();
+      o.color = color.value();
+    }
+    if (item.contains("position")) {
+      auto p = read_vector<3>(reader, item["position"], jsonio::key_path(path, "position"),
+                              -kMaxCoordinate, kMaxCoordinate);
+      if (!p) return p.error();
+      o.position = p.value();
+    }
+    if (item.contains("rotation_deg")) {
+      auto r = read_vector<3>(reader, item["rotation_deg"], jsonio::key_path(path, "rotation_deg"),
+                              -360.0f, 360.0f);
+      if (!r) return r.error();
+      o.rotation = to_glm(euler_to_quat(glm::dvec3(r.value()) * sdk::kDegreesToRadians,
+                                        EulerOrder::XYZ));
+    }
+    scene.objects.push_back(std::move(o));
+  }
+  return scene;
+}
+
+Result<Scene> load_scene(const std::filesystem::path& file) {
+  auto text = read_text_file(file);
+  if (!text) return text.error();
+  return parse_scene(text.value(), file.string());
+}
+
+}  // namespace live

@@ -1,0 +1,339 @@
+#include "live/host/scheduler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "live/host/forward_kinematics.hpp"
+
+namespace live {
+
+namespace {
+
+// Fades follow a smoothstep rather than a straight ramp, so that a bone's angular velocity is
+// continuous at both ends of a fade instead of jumping from zero to the fade's speed.
+inline float smooth_ramp(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return static_cast<float>(x * x * (3.0 - 2.0 * x));
+}
+
+inline bool is_unit_quaternion(live_quat& q) {
+  const float length_squared = dot(q, q);
+  if (!std::isfinite(length_squared) || length_squared < 1e-12f) return false;
+  q = normalize(q);
+  return true;
+}
+
+}  // namespace
+
+void Pose::resize(uint32_t bone_count) {
+  local_rotations.assign(bone_count, kIdentityQuat);
+  world_rotations.assign(bone_count, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+  world_positions.assign(bone_count, glm::vec3(0.0f));
+  world_matrices.assign(bone_count, live_mat4{});
+}
+
+live_pose_snapshot Pose::snapshot() const {
+  return live_pose_snapshot{static_cast<uint32_t>(local_rotations.size()), local_rotations.data(),
+                            to_live(root_translation), world_matrices.data()};
+}
+
+Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
+  const Skeleton& skeleton = *settings_.skeleton;
+  const uint32_t bones = skeleton.bone_count();
+  floor_levels_.assign(bones, -1);
+  map_ = BoneTaskMap::build(bones, {}, {});
+  for (Pose& pose : poses_) {
+    pose.resize(bones);
+    std::copy(skeleton.rest_rotations().begin(), skeleton.rest_rotations().end(),
+              pose.local_rotations.begin());
+    pose.root_translation = settings_.rest_root_translation;
+    LocalToWorldJob fk;
+    fk.skeleton = &skeleton;
+    fk.local_rotations = pose.local_rotations;
+    fk.root_translation = pose.root_translation;
+    fk.world_rotations = pose.world_rotations;
+    fk.world_positions = pose.world_positions;
+    fk.world_matrices = pose.world_matrices;
+    fk.run();
+  }
+}
+
+Scheduler::~Scheduler() {
+  // Shutting down is not a new frame: the generators see the last frame's clock.
+  end_all(last_frame_, last_time_, 0.0);
+}
+
+uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
+                             const live_mcm* mcm) {
+  Slot slot;
+  slot.spec = spec;
+  slot.mcm = mcm;
+  slot.bones = std::move(bones);
+  slot.buffer.assign(slot.bones.size(), kIdentityQuat);
+  slot.drives_root = !slot.bones.empty() && slot.bones.front() == 0;
+  slot.kill_time = spec.kill_at;
+  slot.end_time = spec.end;
+  tasks_.push_back(std::move(slot));
+
+  TaskFrame frame;
+  frame.priority = static_cast<uint8_t>(spec.priority);
+  frames_.push_back(frame);
+  drives_.push_back(0);
+  refresh_frame_pointers();
+
+  std::vector<std::vector<uint32_t>> task_bones;
+  std::vector<uint8_t> priorities;
+  for (const Slot& s : tasks_) {
+    task_bones.push_back(s.bones);
+    priorities.push_back(static_cast<uint8_t>(s.spec.priority));
+  }
+  map_ = BoneTaskMap::build(settings_.skeleton->bone_count(), task_bones, priorities);
+  // A frame changes a task's state at most twice (to RUN or STANDBY, then to KILL when its
+  // generator fails), and end_all() once more: room for that keeps the frame loop free of
+  // reallocation.
+  events_.reserve(3 * tasks_.size() + 2);
+  return static_cast<uint32_t>(tasks_.size() - 1);
+}
+
+void Scheduler::refresh_frame_pointers() {
+  for (size_t i = 0; i < tasks_.size(); ++i) {
+    frames_[i].rotations = tasks_[i].buffer.data();
+    frames_[i].root_translation = tasks_[i].drives_root ? &tasks_[i].root : nullptr;
+  }
+}
+
+void Scheduler::kill(uint32_t task, double time) {
+  if (task < tasks_.size()) tasks_[task].kill_time = std::min(tasks_[task].kill_time, time);
+}
+
+live_task_info Scheduler::task_info(const Slot& slot) const {
+  return live_task_info{slot.spec.id.c_str(),
+                        static_cast<uint32_t>(slot.bones.size()),
+                        slot.bones.data(),
+                        slot.spec.start,
+                        slot.spec.end,
+                        static_cast<uint32_t>(slot.spec.priority),
+                        slot.spec.fade_in,
+                        slot.spec.fade_out};
+}
+
+live_eval_context Scheduler::context(const Slot& slot, uint64_t frame, double time,
+                                     double dt) const {
+  live_eval_context context{};
+  context.frame = frame;
+  context.time = time;
+  context.dt = dt;
+  context.task_time = std::max(0.0, time - slot.spec.start);
+  context.u = std::isfinite(slot.spec.end)
+                  ? std::clamp((time - slot.spec.start) / (slot.spec.end - slot.spec.start), 0.0, 1.0)
+                  : 0.0;
+  return context;
+}
+
+void Scheduler::change_state(uint32_t task, live_task_state to, uint64_t frame, double time) {
+  Slot& slot = tasks_[task];
+  if (slot.state == to) return;
+  events_.push_back(TaskEvent{frame, time, task, slot.state, to});
+  slot.state = to;
+}
+
+void Scheduler::end_task(uint32_t task, live_end_reason reason, uint64_t frame, double time,
+                         double dt) {
+  Slot& slot = tasks_[task];
+  if (slot.started && slot.state != LIVE_TASK_KILL) {
+    const live_eval_context ctx = context(slot, frame, time, dt);
+    slot.mcm->end_task(slot.mcm, slot.task_data, reason, &ctx);
+    slot.task_data = nullptr;
+  }
+  frames_[task].active = false;
+  change_state(task, LIVE_TASK_KILL, frame, time);
+}
+
+void Scheduler::fail_task(uint32_t task, const live_error& error, const char* during,
+                          uint64_t frame, double time) {
+  Slot& slot = tasks_[task];
+  slot.error = std::string(during) + ": " +
+               (error.message[0] != '\0' ? error.message : "failed without a message");
+  if (error.param[0] != '\0') slot.error += std::string(" (parameter ") + error.param + ")";
+  if (slot.started) {
+    end_task(task, LIVE_END_FAILED, frame, time, 0.0);
+  } else {
+    frames_[task].active = false;
+    change_state(task, LIVE_TASK_KILL, frame, time);
+  }
+}
+
+void Scheduler::update_states(uint64_t frame, double time, double dt) {
+  for (uint32_t i = 0; i < tasks_.size(); ++i) {
+    Slot& slot = tasks_[i];
+    TaskFrame& task_frame = frames_[i];
+    task_frame.active = false;
+    if (slot.state == LIVE_TASK_KILL) continue;
+
+    if (!slot.killed && time >= slot.kill_time) {
+      slot.killed = true;
+      if (!slot.started) {
+        change_state(i, LIVE_TASK_KILL, frame, time);
+        continue;
+      }
+      slot.end_time = std::min(slot.end_time, slot.kill_time + slot.spec.fade_out);
+    }
+    if (time >= slot.end_time) {
+      const bool cut_short = slot.killed && slot.end_time < slot.spec.end;
+      end_task(i, cut_short ? LIVE_END_KILLED : LIVE_END_REACHED, frame, time, dt);
+      continue;
+    }
+    if (time < slot.spec.start) continue;  // WAIT
+
+    if (!slot.started) {
+      const live_task_info info = task_info(slot);
+      const live_param_set& params = slot.spec.params.c_set();
+      const live_eval_context ctx = context(slot, frame, time, dt);
+      live_error error{};
+      void* task_data = nullptr;
+      if (slot.mcm->start_task(slot.mcm, &info, &params, &ctx, &task_data, &error) != LIVE_OK) {
+        fail_task(i, error, "start", frame, time);
+        continue;
+      }
+      slot.task_data = task_data;
+      slot.started = true;
+      slot.start_frame = frame;
+      change_state(i, LIVE_TASK_START, frame, time);
+    }
+
+    task_frame.active = true;
+    const double since_start = time - slot.spec.start;
+    const float fade_in = slot.spec.fade_in > 0.0 ? smooth_ramp(since_start / slot.spec.fade_in) : 1.0f;
+    const float fade_out = slot.spec.fade_out > 0.0 && std::isfinite(slot.end_time)
+                               ? smooth_ramp((slot.end_time - time) / slot.spec.fade_out)
+                               : 1.0f;
+    task_frame.fade = std::min(fade_in, fade_out);
+    task_frame.weight = slot.spec.weight.evaluate(context(slot, frame, time, dt).u);
+  }
+}
+
+void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
+  const Pose& previous = pose();
+  for (uint32_t i = 0; i < tasks_.size(); ++i) {
+    Slot& slot = tasks_[i];
+    if (!frames_[i].active || !drives_[i]) continue;
+    // The view starts as the current pose of the task's bones: what a generator leaves alone
+    // stays where it is.
+    for (size_t k = 0; k < slot.bones.size(); ++k) {
+      slot.buffer[k] = previous.local_rotations[slot.bones[k]];
+    }
+    slot.root = previous.root_translation;
+    live_vec3 root = to_live(slot.root);
+    live_pose_view view{static_cast<uint32_t>(slot.bones.size()), slot.bones.data(),
+                        slot.buffer.data(), slot.drives_root ? &root : nullptr};
+    const live_eval_context ctx = context(slot, frame, time, dt);
+    live_error error{};
+    if (slot.mcm->evaluate(slot.mcm, slot.task_data, &ctx, &view, &error) != LIVE_OK) {
+      fail_task(i, error, "evaluate", frame, time);
+      continue;
+    }
+    // The host never passes on what it cannot blend: a NaN or a zero quaternion ends the task.
+    bool valid = std::isfinite(root.x) && std::isfinite(root.y) && std::isfinite(root.z);
+    for (size_t k = 0; valid && k < slot.buffer.size(); ++k) {
+      if (!is_unit_quaternion(slot.buffer[k])) {
+        std::snprintf(error.message, sizeof error.message,
+                      "the generator wrote a non-finite or zero rotation for bone '%s'",
+                      settings_.skeleton->bone_name(slot.bones[k]).c_str());
+        valid = false;
+      }
+    }
+    if (!valid) {
+      if (error.message[0] == '\0') {
+        std::snprintf(error.message, sizeof error.message,
+                      "the generator wrote a non-finite root translation");
+      }
+      fail_task(i, error, "evaluate", frame, time);
+      continue;
+    }
+    slot.root = to_glm(root);
+  }
+}
+
+void Scheduler::step(uint64_t frame, double time, double dt) {
+  events_.clear();
+  last_frame_ = frame;
+  last_time_ = time;
+  update_states(frame, time, dt);
+
+  ResolveJob resolve;
+  resolve.map = &map_;
+  resolve.tasks = frames_;
+  resolve.floor_levels = floor_levels_;
+  resolve.task_drives = drives_;
+  resolve.run();
+
+  for (uint32_t i = 0; i < tasks_.size(); ++i) {
+    Slot& slot = tasks_[i];
+    if (!frames_[i].active) continue;
+    // A task without bones is hidden by nothing.
+    if (slot.bones.empty()) drives_[i] = 1;
+    // The START frame is shown as START whatever happens on it; the change to RUN or STANDBY
+    // comes with the next frame.
+    const bool start_frame = slot.state == LIVE_TASK_START && slot.start_frame == frame;
+    if (start_frame) continue;
+    const live_eval_context ctx = context(slot, frame, time, dt);
+    if (drives_[i] && slot.state != LIVE_TASK_RUN) {
+      if (slot.state == LIVE_TASK_STANDBY) slot.mcm->resume(slot.mcm, slot.task_data, &ctx);
+      change_state(i, LIVE_TASK_RUN, frame, time);
+    } else if (!drives_[i] && slot.state != LIVE_TASK_STANDBY) {
+      slot.mcm->standby(slot.mcm, slot.task_data, &ctx);
+      change_state(i, LIVE_TASK_STANDBY, frame, time);
+    }
+  }
+
+  evaluate_tasks(frame, time, dt);
+
+  Pose& out = poses_[1 - current_];
+  BlendJob blend;
+  blend.mode = settings_.blend_mode;
+  blend.euler_order = settings_.euler_order;
+  blend.map = &map_;
+  blend.tasks = frames_;
+  blend.floor_levels = floor_levels_;
+  blend.rest_rotations = settings_.skeleton->rest_rotations();
+  blend.rest_root_translation = settings_.rest_root_translation;
+  blend.rotations = out.local_rotations;
+  blend.root_translation = &out.root_translation;
+  blend.run();
+
+  LocalToWorldJob fk;
+  fk.skeleton = settings_.skeleton.get();
+  fk.local_rotations = out.local_rotations;
+  fk.root_translation = out.root_translation;
+  fk.world_rotations = out.world_rotations;
+  fk.world_positions = out.world_positions;
+  fk.world_matrices = out.world_matrices;
+  fk.run();
+
+  current_ = 1 - current_;
+}
+
+void Scheduler::end_all(uint64_t frame, double time, double dt) {
+  for (uint32_t i = 0; i < tasks_.size(); ++i) {
+    if (tasks_[i].started && tasks_[i].state != LIVE_TASK_KILL) {
+      end_task(i, LIVE_END_SHUTDOWN, frame, time, dt);
+    }
+  }
+}
+
+void Scheduler::bone_winners(uint32_t bone, std::vector<uint32_t>& out) const {
+  out.clear();
+  const int floor = floor_levels_[bone];
+  for (uint32_t e = map_.offsets[bone]; e < map_.offsets[bone + 1]; ++e) {
+    const uint32_t task = map_.entries[e].task;
+    const TaskFrame& frame = frames_[task];
+    if (frame.active && drives_[task] && frame.fade > 0.0f &&
+        static_cast<int>(frame.priority) >= floor) {
+      out.push_back(task);
+    }
+  }
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace live

@@ -1,0 +1,254 @@
+#include "live/host/session.hpp"
+
+#include <live/cpp/params.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+
+#include "live/host/version.hpp"
+
+namespace live {
+
+namespace {
+
+std::string in_quotes(const std::string& text) { return "'" + text + "'"; }
+
+std::string character_names(const Scene& scene) {
+  std::string names;
+  for (const SceneCharacter& c : scene.characters) names += (names.empty() ? "" : ", ") + c.name;
+  return names;
+}
+
+}  // namespace
+
+Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings settings,
+                 LogSink log)
+    : scene_(std::move(scene)), plugins_(plugins), settings_(settings), log_(std::move(log)) {
+  host_.abi_version = LIVE_ABI_VERSION_INIT;
+  host_.host_data = this;
+  host_.name = "LIVE";
+  host_.version = kVersion;
+  host_.get_extension = &host_get_extension;
+  host_.log = &host_log;
+  host_.get_skeleton = &host_get_skeleton;
+  host_.get_previous_pose = &host_get_previous_pose;
+  host_.object_count = &host_object_count;
+  host_.get_object = &host_get_object;
+  host_.find_object = &host_find_object;
+  host_.get_clock = &host_get_clock;
+
+  characters_.reserve(scene_.characters.size());
+  for (uint32_t i = 0; i < scene_.characters.size(); ++i) {
+    const SceneCharacter& character = scene_.characters[i];
+    characters_.push_back(live_character{i, character.name.c_str(), &character.skeleton->c_view(),
+                                         to_live(character.rest_root_translation)});
+    Scheduler::Settings scheduler;
+    scheduler.skeleton = character.skeleton;
+    scheduler.character_index = i;
+    scheduler.rest_root_translation = character.rest_root_translation;
+    scheduler.blend_mode = settings_.blend_mode;
+    scheduler.euler_order = settings_.euler_order;
+    schedulers_.push_back(std::make_unique<Scheduler>(scheduler));
+  }
+}
+
+Session::~Session() {
+  finish();
+  schedulers_.clear();  // every task has ended before its generator goes
+  for (auto& [key, mcm] : instances_) mcm->destroy(mcm);
+}
+
+void Session::log(live_log_level level, const std::string& message) const {
+  if (log_) {
+    log_(level, message);
+  } else if (level >= LIVE_LOG_WARNING) {
+    std::cerr << (level == LIVE_LOG_ERROR ? "error: " : "warning: ") << message << "\n";
+  }
+}
+
+Result<const live_mcm*> Session::instance(uint32_t character, const std::string& mcm_id) {
+  const auto key = std::make_pair(character, mcm_id);
+  if (auto found = instances_.find(key); found != instances_.end()) return found->second;
+  const PluginRegistry::McmRef ref = plugins_.find_mcm(mcm_id);
+  if (ref.descriptor == nullptr) {
+    return Error{"expected one of the loaded MCMs (" + plugins_.mcm_ids() + "), found " +
+                     in_quotes(mcm_id),
+                 "mcm"};
+  }
+  live_error error{};
+  const live_mcm* mcm = ref.plugin->mcm_factory->create(ref.plugin->mcm_factory, &host_,
+                                                        mcm_id.c_str(), &characters_[character],
+                                                        &error);
+  if (mcm == nullptr) {
+    return Error{"MCM " + in_quotes(mcm_id) + " could not be created for character " +
+                     in_quotes(scene_.characters[character].name) + ": " +
+                     (error.message[0] != '\0' ? error.message : "no reason given"),
+                 "mcm"};
+  }
+  instances_.emplace(key, mcm);
+  return mcm;
+}
+
+Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
+  Resolved resolved;
+  if (!spec.character.empty()) {
+    const int index = scene_.character_index(spec.character);
+    if (index < 0) {
+      return Error{"expected a character of the scene (" + character_names(scene_) + "), found " +
+                       in_quotes(spec.character),
+                   "character"};
+    }
+    resolved.character = static_cast<uint32_t>(index);
+  }
+  if (!std::isfinite(spec.start) || spec.start < 0) {
+    return Error{"expected a start time of 0 s or more", "start"};
+  }
+  if (!(spec.end > spec.start)) {
+    return Error{"expected an end after the start (" + sdk::format_number(spec.start) +
+                     " s), found " + sdk::format_number(spec.end) + " s",
+                 "end"};
+  }
+  if (!std::isfinite(spec.fade_in) || spec.fade_in < 0) {
+    return Error{"expected a fade of 0 s or more", "fade_in"};
+  }
+  if (!std::isfinite(spec.fade_out) || spec.fade_out < 0) {
+    return Error{"expected a fade of 0 s or more", "fade_out"};
+  }
+  if (spec.weight.needs_end() && !std::isfinite(spec.end)) {
+    return Error{std::string("the weight shape '") + weight_shape_name(spec.weight.shape) +
+                     "' is placed on the task's normalised time, so the task needs an end",
+                 "weight.shape"};
+  }
+  const Skeleton& skeleton = *scene_.characters[resolved.character].skeleton;
+  if (spec.bones.empty()) return Error{"expected at least one bone or group", "bones"};
+  size_t unknown = 0;
+  auto bones = skeleton.resolve(spec.bones, &unknown);
+  if (!bones) {
+    return Error{"expected a bone or group of " + in_quotes(scene_.characters[resolved.character].name) +
+                     ", found " + in_quotes(spec.bones[unknown]),
+                 "bones[" + std::to_string(unknown) + "]"};
+  }
+  resolved.bones = std::move(bones.value());
+
+  auto mcm = instance(resolved.character, spec.mcm);
+  if (!mcm) return mcm.error();
+  resolved.mcm = mcm.value();
+
+  const live_mcm_descriptor& descriptor = *resolved.mcm->descriptor;
+  const live_param_set& params = spec.params.c_set();
+  live_error error{};
+  live_status status = sdk::check_param_set(descriptor.params, descriptor.param_count, &params, &error);
+  if (status == LIVE_OK) {
+    const live_task_info info{spec.id.c_str(),
+                              static_cast<uint32_t>(resolved.bones.size()),
+                              resolved.bones.data(),
+                              spec.start,
+                              spec.end,
+                              static_cast<uint32_t>(spec.priority),
+                              spec.fade_in,
+                              spec.fade_out};
+    status = resolved.mcm->validate_task(resolved.mcm, &info, &params, &error);
+  }
+  if (status != LIVE_OK) {
+    const std::string message = error.message[0] != '\0' ? error.message : "refused without a reason";
+    const std::string where = error.param[0] != '\0' ? "params." + std::string(error.param) : "params";
+    return Error{"MCM " + in_quotes(spec.mcm) + " refused: " + message, where};
+  }
+  return resolved;
+}
+
+Status Session::check_task(const TaskSpec& spec) {
+  auto resolved = resolve(spec);
+  if (!resolved) return resolved.error();
+  return success();
+}
+
+Result<TaskRef> Session::add_task(const TaskSpec& spec) {
+  auto resolved = resolve(spec);
+  if (!resolved) return resolved.error();
+  Resolved& r = resolved.value();
+  const uint32_t index = schedulers_[r.character]->add_task(spec, std::move(r.bones), r.mcm);
+  return TaskRef{r.character, index};
+}
+
+void Session::kill(TaskRef task, double time) { schedulers_[task.character]->kill(task.task, time); }
+
+void Session::step() {
+  clock_frame_ = next_frame_;
+  const double time = static_cast<double>(next_frame_) / settings_.fps;
+  for (auto& scheduler : schedulers_) scheduler->step(next_frame_, time, dt());
+  ++next_frame_;
+}
+
+void Session::finish() {
+  for (auto& scheduler : schedulers_) scheduler->end_all(frame(), time(), dt());
+}
+
+Session& Session::self(const live_host* host) { return *static_cast<Session*>(host->host_data); }
+
+const void* Session::host_get_extension(const live_host*, const char*) { return nullptr; }
+
+void Session::host_log(const live_host* host, uint32_t level, const char* message) {
+  if (host == nullptr || message == nullptr) return;
+  const uint32_t clamped = level > LIVE_LOG_ERROR ? static_cast<uint32_t>(LIVE_LOG_ERROR) : level;
+  self(host).log(static_cast<live_log_level>(clamped), message);
+}
+
+const live_skeleton* Session::host_get_skeleton(const live_host* host, uint32_t character) {
+  if (host == nullptr) return nullptr;
+  Session& session = self(host);
+  if (character >= session.characters_.size()) return nullptr;
+  return session.characters_[character].skeleton;
+}
+
+live_status Session::host_get_previous_pose(const live_host* host, uint32_t character,
+                                            live_pose_snapshot* out) {
+  if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  if (character >= session.schedulers_.size()) return LIVE_ERROR_NOT_FOUND;
+  // During a step, the scheduler's latest pose is the previous frame's.
+  *out = session.schedulers_[character]->pose().snapshot();
+  return LIVE_OK;
+}
+
+uint32_t Session::host_object_count(const live_host* host) {
+  return host == nullptr ? 0 : static_cast<uint32_t>(self(host).scene_.objects.size());
+}
+
+static void fill_object(const SceneObject& o, live_scene_object* out) {
+  out->name = o.name.c_str();
+  out->shape = o.shape;
+  out->size = to_live(o.size);
+  for (int i = 0; i < 4; ++i) out->color[i] = o.color[i];
+  out->position = to_live(o.position);
+  out->rotation = to_live(o.rotation);
+}
+
+live_status Session::host_get_object(const live_host* host, uint32_t index,
+                                     live_scene_object* out) {
+  if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const Scene& scene = self(host).scene_;
+  if (index >= scene.objects.size()) return LIVE_ERROR_NOT_FOUND;
+  fill_object(scene.objects[index], out);
+  return LIVE_OK;
+}
+
+live_status Session::host_find_object(const live_host* host, const char* name,
+                                      live_scene_object* out) {
+  if (host == nullptr || name == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const SceneObject* o = self(host).scene_.find_object(name);
+  if (o == nullptr) return LIVE_ERROR_NOT_FOUND;
+  fill_object(*o, out);
+  return LIVE_OK;
+}
+
+void Session::host_get_clock(const live_host* host, live_clock* out) {
+  if (host == nullptr || out == nullptr) return;
+  const Session& session = self(host);
+  out->frame = session.clock_frame_;
+  out->fps = session.settings_.fps;
+  out->time = static_cast<double>(session.clock_frame_) / session.settings_.fps;
+}
+
+}  // namespace live

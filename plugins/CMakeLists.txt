@@ -1,0 +1,3 @@
+# One folder per plugin; each builds with live_add_plugin() from the SDK, as an out-of-tree
+# plugin would.
+add_subdirectory(pose)

@@ -1,0 +1,28 @@
+/* LIVE SDK, the C ABI between the LIVE host and its plugins. Include this one header.
+ *
+ *   version.h  the ABI version and its compatibility rule
+ *   common.h   status codes, the error record, quaternions, vectors, matrices
+ *   params.h   parameters a plugin declares and the host fills in
+ *   skeleton.h the character's bones, groups and poses as plugins see them
+ *   task.h     tasks, their states, weight functions, the pose view a generator writes into
+ *   host.h     the services the host offers (log, skeleton, previous pose, scene, clock)
+ *   mcm.h      motion generators: factory and instance
+ *   decision.h decision units (script languages): factory and instance
+ *   entry.h    the one exported symbol, live_plugin_entry
+ *
+ * Nothing here allocates, throws or depends on C++: a plugin may be written in C.
+ */
+#ifndef LIVE_LIVE_H
+#define LIVE_LIVE_H
+
+#include "common.h"
+#include "decision.h"
+#include "entry.h"
+#include "host.h"
+#include "mcm.h"
+#include "params.h"
+#include "skeleton.h"
+#include "task.h"
+#include "version.h"
+
+#endif /* LIVE_LIVE_H */

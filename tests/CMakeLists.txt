@@ -1,0 +1,34 @@
+# GoogleTest suites (run by ctest), the SDK checks, and the benchmarks.
+find_package(GTest 1.12 CONFIG REQUIRED)
+find_package(benchmark CONFIG REQUIRED)
+include(GoogleTest)
+
+# Plugins built only for the tests (broken on purpose, or otherwise) go here, off the default
+# plugin path, so `live` never finds them by itself.
+set(LIVE_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
+
+# What tests need to find: the program, the real plugins, the test plugins, the sources.
+add_library(live_test_support INTERFACE)
+target_include_directories(live_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(live_test_support INTERFACE
+  LIVE_BINARY="$<TARGET_FILE:live>"
+  LIVE_PLUGIN_DIR="${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
+  LIVE_TEST_PLUGIN_DIR="${LIVE_TEST_PLUGIN_DIR}"
+  LIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LIVE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(live_test_support INTERFACE live_host GTest::gtest GTest::gtest_main)
+
+# live_add_test(<name> <sources>...): a GoogleTest executable whose tests ctest lists one by one.
+function(live_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE live_test_support)
+  add_dependencies(${name} live live_plugin_pose)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(plugins)
+add_subdirectory(cli)
+add_subdirectory(sdk)
+add_subdirectory(bench)
