@@ -1,4 +1,14 @@
 # Host unit tests: one file per job or module.
 live_add_test(live_unit_tests
+  test_blend.cpp
   test_euler.cpp
-  test_math.cpp)
+  test_forward_kinematics.cpp
+  test_math.cpp
+  test_scheduler.cpp
+  test_skeleton.cpp
+  test_weight.cpp)
+
+# A separate executable: it replaces the global operator new to count allocations, and exports
+# it so that the plugins it loads allocate through it too.
+live_add_test(live_no_allocation_test test_no_allocation.cpp)
+set_target_properties(live_no_allocation_test PROPERTIES ENABLE_EXPORTS ON)

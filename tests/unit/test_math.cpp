@@ -14,7 +14,7 @@ live_quat random_unit(std::mt19937& random) {
   return normalize(live_quat{normal(random), normal(random), normal(random), normal(random)});
 }
 
-TEST(Slerp, MatchesGlmSlerpOverTheWholeRange) {
+TEST(Slerp, MatchesGlmSlerpInDoublePrecision) {
   std::mt19937 random(11);
   std::uniform_real_distribution<float> t_of(0.0f, 1.0f);
   double worst = 0.0;

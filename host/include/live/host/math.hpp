@@ -21,11 +21,6 @@ inline float dot(const live_quat& a, const live_quat& b) {
 }
 
 // Spherical linear interpolation along the shortest arc, from `a` (t = 0) to `b` (t = 1).
-//
-// It uses Eberly's polynomial form ("A Fast and Accurate Algorithm for Computing SLERP", 2011)
-// instead of acos and sin: the blending layer calls it for every contested bone every frame, and
-// the polynomial is several times faster while staying within 1e-6 of glm::slerp (the tests hold
-// it to that).
 live_quat slerp(const live_quat& a, const live_quat& b, float t);
 
 // The unit quaternion in the direction of q; identity when q is (nearly) zero.

@@ -1,0 +1,75 @@
+// LocalToWorldJob: local rotations and offsets to world transforms.
+#include <gtest/gtest.h>
+
+#include "live/host/forward_kinematics.hpp"
+#include "live/host/humanoid.hpp"
+#include "live_test.hpp"
+
+namespace live {
+namespace {
+
+struct Buffers {
+  explicit Buffers(uint32_t n)
+      : local(n, kIdentityQuat), world_rotations(n), world_positions(n), world_matrices(n) {}
+  std::vector<live_quat> local;
+  std::vector<glm::quat> world_rotations;
+  std::vector<glm::vec3> world_positions;
+  std::vector<live_mat4> world_matrices;
+
+  LocalToWorldJob job(const Skeleton& skeleton, glm::vec3 root) {
+    LocalToWorldJob job;
+    job.skeleton = &skeleton;
+    job.local_rotations = local;
+    job.root_translation = root;
+    job.world_rotations = world_rotations;
+    job.world_positions = world_positions;
+    job.world_matrices = world_matrices;
+    return job;
+  }
+};
+
+TEST(LocalToWorldJob, RestPoseSumsTheOffsets) {
+  const auto humanoid = builtin_humanoid();
+  Buffers buffers(humanoid->bone_count());
+  ASSERT_TRUE(buffers.job(*humanoid, {1.0f, 0.95f, 2.0f}).run());
+  const uint32_t head = *humanoid->find_bone("Head");
+  EXPECT_NEAR(buffers.world_positions[head].x, 1.0f, 1e-6f);
+  EXPECT_NEAR(buffers.world_positions[head].y, 0.95f + 0.10f + 0.15f + 0.20f + 0.10f, 1e-6f);
+  EXPECT_NEAR(buffers.world_positions[head].z, 2.0f, 1e-6f);
+  // The matrix carries the same translation in column 3.
+  EXPECT_FLOAT_EQ(buffers.world_matrices[head].m[12], buffers.world_positions[head].x);
+  EXPECT_FLOAT_EQ(buffers.world_matrices[head].m[13], buffers.world_positions[head].y);
+  EXPECT_FLOAT_EQ(buffers.world_matrices[head].m[15], 1.0f);
+}
+
+TEST(LocalToWorldJob, AParentRotationCarriesItsChildren) {
+  const auto humanoid = builtin_humanoid();
+  Buffers buffers(humanoid->bone_count());
+  const uint32_t arm = *humanoid->find_bone("RightArm");
+  const uint32_t hand = *humanoid->find_bone("RightHand");
+  // The right arm points along -X; 90 degrees about +Z turns it to point down (-Y).
+  buffers.local[arm] = test::from_degrees(0, 0, 90);
+  ASSERT_TRUE(buffers.job(*humanoid, {0.0f, 0.95f, 0.0f}).run());
+  const glm::vec3 from_arm = buffers.world_positions[hand] - buffers.world_positions[arm];
+  EXPECT_NEAR(from_arm.x, 0.0f, 1e-5f);
+  EXPECT_NEAR(from_arm.y, -(0.28f + 0.25f), 1e-5f);
+  EXPECT_NEAR(from_arm.z, 0.0f, 1e-5f);
+  // The hand's world rotation is the arm's: nothing below it turned.
+  const glm::quat r = buffers.world_rotations[hand];
+  EXPECT_LT(test::angle_between(to_live(r), test::from_degrees(0, 0, 90)), 1e-5);
+  // Its matrix rotates +X onto +Y (column 0).
+  EXPECT_NEAR(buffers.world_matrices[hand].m[1], 1.0f, 1e-5f);
+}
+
+TEST(LocalToWorldJob, ValidateRefusesShortBuffers) {
+  const auto humanoid = builtin_humanoid();
+  Buffers buffers(humanoid->bone_count() - 1);
+  LocalToWorldJob job = buffers.job(*humanoid, {});
+  EXPECT_FALSE(job.validate());
+  EXPECT_FALSE(job.run());
+  job.skeleton = nullptr;
+  EXPECT_FALSE(job.validate());
+}
+
+}  // namespace
+}  // namespace live

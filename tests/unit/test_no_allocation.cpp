@@ -1,0 +1,72 @@
+// Nothing allocates per frame on the hot path: the whole Session::step (states, winners, the
+// real pose plugin's evaluate through the C ABI, blending, forward kinematics) over frames that
+// change tasks between RUN and STANDBY and end them.
+//
+// This executable replaces the global operator new and exports it (ENABLE_EXPORTS), so the
+// plugin loaded at run time allocates through it too and is counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "live/host/session.hpp"
+#include "live_test.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace live {
+namespace {
+
+TEST(NoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  ASSERT_NE(plugins.find_mcm("pose").descriptor, nullptr);
+  for (BlendMode mode : {BlendMode::quaternion, BlendMode::euler}) {
+    SessionSettings settings;
+    settings.fps = 30.0;
+    settings.blend_mode = mode;
+    Session session(default_scene(), plugins, settings);
+    // Every task starts in the first frame, so only frame 0 may allocate (start_task).
+    TaskSpec base = test::pose_task(plugins, "base", {"all"}, 0, 20, LIVE_PRIORITY_LOW, {5, 10, 0});
+    TaskSpec a = test::pose_task(plugins, "a", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {0, 40, 0}, 2);
+    TaskSpec b = test::pose_task(plugins, "b", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {30, 0, 0}, 3);
+    b.weight.shape = LIVE_WEIGHT_BELL;
+    b.fade_in = 0.5;
+    TaskSpec cover = test::pose_task(plugins, "cover", {"all"}, 0, 3, LIVE_PRIORITY_HIGH, {0, 0, 20});
+    cover.fade_in = 0.0;
+    cover.fade_out = 1.0;  // base goes STANDBY -> RUN while this fades out, then cover ends
+    TaskSpec keyed = test::pose_task(plugins, "keyed", {"Head"}, 0, 8, LIVE_PRIORITY_HIGH, {0, 0, 0});
+    keyed.params.find("keys")->numbers = {0, 0, 0, 0, 0.5, 0, 60, 0, 1, 0, -60, 0};
+    keyed.kill_at = 4.0;
+    for (const TaskSpec* spec : {&base, &a, &b, &cover, &keyed}) {
+      auto added = session.add_task(*spec);
+      ASSERT_TRUE(added) << added.error().message;
+    }
+    session.step();  // frame 0: every task starts (and may allocate its state)
+    const long before = g_allocations.load();
+    int changes = 0;
+    for (int frame = 1; frame < 300; ++frame) {
+      session.step();
+      changes += static_cast<int>(session.scheduler(0).events().size());
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << blend_mode_name(mode);
+    EXPECT_GE(changes, 8) << "the frames covered RUN, STANDBY and KILL transitions";
+  }
+}
+
+}  // namespace
+}  // namespace live
