@@ -6,6 +6,7 @@ live_add_test(live_unit_tests
   test_math.cpp
   test_scheduler.cpp
   test_skeleton.cpp
+  test_task_file.cpp
   test_weight.cpp)
 
 # A separate executable: it replaces the global operator new to count allocations, and exports
