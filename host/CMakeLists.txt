@@ -39,7 +39,7 @@ target_link_libraries(live_host
   PUBLIC LiveSDK::sdk glm::glm nlohmann_json::nlohmann_json
   PRIVATE Boost::headers ${CMAKE_DL_LIBS})
 target_compile_definitions(live_host PRIVATE
-  LIVE_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/live/plugins")
+  LIVE_INSTALL_PLUGIN_RELDIR="${LIVE_INSTALL_PLUGIN_DIR}")
 set_target_properties(live_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(live

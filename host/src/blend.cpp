@@ -1,6 +1,8 @@
 #include "live/host/blend.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 namespace live {
 
@@ -18,6 +20,7 @@ BoneTaskMap BoneTaskMap::build(uint32_t bone_count,
                                std::span<const std::vector<uint32_t>> task_bones,
                                std::span<const uint8_t> priorities) {
   BoneTaskMap map;
+  map.task_count = static_cast<uint32_t>(task_bones.size());
   map.offsets.assign(bone_count + 1, 0);
   for (const std::vector<uint32_t>& bones : task_bones) {
     for (uint32_t bone : bones) ++map.offsets[bone + 1];
@@ -43,11 +46,8 @@ BoneTaskMap BoneTaskMap::build(uint32_t bone_count,
 bool ResolveJob::validate() const {
   if (map == nullptr || map->offsets.empty()) return false;
   const size_t bones = map->offsets.size() - 1;
-  if (floor_levels.size() < bones || task_drives.size() < tasks.size()) return false;
-  for (const BoneTaskMap::Entry& entry : map->entries) {
-    if (entry.task >= tasks.size()) return false;
-  }
-  return true;
+  return floor_levels.size() >= bones && tasks.size() >= map->task_count &&
+         task_drives.size() >= tasks.size();
 }
 
 bool ResolveJob::run() const {
@@ -200,28 +200,176 @@ glm::dvec3 level_euler(const BoneTaskMap::Entry* begin, const BoneTaskMap::Entry
 
 }  // namespace
 
+void BlendScratch::resize(uint32_t bone_count) {
+  bones.resize(bone_count);
+  for (int k = 0; k < 4; ++k) {
+    from[k].resize(bone_count);
+    to[k].resize(bone_count);
+  }
+  t.resize(bone_count);
+  from_share.resize(bone_count);
+  to_share.resize(bone_count);
+}
+
+namespace {
+
+// Eberly's series sin(t a) / sin(a) = t (1 + b1 (1 + b2 (1 + ...))), b_i = (t^2 - i^2) /
+// (i (2i + 1)) (cos(a) - 1), truncated after kSlerpTerms terms with the last coefficient scaled
+// by kSlerpTail to absorb the rest. 16 terms keep the error under 1e-7 over a sign-aligned pair's
+// whole range (a in [0, pi/2]).
+constexpr int kSlerpTerms = 16;
+constexpr double kSlerpTail = 1.917;
+
+struct SlerpSeries {
+  float u[kSlerpTerms];
+  float v[kSlerpTerms];
+};
+
+constexpr SlerpSeries make_slerp_series() {
+  SlerpSeries series{};
+  for (int i = 1; i <= kSlerpTerms; ++i) {
+    const double scale = i == kSlerpTerms ? kSlerpTail : 1.0;
+    series.u[i - 1] = static_cast<float>(scale / (i * (2.0 * i + 1.0)));
+    series.v[i - 1] = static_cast<float>(scale * i / (2.0 * i + 1.0));
+  }
+  return series;
+}
+
+constexpr SlerpSeries kSlerpSeries = make_slerp_series();
+
+// 1 + b1 (1 + b2 (1 + ... (1 + b16))), unrolled at compile time so that the loop calling it is
+// straight-line code.
+template <int... K>
+inline float slerp_series_of(float t2, float cos_minus_one, std::integer_sequence<int, K...>) {
+  float r = 1.0f;
+  ((r = 1.0f + (kSlerpSeries.u[kSlerpTerms - 1 - K] * t2 - kSlerpSeries.v[kSlerpTerms - 1 - K]) *
+                   cos_minus_one * r),
+   ...);
+  return r;
+}
+
+inline float slerp_series(float t2, float cos_minus_one) {
+  return slerp_series_of(t2, cos_minus_one, std::make_integer_sequence<int, kSlerpTerms>());
+}
+
+}  // namespace
+
+namespace {
+
+// The slerp coefficients of `count` pairs: straight-line float code over arrays, which the
+// compiler runs four pairs at a time. (The pointers are parameters because GCC only trusts
+// __restrict there.)
+void slerp_coefficients(const float* __restrict ax, const float* __restrict ay,
+                        const float* __restrict az, const float* __restrict aw,
+                        const float* __restrict bx, const float* __restrict by,
+                        const float* __restrict bz, const float* __restrict bw,
+                        const float* __restrict ts, float* __restrict ca, float* __restrict cb,
+                        uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const float cosine = ax[i] * bx[i] + ay[i] * by[i] + az[i] * bz[i] + aw[i] * bw[i];
+    // q and -q are the same rotation: take the shorter arc.
+    const float sign = std::copysign(1.0f, cosine);
+    // Rounding may take cos a hair above 1; the series stays exact there, so no clamp (and no
+    // branch) is needed.
+    const float cos_minus_one = cosine * sign - 1.0f;
+    const float t = ts[i];
+    const float u = 1.0f - t;
+    ca[i] = u * slerp_series(u * u, cos_minus_one);
+    cb[i] = t * slerp_series(t * t, cos_minus_one) * sign;
+  }
+}
+
+}  // namespace
+
+void slerp_pairs(BlendScratch& scratch, uint32_t count, std::span<live_quat> rotations) {
+  slerp_coefficients(scratch.from[0].data(), scratch.from[1].data(), scratch.from[2].data(),
+                     scratch.from[3].data(), scratch.to[0].data(), scratch.to[1].data(),
+                     scratch.to[2].data(), scratch.to[3].data(), scratch.t.data(),
+                     scratch.from_share.data(), scratch.to_share.data(), count);
+  for (uint32_t i = 0; i < count; ++i) {
+    const float ca = scratch.from_share[i];
+    const float cb = scratch.to_share[i];
+    rotations[scratch.bones[i]] = live_quat{
+        ca * scratch.from[0][i] + cb * scratch.to[0][i], ca * scratch.from[1][i] + cb * scratch.to[1][i],
+        ca * scratch.from[2][i] + cb * scratch.to[2][i], ca * scratch.from[3][i] + cb * scratch.to[3][i]};
+  }
+}
+
 bool BlendJob::validate() const {
   if (map == nullptr || map->offsets.empty()) return false;
   const size_t bones = map->offsets.size() - 1;
   if (rotations.size() < bones || rest_rotations.size() < bones || floor_levels.size() < bones) {
     return false;
   }
-  if (root_translation == nullptr) return false;
-  for (const BoneTaskMap::Entry& entry : map->entries) {
-    if (entry.task >= tasks.size() || tasks[entry.task].rotations == nullptr) return false;
-  }
-  return true;
+  if (scratch == nullptr || scratch->capacity() < bones) return false;
+  // Each task's buffer is its own business: a task without bones may have none.
+  return root_translation != nullptr && tasks.size() >= map->task_count;
 }
 
 bool BlendJob::run() const {
   if (!validate()) return false;
   const uint32_t bones = static_cast<uint32_t>(map->offsets.size() - 1);
   const BoneTaskMap::Entry* entries = map->entries.data();
+  BlendScratch& pairs = *scratch;
+  uint32_t pair_count = 0;
   *root_translation = rest_root_translation;
   for (uint32_t b = 0; b < bones; ++b) {
     const BoneTaskMap::Entry* e = entries + map->offsets[b];
     const BoneTaskMap::Entry* end = entries + map->offsets[b + 1];
     const int floor = floor_levels[b];
+
+    // Most bones have one task (co-operation) or two fully faded-in tasks of one priority
+    // (concurrency): recognise those first. Two fully faded-in contributors are necessarily of
+    // the same priority, since the higher one would hide the other.
+    const TaskFrame* first = nullptr;
+    const TaskFrame* second = nullptr;
+    uint32_t first_slot = 0, second_slot = 0, count = 0;
+    bool all_full = true;
+    for (const BoneTaskMap::Entry* i = e; i != end && count <= 2; ++i) {
+      const TaskFrame& task = tasks[i->task];
+      if (!task.active || static_cast<int>(task.priority) < floor || task.fade <= 0.0f) continue;
+      if (count == 0) {
+        first = &task;
+        first_slot = i->slot;
+      } else if (count == 1) {
+        second = &task;
+        second_slot = i->slot;
+      }
+      ++count;
+      all_full = all_full && task.fade >= 1.0f;
+    }
+    if (count == 0) {
+      rotations[b] = rest_rotations[b];
+      continue;
+    }
+    if (count == 1 && all_full) {
+      rotations[b] = first->rotations[first_slot];
+      if (b == 0 && first->root_translation != nullptr) *root_translation = *first->root_translation;
+      continue;
+    }
+    if (count == 2 && all_full && mode == BlendMode::quaternion) {
+      const float weights = first->weight + second->weight;
+      const float t = weights > 0.0f ? second->weight / weights : 0.5f;
+      const live_quat& q0 = first->rotations[first_slot];
+      const live_quat& q1 = second->rotations[second_slot];
+      pairs.bones[pair_count] = b;
+      pairs.from[0][pair_count] = q0.x;
+      pairs.from[1][pair_count] = q0.y;
+      pairs.from[2][pair_count] = q0.z;
+      pairs.from[3][pair_count] = q0.w;
+      pairs.to[0][pair_count] = q1.x;
+      pairs.to[1][pair_count] = q1.y;
+      pairs.to[2][pair_count] = q1.z;
+      pairs.to[3][pair_count] = q1.w;
+      pairs.t[pair_count] = t;
+      ++pair_count;
+      if (b == 0 && first->root_translation != nullptr && second->root_translation != nullptr) {
+        *root_translation = glm::mix(*first->root_translation, *second->root_translation, t);
+      }
+      continue;
+    }
+
+    // Everything else: levels from the floor up, each fading over the result below it.
     live_quat result = rest_rotations[b];
     glm::vec3 root = rest_root_translation;
     // The euler mode keeps its running result as angles, so that a fade mixes angles as the
@@ -254,6 +402,7 @@ bool BlendJob::run() const {
     rotations[b] = result;
     if (b == 0) *root_translation = root;
   }
+  slerp_pairs(pairs, pair_count, rotations);
   return true;
 }
 

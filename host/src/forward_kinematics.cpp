@@ -6,11 +6,27 @@ namespace live {
 
 namespace {
 
+// The rotation's 3x3 (glm::mat3_cast) and the position, written straight into the column-major
+// output: going through a glm::mat4 and copying it costs a third of the job.
 inline void write_matrix(const glm::quat& rotation, const glm::vec3& position, live_mat4& out) {
-  glm::mat4 m = glm::mat4_cast(rotation);
-  m[3] = glm::vec4(position, 1.0f);
-  static_assert(sizeof(glm::mat4) == sizeof(live_mat4), "both are 16 column-major floats");
-  std::memcpy(out.m, &m[0][0], sizeof out.m);
+  const glm::mat3 r = glm::mat3_cast(rotation);
+  float* m = out.m;
+  m[0] = r[0][0];
+  m[1] = r[0][1];
+  m[2] = r[0][2];
+  m[3] = 0.0f;
+  m[4] = r[1][0];
+  m[5] = r[1][1];
+  m[6] = r[1][2];
+  m[7] = 0.0f;
+  m[8] = r[2][0];
+  m[9] = r[2][1];
+  m[10] = r[2][2];
+  m[11] = 0.0f;
+  m[12] = position.x;
+  m[13] = position.y;
+  m[14] = position.z;
+  m[15] = 1.0f;
 }
 
 }  // namespace

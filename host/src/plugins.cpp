@@ -12,8 +12,9 @@
 #define BOOST_DLL_USE_STD_FS
 #include <boost/dll/shared_library.hpp>
 
-#ifndef LIVE_INSTALL_PLUGIN_DIR
-#define LIVE_INSTALL_PLUGIN_DIR ""
+// Where an install puts the plugins, relative to its prefix (CMAKE_INSTALL_LIBDIR/live/plugins).
+#ifndef LIVE_INSTALL_PLUGIN_RELDIR
+#define LIVE_INSTALL_PLUGIN_RELDIR "lib/live/plugins"
 #endif
 
 namespace live {
@@ -45,10 +46,15 @@ std::vector<fs::path> plugin_search_path(const std::vector<fs::path>& command_li
       begin = end + 1;
     }
   }
+  // Found from the program's own place, so that a moved install and the build tree both work:
+  // the build puts plugins in <bin>/../lib/live/plugins, an install in <prefix>/<libdir>/...
   if (!program_path.empty()) {
-    paths.push_back(program_path.parent_path().parent_path() / "lib" / "live" / "plugins");
+    const fs::path prefix = program_path.parent_path().parent_path();
+    paths.push_back(prefix / "lib" / "live" / "plugins");
+    if (fs::path(LIVE_INSTALL_PLUGIN_RELDIR) != fs::path("lib/live/plugins")) {
+      paths.push_back(prefix / LIVE_INSTALL_PLUGIN_RELDIR);
+    }
   }
-  if (std::strlen(LIVE_INSTALL_PLUGIN_DIR) > 0) paths.emplace_back(LIVE_INSTALL_PLUGIN_DIR);
   return paths;
 }
 

@@ -42,6 +42,7 @@ Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
   const Skeleton& skeleton = *settings_.skeleton;
   const uint32_t bones = skeleton.bone_count();
   floor_levels_.assign(bones, -1);
+  blend_scratch_.resize(bones);
   map_ = BoneTaskMap::build(bones, {}, {});
   for (Pose& pose : poses_) {
     pose.resize(bones);
@@ -300,6 +301,7 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   blend.rest_root_translation = settings_.rest_root_translation;
   blend.rotations = out.local_rotations;
   blend.root_translation = &out.root_translation;
+  blend.scratch = &blend_scratch_;
   blend.run();
 
   LocalToWorldJob fk;

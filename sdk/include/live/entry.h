@@ -1,7 +1,7 @@
 /* LIVE SDK: the one symbol a plugin library exports.
  *
  * A plugin is a shared library that exports a single data symbol, `live_plugin_entry`, of type
- * live_plugin_entry, and nothing else (build it with hidden visibility). The host finds it, checks
+ * live_entry, and nothing else (build it with hidden visibility). The host finds it, checks
  * its ABI version, calls init(), then asks get_factory() for the factories it knows:
  *
  *   LIVE_MCM_FACTORY_ID      "live.mcm-factory/1"       (mcm.h)

@@ -49,6 +49,7 @@ struct BoneTaskMap {
   };
   std::vector<uint32_t> offsets;  // [bone_count + 1]: entries of bone b are [offsets[b], offsets[b+1])
   std::vector<Entry> entries;
+  uint32_t task_count = 0;  // the tasks it was built for: entries refer to [0, task_count)
 
   // `task_bones[t]` lists the bones of task t (ascending); `priorities[t]` its priority.
   static BoneTaskMap build(uint32_t bone_count, std::span<const std::vector<uint32_t>> task_bones,
@@ -71,6 +72,21 @@ struct ResolveJob {
   bool run() const;
 };
 
+// Caller-owned working memory of a BlendJob, for up to `bone_count` bones. The bones contested
+// by exactly two tasks (the common case of concurrency) are gathered here and slerped together,
+// in a loop the compiler vectorises.
+struct BlendScratch {
+  explicit BlendScratch(uint32_t bone_count = 0) { resize(bone_count); }
+  void resize(uint32_t bone_count);
+  uint32_t capacity() const { return static_cast<uint32_t>(bones.size()); }
+
+  std::vector<uint32_t> bones;
+  std::vector<float> from[4];  // x, y, z, w of the first input
+  std::vector<float> to[4];    // of the second
+  std::vector<float> t;        // the second's share of the weight
+  std::vector<float> from_share, to_share;  // the slerp's coefficients
+};
+
 struct BlendJob {
   BlendMode mode = BlendMode::quaternion;
   EulerOrder euler_order = EulerOrder::XYZ;  // of the euler mode
@@ -80,12 +96,20 @@ struct BlendJob {
   std::span<const live_quat> rest_rotations;  // a bone no task drives takes its rest rotation
   glm::vec3 rest_root_translation{0.0f};
 
+  BlendScratch* scratch = nullptr;  // working memory, capacity >= bone_count
+
   std::span<live_quat> rotations;  // out, [bone_count]
   glm::vec3* root_translation = nullptr;  // out
 
   bool validate() const;
   bool run() const;
 };
+
+// The slerps of `count` pairs gathered in `scratch`, written to rotations[scratch.bones[i]].
+// Eberly's polynomial form ("A Fast and Accurate Algorithm for Computing SLERP", 2011): no
+// branch and no trigonometry, so that it runs four pairs at a time; within 1e-6 rad of a
+// double-precision slerp.
+void slerp_pairs(BlendScratch& scratch, uint32_t count, std::span<live_quat> rotations);
 
 }  // namespace live
 

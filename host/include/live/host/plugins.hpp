@@ -19,8 +19,8 @@
 namespace live {
 
 // The directories searched, in order: each --plugin-path, then LIVE_PLUGIN_PATH (colon
-// separated), then the folder beside the program (<bin>/../lib/live/plugins: the build's and
-// an install's), then the install prefix's, when it differs.
+// separated), then the folder beside the program (<bin>/../lib/live/plugins: the build's, and an
+// install's; also <bin>/../<libdir>/live/plugins when the install's libdir is another).
 std::vector<std::filesystem::path> plugin_search_path(
     const std::vector<std::filesystem::path>& command_line_paths,
     const std::filesystem::path& program_path);

@@ -126,6 +126,7 @@ class Scheduler {
   std::vector<uint8_t> drives_;
   std::vector<int8_t> floor_levels_;
   BoneTaskMap map_;
+  BlendScratch blend_scratch_;
   std::vector<TaskEvent> events_;
   Pose poses_[2];
   int current_ = 0;

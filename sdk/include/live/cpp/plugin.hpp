@@ -271,11 +271,12 @@ struct McmFactory {
     }
     try {
       const live_mcm* created = nullptr;
-      // Tries each class in turn; the first whose id matches is built.
-      ((created == nullptr && std::strcmp(McmTs::descriptor().id, mcm_id) == 0
-            ? (created = Instance<McmTs>::create(host, *character), true)
-            : false) ||
-       ...);
+      // Tries each class in turn; the first whose id matches is built. (The cast to void tells
+      // clang the fold's value is unused on purpose.)
+      static_cast<void>(((created == nullptr && std::strcmp(McmTs::descriptor().id, mcm_id) == 0
+                              ? (created = Instance<McmTs>::create(host, *character), true)
+                              : false) ||
+                         ...));
       if (created == nullptr) {
         fail(error, LIVE_ERROR_NOT_FOUND, nullptr,
              std::string("this plugin has no MCM '") + mcm_id + "'");
