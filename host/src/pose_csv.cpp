@@ -15,6 +15,21 @@ void append_number(std::string& line, T value) {
   line.append(buffer, result.ptr);
 }
 
+// A name as a CSV field: quoted (with quotes doubled) only when it holds a comma, a quote or a
+// line break, so that ordinary names read as they are.
+void append_field(std::string& line, const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) {
+    line += text;
+    return;
+  }
+  line += '"';
+  for (char c : text) {
+    if (c == '"') line += '"';
+    line += c;
+  }
+  line += '"';
+}
+
 }  // namespace
 
 PoseCsvWriter::~PoseCsvWriter() {
@@ -42,9 +57,9 @@ void PoseCsvWriter::write_frame(const Session& session) {
       line_ += ',';
       append_number(line_, session.time());
       line_ += ',';
-      line_ += character;
+      append_field(line_, character);
       line_ += ',';
-      line_ += scheduler.skeleton().bone_name(b);
+      append_field(line_, scheduler.skeleton().bone_name(b));
       const live_quat& q = pose.local_rotations[b];
       const glm::vec3& p = pose.world_positions[b];
       for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {

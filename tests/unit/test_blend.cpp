@@ -24,6 +24,7 @@ struct Fixture {
   std::vector<live_quat> rest = std::vector<live_quat>(kBones, kIdentityQuat);
   std::vector<live_quat> out = std::vector<live_quat>(kBones);
   glm::vec3 root{};
+  BlendScratch scratch{kBones};
 
   // Adds a task holding all its bones at `rotation`.
   size_t add(std::vector<uint32_t> task_bones, live_priority priority, live_quat rotation,
@@ -64,6 +65,7 @@ struct Fixture {
     blend.rest_root_translation = glm::vec3(0.0f, 0.95f, 0.0f);
     blend.rotations = out;
     blend.root_translation = &root;
+    blend.scratch = &scratch;
     ASSERT_TRUE(blend.run());
   }
 };
@@ -274,8 +276,15 @@ TEST(BlendJob, ValidateRefusesWhatItCannotRun) {
   blend.tasks = f.frames;
   blend.floor_levels = f.floors;
   blend.rest_rotations = f.rest;
-  blend.rotations = std::span<live_quat>(f.out.data(), 1);  // too short
+  blend.rotations = f.out;
   blend.root_translation = &f.root;
+  EXPECT_FALSE(blend.validate()) << "no scratch";
+  BlendScratch small(1);
+  blend.scratch = &small;
+  EXPECT_FALSE(blend.validate()) << "a scratch too small";
+  blend.scratch = &f.scratch;
+  EXPECT_TRUE(blend.validate());
+  blend.rotations = std::span<live_quat>(f.out.data(), 1);  // too short
   EXPECT_FALSE(blend.validate());
   EXPECT_FALSE(blend.run());
   ResolveJob resolve;
