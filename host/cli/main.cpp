@@ -27,9 +27,7 @@ Options:
 Exit codes: 0 success, 1 failure (bad input, refused task, failed check), 2 usage error.
 )";
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     std::cerr << kUsage;
@@ -55,7 +53,26 @@ int main(int argc, char** argv) {
     std::cerr << "live plugin: expected `live plugin validate FILE`\n";
     return live::cli::kExitUsage;
   }
-  std::cerr << "live: unknown command '" << command << "'; expected run, plugins or plugin validate\n"
-            << "Try `live --help`.\n";
+  if (!command.empty() && command[0] == '-') {
+    std::cerr << "live: unknown option '" << command << "'\nTry `live --help`.\n";
+  } else {
+    std::cerr << "live: unknown command '" << command
+              << "'; expected run, plugins or plugin validate\nTry `live --help`.\n";
+  }
   return live::cli::kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The commands report every expected failure themselves; this is the last line of defence,
+  // so that nothing ends in std::terminate without a word.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "error: an unknown failure\n";
+  }
+  return live::cli::kExitFailure;
 }

@@ -63,7 +63,14 @@ int plugins_command(const std::vector<std::string>& args) {
       "a folder (or file) of plugins, searched first; repeatable");
   po::variables_map values;
   try {
-    po::store(po::command_line_parser(args).options(described).run(), values);
+    const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
+    // Program_options keeps stray words aside silently; a word here is a mistake worth naming.
+    const std::vector<std::string> stray = po::collect_unrecognized(parsed.options, po::include_positional);
+    if (!stray.empty()) {
+      std::cerr << "live plugins: unexpected argument '" << stray.front() << "'" << "\n";
+      return kExitUsage;
+    }
+    po::store(parsed, values);
     po::notify(values);
   } catch (const po::error& e) {
     std::cerr << "live plugins: " << e.what() << "\n";

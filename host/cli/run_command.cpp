@@ -111,7 +111,16 @@ int run_command(const std::vector<std::string>& args) {
       ("quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
   po::variables_map values;
   try {
-    po::store(po::command_line_parser(args).options(described).run(), values);
+    const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
+    // Program_options keeps stray words aside silently; a word here is a mistake worth naming.
+    const std::vector<std::string> stray = po::collect_unrecognized(parsed.options, po::include_positional);
+    if (!stray.empty()) {
+      std::cerr << "live run: unexpected argument '" << stray.front() << "'" << (stray.front().size() > 5 && stray.front().rfind(".json") == stray.front().size() - 5
+                       ? " (did you mean --tasks " + stray.front() + "?)"
+                       : std::string()) << "\n";
+      return kExitUsage;
+    }
+    po::store(parsed, values);
     po::notify(values);
   } catch (const po::error& e) {
     std::cerr << "live run: " << e.what() << "\nTry `live run --help`.\n";

@@ -46,8 +46,12 @@ int plugin_validate_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) {
+  if (!std::filesystem::exists(file, error)) {
     std::cerr << "error: " << file << ": no such file\n";
+    return kExitFailure;
+  }
+  if (!std::filesystem::is_regular_file(file, error)) {
+    std::cerr << "error: " << file << ": not a file; expected a plugin library\n";
     return kExitFailure;
   }
 
@@ -60,8 +64,9 @@ int plugin_validate_command(const std::vector<std::string>& args) {
     std::cout << "\n";
   }
   if (!report.abort_reason.empty()) std::cout << "  ABORTED: " << report.abort_reason << "\n";
-  std::cout << (report.passed() ? "PASSED" : "FAILED") << ": " << report.checks.size()
-            << " checks, " << report.failed_count() << " failed\n";
+  const size_t checks = report.checks.size();
+  std::cout << (report.passed() ? "PASSED" : "FAILED") << ": " << checks
+            << (checks == 1 ? " check, " : " checks, ") << report.failed_count() << " failed\n";
   return report.passed() ? kExitOk : kExitFailure;
 }
 

@@ -54,23 +54,27 @@ class Reader {
   }
 
   // Parses text; a syntax error names the line and the column.
-  Result<json> parse(std::string_view text) const {
+  Result<nlohmann::json> parse(std::string_view text) const {
     try {
-      return json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-      size_t line = 1, column = 1;
-      for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          column = 1;
-        } else {
-          ++column;
-        }
-      }
+      return nlohmann::json::parse(text.begin(), text.end());
+    } catch (const nlohmann::json::parse_error& e) {
       std::string detail = e.what();
       const size_t colon = detail.find(": ", detail.find("parse error"));
       if (colon != std::string::npos) detail = detail.substr(colon + 2);
-      return Error{source_ + ":" + std::to_string(line) + ":" + std::to_string(column) +
+      return Error{place(text, e.byte > 0 ? e.byte - 1 : 0) + ": malformed JSON: " + detail};
+    } catch (const nlohmann::json::exception& e) {
+      // A number too large for a double ("number overflow parsing '1e999'") comes without a
+      // position: find the token it quotes.
+      std::string detail = e.what();
+      const size_t bracket = detail.find("] ");
+      if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
+      size_t offset = std::string_view::npos;
+      const size_t open = detail.find('\'');
+      const size_t close = detail.rfind('\'');
+      if (open != std::string::npos && close > open) {
+        offset = text.find(detail.substr(open + 1, close - open - 1));
+      }
+      return Error{(offset == std::string_view::npos ? source_ : place(text, offset)) +
                    ": malformed JSON: " + detail};
     }
   }
@@ -104,6 +108,20 @@ class Reader {
   Result<std::string> text(const json& value, const std::string& path) const {
     if (!value.is_string()) return expected(path, "a text", value);
     return value.get<std::string>();
+  }
+
+  // "file:line:column" of a byte offset in text.
+  std::string place(std::string_view text, size_t offset) const {
+    size_t line = 1, column = 1;
+    for (size_t i = 0; i < offset && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    return source_ + ":" + std::to_string(line) + ":" + std::to_string(column);
   }
 
   static std::string format(double x) {

@@ -1,5 +1,7 @@
 #include "live/host/plugins.hpp"
 
+#include <dlfcn.h>
+
 #include <live/cpp/params.hpp>
 
 #include <algorithm>
@@ -56,6 +58,17 @@ std::vector<fs::path> plugin_search_path(const std::vector<fs::path>& command_li
     }
   }
   return paths;
+}
+
+std::string load_failure(const fs::path& file, const std::exception& boost_error) {
+  // Boost.DLL wraps the loader's message and appends an unrelated errno text ("Bad file
+  // descriptor"); the loader itself says it best, so ask it again.
+  if (void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+    ::dlclose(handle);
+    return boost_error.what();
+  }
+  const char* why = ::dlerror();
+  return why != nullptr ? why : boost_error.what();
 }
 
 std::string check_entry(const live_entry* entry) {
@@ -158,7 +171,7 @@ bool PluginRegistry::load_file(const fs::path& file) {
     // than failing in the middle of a frame.
     library->library.load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    return skip(std::string("cannot be loaded: ") + e.what());
+    return skip("cannot be loaded: " + load_failure(file, e));
   }
   if (!library->library.has(LIVE_PLUGIN_ENTRY_SYMBOL)) {
     return skip("not a LIVE plugin: it has no live_plugin_entry symbol");

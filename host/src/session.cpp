@@ -2,6 +2,8 @@
 
 #include <live/cpp/params.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -12,7 +14,44 @@ namespace live {
 
 namespace {
 
+// Names of things in single quotes, found values in double quotes (as JSON writes them).
 std::string in_quotes(const std::string& text) { return "'" + text + "'"; }
+std::string found(const std::string& text) { return "\"" + text + "\""; }
+
+// The edit distance between two names, for "did you mean" suggestions.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean 'RightForeArm'?" when a bone or group is close to `name`, else "".
+std::string suggestion(const Skeleton& skeleton, const std::string& name) {
+  // Close means a slip of the keyboard: one edit per four letters (case does not count).
+  std::string best;
+  size_t best_distance = std::max<size_t>(1, name.size() / 4) + 1;
+  auto consider = [&](const std::string& candidate) {
+    const size_t distance = edit_distance(name, candidate);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidate;
+    }
+  };
+  for (uint32_t b = 0; b < skeleton.bone_count(); ++b) consider(skeleton.bone_name(b));
+  for (const BoneGroup& group : skeleton.groups()) consider(group.name);
+  return best.empty() ? "" : "; did you mean " + in_quotes(best) + "?";
+}
 
 std::string character_names(const Scene& scene) {
   std::string names;
@@ -73,7 +112,7 @@ Result<const live_mcm*> Session::instance(uint32_t character, const std::string&
   const PluginRegistry::McmRef ref = plugins_.find_mcm(mcm_id);
   if (ref.descriptor == nullptr) {
     return Error{"expected one of the loaded MCMs (" + plugins_.mcm_ids() + "), found " +
-                     in_quotes(mcm_id),
+                     found(mcm_id),
                  "mcm"};
   }
   live_error error{};
@@ -96,7 +135,7 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
     const int index = scene_.character_index(spec.character);
     if (index < 0) {
       return Error{"expected a character of the scene (" + character_names(scene_) + "), found " +
-                       in_quotes(spec.character),
+                       found(spec.character),
                    "character"};
     }
     resolved.character = static_cast<uint32_t>(index);
@@ -126,7 +165,7 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
   auto bones = skeleton.resolve(spec.bones, &unknown);
   if (!bones) {
     return Error{"expected a bone or group of " + in_quotes(scene_.characters[resolved.character].name) +
-                     ", found " + in_quotes(spec.bones[unknown]),
+                     ", found " + found(spec.bones[unknown]) + suggestion(skeleton, spec.bones[unknown]),
                  "bones[" + std::to_string(unknown) + "]"};
   }
   resolved.bones = std::move(bones.value());

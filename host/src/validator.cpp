@@ -125,7 +125,7 @@ class PluginChecker {
     try {
       library_.load(file_, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
     } catch (const std::exception& e) {
-      return std::string("cannot be loaded: ") + e.what();
+      return "cannot be loaded: " + load_failure(file_, e);
     }
     if (!library_.has(LIVE_PLUGIN_ENTRY_SYMBOL)) return Failure("it has no live_plugin_entry symbol");
     entry_ = &library_.get<const live_entry>(LIVE_PLUGIN_ENTRY_SYMBOL);
@@ -707,6 +707,8 @@ ValidationReport validate_plugin(const std::filesystem::path& file, const Valida
   } else if (!current.empty()) {
     report.abort_reason = "the check '" + current + "' did not finish";
   }
+  // The check the child was in when it died failed, whatever the others said.
+  if (!current.empty()) report.checks.push_back({current, false, report.abort_reason});
   return report;
 }
 

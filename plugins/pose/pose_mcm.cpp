@@ -104,12 +104,12 @@ class PoseMcm final : public live::sdk::Mcm {
       const double u = keys.numbers[4 * k];
       if (u < 0 || u > 1) {
         return error.invalid_parameter(
-            "keys", "key " + std::to_string(k) + ": expected u in [0, 1], found " +
+            "keys", "the key at index " + std::to_string(k) + ": expected u in [0, 1], found " +
                         live::sdk::format_number(u));
       }
       if (k > 0 && u <= keys.numbers[4 * (k - 1)]) {
         return error.invalid_parameter(
-            "keys", "key " + std::to_string(k) + ": expected u above the previous key's " +
+            "keys", "the key at index " + std::to_string(k) + ": expected u above the previous key's " +
                         live::sdk::format_number(keys.numbers[4 * (k - 1)]) + ", found " +
                         live::sdk::format_number(u));
       }

@@ -142,6 +142,7 @@ struct JobWorld {
   std::vector<glm::quat> world_rotations = std::vector<glm::quat>(kBones);
   std::vector<glm::vec3> world_positions = std::vector<glm::vec3>(kBones);
   std::vector<live_mat4> world_matrices = std::vector<live_mat4>(kBones);
+  BlendScratch scratch{kBones};
 
   JobWorld() {
     const std::pair<uint32_t, uint32_t> ranges[] = {{0, 63}, {16, 63}, {16, 63}, {0, 7}};
@@ -191,6 +192,7 @@ struct JobWorld {
     job.rest_rotations = skeleton64()->rest_rotations();
     job.rotations = out;
     job.root_translation = &root;
+    job.scratch = &scratch;
     return job;
   }
   LocalToWorldJob fk() {

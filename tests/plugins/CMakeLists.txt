@@ -1,1 +1,83 @@
-# Filled in by its own work; see tests/CMakeLists.txt.
+# Plugins broken on purpose (or otherwise special), and the tests that load, list, validate and
+# inspect them alongside the real plugins.
+#
+# Every test plugin is written to ${LIVE_TEST_PLUGIN_DIR}, never to the real plugin folder, so
+# `live` meets them only when a test points it there. Other suites may use them too: depend on
+# the target live_test_plugins.
+add_custom_target(live_test_plugins)
+
+# live_add_test_plugin(<name> SOURCES <files>... [DEFINITIONS <defs>...])
+# A plugin built the way an author would build one, with the SDK's live_add_plugin(), into
+# ${LIVE_TEST_PLUGIN_DIR}/<name>.so.
+function(live_add_test_plugin name)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEFINITIONS")
+  live_add_plugin(live_test_plugin_${name}
+    SOURCES ${ARG_SOURCES}
+    OUTPUT_NAME ${name}
+    OUTPUT_DIRECTORY ${LIVE_TEST_PLUGIN_DIR})
+  target_compile_definitions(live_test_plugin_${name} PRIVATE ${ARG_DEFINITIONS})
+  add_dependencies(live_test_plugins live_test_plugin_${name})
+endfunction()
+
+set(_libs ${CMAKE_CURRENT_SOURCE_DIR}/libs)
+
+# Written in plain C against the C headers alone. -Wpedantic keeps them honest C, so that they
+# prove the ABI needs no C++.
+live_add_test_plugin(good_c SOURCES ${_libs}/good_c.c)
+target_link_libraries(live_test_plugin_good_c PRIVATE m)
+live_add_test_plugin(accepts_anything SOURCES ${_libs}/accepts_anything.c)
+live_add_test_plugin(abi_major_2 SOURCES ${_libs}/stub_plugin.c
+  DEFINITIONS STUB_NAME="abi_major_2" STUB_ABI_MAJOR=2)
+live_add_test_plugin(init_refuses SOURCES ${_libs}/stub_plugin.c
+  DEFINITIONS STUB_NAME="init_refuses" STUB_INIT_REFUSES)
+foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
+  target_compile_options(live_test_plugin_${_c_plugin} PRIVATE -Wpedantic -Wstrict-prototypes)
+endforeach()
+
+# Not through live_add_plugin(): the point is a library that misses the rule. It defines
+# live_plugin_entry with hidden visibility, so the symbol is in the file but not exported.
+add_library(live_test_plugin_no_entry MODULE ${_libs}/stub_plugin.c)
+target_link_libraries(live_test_plugin_no_entry PRIVATE LiveSDK::sdk)
+target_compile_definitions(live_test_plugin_no_entry PRIVATE
+  STUB_NAME="no_entry" STUB_HIDDEN_ENTRY)
+target_compile_options(live_test_plugin_no_entry PRIVATE -Wpedantic -Wstrict-prototypes)
+set_target_properties(live_test_plugin_no_entry PROPERTIES
+  PREFIX ""
+  OUTPUT_NAME no_entry
+  C_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${LIVE_TEST_PLUGIN_DIR})
+add_dependencies(live_test_plugins live_test_plugin_no_entry)
+
+# A text file named like a plugin, written at build time.
+add_custom_command(
+  OUTPUT ${LIVE_TEST_PLUGIN_DIR}/not_a_library.so
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LIVE_TEST_PLUGIN_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy ${_libs}/not_a_library.txt
+          ${LIVE_TEST_PLUGIN_DIR}/not_a_library.so
+  DEPENDS ${_libs}/not_a_library.txt
+  COMMENT "Writing the test plugin not_a_library.so (a text file)")
+add_custom_target(live_test_plugin_not_a_library
+  DEPENDS ${LIVE_TEST_PLUGIN_DIR}/not_a_library.so)
+add_dependencies(live_test_plugins live_test_plugin_not_a_library)
+
+# With the C++ layer.
+live_add_test_plugin(duplicate_plugin_id SOURCES ${_libs}/duplicate_plugin_id.cpp)
+live_add_test_plugin(duplicate_mcm_id SOURCES ${_libs}/duplicate_mcm_id.cpp)
+live_add_test_plugin(bad_param_min_above_max SOURCES ${_libs}/bad_param.cpp
+  DEFINITIONS BAD_PARAM_NAME="bad_param_min_above_max" BAD_PARAM_MIN_ABOVE_MAX)
+live_add_test_plugin(bad_param_default_out_of_bounds SOURCES ${_libs}/bad_param.cpp
+  DEFINITIONS BAD_PARAM_NAME="bad_param_default_out_of_bounds" BAD_PARAM_DEFAULT_OUT_OF_BOUNDS)
+live_add_test_plugin(bad_param_choice_without_choices SOURCES ${_libs}/bad_param.cpp
+  DEFINITIONS BAD_PARAM_NAME="bad_param_choice_without_choices" BAD_PARAM_CHOICE_WITHOUT_CHOICES)
+live_add_test_plugin(crash_in_evaluate SOURCES ${_libs}/crash_in_evaluate.cpp)
+live_add_test_plugin(nan_in_evaluate SOURCES ${_libs}/nan_in_evaluate.cpp)
+live_add_test_plugin(hang_in_start SOURCES ${_libs}/hang_in_start.cpp)
+
+live_add_test(live_plugin_tests
+  test_run_process.cpp
+  test_plugin_loader.cpp
+  test_plugin_validator.cpp
+  test_plugins_command.cpp
+  test_plugin_exports.cpp)
+add_dependencies(live_plugin_tests live_test_plugins)
+target_compile_definitions(live_plugin_tests PRIVATE LIVE_NM="${CMAKE_NM}")

@@ -334,7 +334,14 @@ TEST_F(SchedulerTest, AddTaskNamesTheRefusedField) {
   auto refused = session_->add_task(bad_bone);
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error().where, "bones[1]");
-  EXPECT_EQ(refused.error().message, "expected a bone or group of 'humanoid', found 'Tail'");
+  EXPECT_EQ(refused.error().message, "expected a bone or group of 'humanoid', found \"Tail\"");
+
+  TaskSpec misspelt = pose("x", {"RightForearm"}, 0, 1, LIVE_PRIORITY_LOW, {0, 0, 0});
+  refused = session_->add_task(misspelt);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().message,
+            "expected a bone or group of 'humanoid', found \"RightForearm\"; did you mean "
+            "'RightForeArm'?");
 
   TaskSpec backwards = pose("x", {"Head"}, 5, 2, LIVE_PRIORITY_LOW, {0, 0, 0});
   refused = session_->add_task(backwards);

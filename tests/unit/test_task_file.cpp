@@ -81,13 +81,13 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             "tasks.json: tasks[0].priorty: unknown key; expected one of id, description, mcm, "
             "character, bones, start, end, priority, weight, fade_in, fade_out, kill_at, params");
   EXPECT_EQ(refusal(one_task(R"("params": {"euler_deg": [400, 0, 0]})")),
-            "tasks.json: tasks[0].params.euler_deg: number 0: expected a value in [-360, 360] deg, "
-            "found 400");
+            "tasks.json: tasks[0].params.euler_deg: the number at index 0: expected a value in "
+            "[-360, 360] deg, found 400");
   EXPECT_EQ(refusal(one_task(R"("params": {"euler_deg": [1, 2]})")),
             "tasks.json: tasks[0].params.euler_deg: expected 3 numbers, found 2 numbers");
   EXPECT_EQ(refusal(one_task(R"("params": {"order": "XXY"})")),
             "tasks.json: tasks[0].params.order: expected one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, "
-            "found 'XXY'");
+            "found \"XXY\"");
   EXPECT_EQ(refusal(one_task(R"("params": {"speed": 2})")),
             "tasks.json: tasks[0].params.speed: MCM 'pose' has no such parameter; it declares "
             "euler_deg, order, keys");
@@ -107,6 +107,12 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             "tasks");
 }
 
+TEST_F(TaskFileTest, ANumberTooLargeForADoubleIsMalformedJsonAtItsPlace) {
+  // 1e999 starts at column 26 of line 2.
+  EXPECT_EQ(refusal("{\"tasks\": [\n  {\"mcm\": \"pose\", \"end\": 1e999}]}"),
+            "tasks.json:2:26: malformed JSON: number overflow parsing '1e999'");
+}
+
 TEST_F(TaskFileTest, MalformedJsonGivesLineAndColumn) {
   // The second comma of line 3 is at column 20.
   const std::string message = refusal("{\n  \"tasks\": [\n    {\"mcm\": \"pose\",, }\n  ]\n}");
@@ -121,7 +127,7 @@ TEST_F(TaskFileTest, AddingToASessionNamesTheRefusedField) {
   auto added = add_tasks(session, file.value());
   ASSERT_FALSE(added);
   EXPECT_EQ(added.error().message,
-            "tasks.json: tasks[1].bones[1]: expected a bone or group of 'humanoid', found 'Tail'");
+            "tasks.json: tasks[1].bones[1]: expected a bone or group of 'humanoid', found \"Tail\"");
 
   auto keys = parse(one_task(R"("params": {"keys": [[0, 0, 0, 0], [0, 1, 1, 1]]}, "end": 4)"));
   ASSERT_TRUE(keys) << keys.error().message;
@@ -129,8 +135,8 @@ TEST_F(TaskFileTest, AddingToASessionNamesTheRefusedField) {
   added = add_tasks(other, keys.value());
   ASSERT_FALSE(added);
   EXPECT_EQ(added.error().message,
-            "tasks.json: tasks[0].params.keys: MCM 'pose' refused: key 1: expected u above the "
-            "previous key's 0, found 0");
+            "tasks.json: tasks[0].params.keys: MCM 'pose' refused: the key at index 1: expected u "
+            "above the previous key's 0, found 0");
 }
 
 TEST_F(TaskFileTest, TheEmbeddedDemoIsAValidTaskFile) {

@@ -11,6 +11,7 @@
 #include <live/mcm.h>
 
 #include <filesystem>
+#include <exception>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -82,6 +83,8 @@ class PluginRegistry {
 // Why a library cannot be a plugin, or empty when its entry, descriptors and parameter
 // declarations are sound. Shared by the loader and the validator.
 std::string check_entry(const live_entry* entry);
+// Why a library could not be loaded, in the system loader's words.
+std::string load_failure(const std::filesystem::path& file, const std::exception& boost_error);
 std::string check_mcm_descriptor(const live_mcm_descriptor* descriptor);
 
 }  // namespace live

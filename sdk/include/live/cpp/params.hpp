@@ -131,8 +131,8 @@ inline live_status check_param_value(const live_param_info& info, const live_par
       return LIVE_OK;
     case LIVE_PARAM_CHOICE:
       if (!is_choice(info, value.text)) {
-        return refuse("expected one of " + describe_choices(info) + ", found '" +
-                      (value.text != nullptr ? value.text : "(null)") + "'");
+        return refuse("expected one of " + describe_choices(info) + ", found \"" +
+                      (value.text != nullptr ? value.text : "(null)") + "\"");
       }
       return LIVE_OK;
     case LIVE_PARAM_STRING:
@@ -151,7 +151,7 @@ inline live_status check_param_value(const live_param_info& info, const live_par
       }
       for (uint32_t i = 0; i < value.number_count; ++i) {
         if (!in_bounds(value.numbers[i])) {
-          return refuse("number " + std::to_string(i) + ": expected a value in " +
+          return refuse("the number at index " + std::to_string(i) + ": expected a value in " +
                         describe_bounds(info) + ", found " + format_number(value.numbers[i]));
         }
       }
@@ -167,7 +167,9 @@ inline live_status check_param_value(const live_param_info& info, const live_par
                       std::to_string(value.text_count));
       }
       for (uint32_t i = 0; i < value.text_count; ++i) {
-        if (value.texts[i] == nullptr) return refuse("entry " + std::to_string(i) + " is missing");
+        if (value.texts[i] == nullptr) {
+          return refuse("the entry at index " + std::to_string(i) + " is missing");
+        }
       }
       return LIVE_OK;
     default:

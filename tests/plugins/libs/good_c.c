@@ -1,0 +1,251 @@
+/* A complete plugin in plain C, without the SDK's C++ layer: it proves that the ABI is usable
+ * from C alone and that a C plugin can follow every rule the validator checks.
+ *
+ * Its one MCM, "good_c", holds the task's bones at a rotation of `angle_deg` about one axis
+ * (`axis`), mirrored when `mirror` is set. Every parameter set is checked against the
+ * declarations before anything else happens, and a refusal names the parameter.
+ */
+#include <live/live.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define GOOD_C_MCM_ID "good_c"
+
+static const char* const kAxes[] = {"x", "y", "z"};
+
+enum { kAngle, kAxis, kMirror, kParamCount };
+
+static const live_param_info kParams[kParamCount] = {
+    [kAngle] = {.id = "angle_deg",
+                .name = "Angle",
+                .description = "The rotation about the axis, in degrees.",
+                .type = LIVE_PARAM_FLOAT,
+                .unit = "deg",
+                .min_value = -180,
+                .max_value = 180,
+                .default_value = 0},
+    [kAxis] = {.id = "axis",
+               .name = "Axis",
+               .description = "The axis of the bones' frames to rotate about.",
+               .type = LIVE_PARAM_CHOICE,
+               .unit = "",
+               .default_text = "y",
+               .choices = kAxes,
+               .choice_count = 3},
+    [kMirror] = {.id = "mirror",
+                 .name = "Mirror",
+                 .description = "Rotates the other way.",
+                 .type = LIVE_PARAM_BOOL,
+                 .unit = "",
+                 .max_value = 1,
+                 .default_value = 0},
+};
+
+static const live_plugin_descriptor kPluginDescriptor = {
+    "org.live.test.good-c", "Good C", "LIVE tests", "1.0.0",
+    "A plugin written in plain C that follows every rule."};
+
+static const live_mcm_descriptor kMcmDescriptor = {
+    LIVE_ABI_VERSION_INIT, GOOD_C_MCM_ID, "Good C",
+    "LIVE tests",          "1.0.0",       "Holds the task's bones at a rotation about one axis.",
+    kParamCount,           kParams};
+
+/* Writes a failure into the caller's record (which may be NULL) and returns `status`. */
+static live_status fail(live_error* error, live_status status, const char* param,
+                        const char* format, ...) {
+  if (error != NULL) {
+    va_list args;
+    va_start(args, format);
+    vsnprintf(error->message, sizeof error->message, format, args);
+    va_end(args);
+    snprintf(error->param, sizeof error->param, "%s", param != NULL ? param : "");
+  }
+  return status;
+}
+
+/* The values of a set that passed check_params(). */
+typedef struct good_values {
+  double angle_deg;
+  int axis; /* index in kAxes */
+  int mirror;
+} good_values;
+
+static live_status check_params(const live_param_set* set, good_values* out, live_error* error) {
+  if (set == NULL || (set->count > 0 && set->values == NULL)) {
+    return fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no parameter set was given");
+  }
+  if (set->count != kParamCount) {
+    return fail(error, LIVE_ERROR_INVALID_PARAMETER, NULL, "expected %d parameter values, found %u",
+                kParamCount, (unsigned)set->count);
+  }
+  for (int i = 0; i < kParamCount; ++i) {
+    const live_param_value* value = &set->values[i];
+    const char* id = kParams[i].id;
+    if (value->id == NULL || strcmp(value->id, id) != 0) {
+      return fail(error, LIVE_ERROR_INVALID_PARAMETER, id, "expected the value of '%s' here", id);
+    }
+    if (value->type != kParams[i].type) {
+      return fail(error, LIVE_ERROR_INVALID_PARAMETER, id, "the value has another type (%u)",
+                  (unsigned)value->type);
+    }
+  }
+  const double angle = set->values[kAngle].number;
+  if (!isfinite(angle) || angle < kParams[kAngle].min_value || angle > kParams[kAngle].max_value) {
+    return fail(error, LIVE_ERROR_INVALID_PARAMETER, "angle_deg",
+                "expected a value in [-180, 180] deg, found %g", angle);
+  }
+  const char* axis = set->values[kAxis].text;
+  int axis_index = -1;
+  for (int c = 0; c < 3 && axis != NULL; ++c) {
+    if (strcmp(axis, kAxes[c]) == 0) axis_index = c;
+  }
+  if (axis_index < 0) {
+    return fail(error, LIVE_ERROR_INVALID_PARAMETER, "axis", "expected one of x, y, z, found '%s'",
+                axis != NULL ? axis : "(null)");
+  }
+  const double mirror = set->values[kMirror].number;
+  if (mirror != 0.0 && mirror != 1.0) {
+    return fail(error, LIVE_ERROR_INVALID_PARAMETER, "mirror", "expected true or false, found %g",
+                mirror);
+  }
+  if (out != NULL) {
+    out->angle_deg = angle;
+    out->axis = axis_index;
+    out->mirror = mirror != 0.0;
+  }
+  return LIVE_OK;
+}
+
+static live_status check_task(const live_task_info* task, live_error* error) {
+  if (task == NULL || (task->bone_count > 0 && task->bones == NULL)) {
+    return fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no task was given");
+  }
+  return LIVE_OK;
+}
+
+static void destroy(const live_mcm* mcm) {
+  free(mcm->mcm_data);
+}
+
+static const void* get_extension(const live_mcm* mcm, const char* extension_id) {
+  (void)mcm;
+  (void)extension_id;
+  return NULL;
+}
+
+static live_status validate_task(const live_mcm* mcm, const live_task_info* task,
+                                 const live_param_set* params, live_error* error) {
+  (void)mcm;
+  const live_status status = check_task(task, error);
+  return status != LIVE_OK ? status : check_params(params, NULL, error);
+}
+
+static live_status start_task(const live_mcm* mcm, const live_task_info* task,
+                              const live_param_set* params, const live_eval_context* context,
+                              void** task_data, live_error* error) {
+  (void)mcm;
+  if (context == NULL || task_data == NULL) {
+    return fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no context or task_data");
+  }
+  good_values values = {0.0, 0, 0};
+  live_status status = check_task(task, error);
+  if (status == LIVE_OK) status = check_params(params, &values, error);
+  if (status != LIVE_OK) return status;
+  /* The rotation is computed here, once, so that evaluate() only copies it. */
+  live_quat* rotation = malloc(sizeof *rotation);
+  if (rotation == NULL) return fail(error, LIVE_ERROR_FAILED, NULL, "out of memory");
+  const double sign = values.mirror ? -1.0 : 1.0;
+  const double half = 0.5 * sign * values.angle_deg * 3.14159265358979323846 / 180.0;
+  const float s = (float)sin(half);
+  *rotation = (live_quat){values.axis == 0 ? s : 0.0f, values.axis == 1 ? s : 0.0f,
+                          values.axis == 2 ? s : 0.0f, (float)cos(half)};
+  *task_data = rotation;
+  return LIVE_OK;
+}
+
+static live_status evaluate(const live_mcm* mcm, void* task_data, const live_eval_context* context,
+                            live_pose_view* pose, live_error* error) {
+  (void)mcm;
+  if (task_data == NULL || context == NULL || pose == NULL ||
+      (pose->bone_count > 0 && pose->rotations == NULL)) {
+    return fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no task, context or pose");
+  }
+  const live_quat rotation = *(const live_quat*)task_data;
+  for (uint32_t i = 0; i < pose->bone_count; ++i)
+    pose->rotations[i] = rotation;
+  return LIVE_OK;
+}
+
+static void standby(const live_mcm* mcm, void* task_data, const live_eval_context* context) {
+  (void)mcm;
+  (void)task_data;
+  (void)context;
+}
+
+static void end_task(const live_mcm* mcm, void* task_data, uint32_t reason,
+                     const live_eval_context* context) {
+  (void)mcm;
+  (void)reason;
+  (void)context;
+  free(task_data);
+}
+
+static uint32_t count(const live_mcm_factory* factory) {
+  (void)factory;
+  return 1;
+}
+
+static const live_mcm_descriptor* get_descriptor(const live_mcm_factory* factory, uint32_t index) {
+  (void)factory;
+  return index == 0 ? &kMcmDescriptor : NULL;
+}
+
+static const live_mcm* create(const live_mcm_factory* factory, const live_host* host,
+                              const char* mcm_id, const live_character* character,
+                              live_error* error) {
+  (void)factory;
+  (void)host;
+  if (mcm_id == NULL || character == NULL || character->skeleton == NULL) {
+    fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no MCM id or character was given");
+    return NULL;
+  }
+  if (strcmp(mcm_id, GOOD_C_MCM_ID) != 0) {
+    fail(error, LIVE_ERROR_NOT_FOUND, NULL, "this plugin has no MCM '%s'", mcm_id);
+    return NULL;
+  }
+  live_mcm* mcm = malloc(sizeof *mcm);
+  if (mcm == NULL) {
+    fail(error, LIVE_ERROR_FAILED, NULL, "out of memory");
+    return NULL;
+  }
+  const live_mcm instance = {&kMcmDescriptor, mcm,      destroy, get_extension, validate_task,
+                             start_task,      evaluate, standby, standby,       end_task};
+  *mcm = instance;
+  return mcm;
+}
+
+static const live_mcm_factory kFactory = {count, get_descriptor, create};
+
+/* The factory is offered only between init() and deinit(), as entry.h asks. */
+static bool initialised = false;
+
+static bool init(const char* plugin_path) {
+  (void)plugin_path;
+  initialised = true;
+  return true;
+}
+
+static void deinit(void) {
+  initialised = false;
+}
+
+static const void* get_factory(const char* factory_id) {
+  if (!initialised || factory_id == NULL) return NULL;
+  return strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0 ? &kFactory : NULL;
+}
+
+LIVE_DEFINE_ENTRY = {LIVE_ABI_VERSION_INIT, &kPluginDescriptor, init, deinit, get_factory};
