@@ -65,13 +65,7 @@ inline std::vector<std::string> tree(const fs::path& root) {
   return entries;
 }
 
-inline std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    lines.push_back(line);
-  return lines;
-}
+using live::test::lines_of;
 
 inline std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> fields;

@@ -61,8 +61,12 @@ add_custom_target(live_test_plugin_not_a_library
 add_dependencies(live_test_plugins live_test_plugin_not_a_library)
 
 # With the C++ layer.
-live_add_test_plugin(duplicate_plugin_id SOURCES ${_libs}/duplicate_plugin_id.cpp)
-live_add_test_plugin(duplicate_mcm_id SOURCES ${_libs}/duplicate_mcm_id.cpp)
+live_add_test_plugin(duplicate_plugin_id SOURCES ${_libs}/duplicate_id.cpp
+  DEFINITIONS DUPLICATE_PLUGIN_ID="org.live.pose" DUPLICATE_MCM_ID="duplicate_plugin_id"
+              DUPLICATE_NAME="Duplicate plugin id")
+live_add_test_plugin(duplicate_mcm_id SOURCES ${_libs}/duplicate_id.cpp
+  DEFINITIONS DUPLICATE_PLUGIN_ID="org.live.test.duplicate-mcm-id" DUPLICATE_MCM_ID="pose"
+              DUPLICATE_NAME="Duplicate MCM id")
 live_add_test_plugin(bad_param_min_above_max SOURCES ${_libs}/bad_param.cpp
   DEFINITIONS BAD_PARAM_NAME="bad_param_min_above_max" BAD_PARAM_MIN_ABOVE_MAX)
 live_add_test_plugin(bad_param_default_out_of_bounds SOURCES ${_libs}/bad_param.cpp

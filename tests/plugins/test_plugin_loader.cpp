@@ -194,7 +194,7 @@ TEST(PluginLoader, TheFirstLibraryToOfferAnMcmIdWinsEvenOverARealPlugin) {
   const PluginRegistry::McmRef found = registry.find_mcm("pose");
   ASSERT_NE(found.plugin, nullptr);
   EXPECT_EQ(found.plugin->file, impostor);
-  EXPECT_STREQ(found.descriptor->name, "Not the pose MCM");
+  EXPECT_STREQ(found.descriptor->name, "Duplicate MCM id");
   ASSERT_EQ(registry.loaded().size(), 1u);
 }
 

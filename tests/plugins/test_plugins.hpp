@@ -80,15 +80,6 @@ inline std::vector<std::filesystem::path> libraries_in(const std::filesystem::pa
   return files;
 }
 
-// The lines of a program's output, without their line ends.
-inline std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    lines.push_back(line);
-  return lines;
-}
-
 }  // namespace live::test
 
 #endif  // LIVE_TESTS_PLUGINS_TEST_PLUGINS_HPP

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -244,6 +245,14 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, double ti
   ::close(err_pipe[0]);
   result.exit_code = detail::decode_status(status);
   return result;
+}
+
+// The lines of a program's output, without their line ends.
+inline std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace live::test
