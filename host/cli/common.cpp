@@ -11,7 +11,8 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
   registry.load_search_path(search_path, explicit_paths.size());
   if (!report_skipped) return;
   for (const SkippedPlugin& skipped : registry.skipped()) {
-    std::cerr << "warning: skipped plugin " << skipped.file.string() << ": " << skipped.reason << "\n";
+    std::cerr << "warning: skipped plugin " << skipped.file.string() << ": " << skipped.reason
+              << "\n";
   }
 }
 

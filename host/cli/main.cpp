@@ -48,7 +48,8 @@ int run(int argc, char** argv) {
   if (command == "plugins") return live::cli::plugins_command(rest);
   if (command == "plugin") {
     if (!rest.empty() && rest.front() == "validate") {
-      return live::cli::plugin_validate_command(std::vector<std::string>(rest.begin() + 1, rest.end()));
+      return live::cli::plugin_validate_command(
+          std::vector<std::string>(rest.begin() + 1, rest.end()));
     }
     std::cerr << "live plugin: expected `live plugin validate FILE`\n";
     return live::cli::kExitUsage;

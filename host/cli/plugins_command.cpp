@@ -30,7 +30,8 @@ std::string describe_param(const live_param_info& info) {
              (info.default_text != nullptr ? info.default_text : "");
       break;
     case LIVE_PARAM_STRING:
-      text = std::string("text, default \"") + (info.default_text != nullptr ? info.default_text : "") + "\"";
+      text = std::string("text, default \"") +
+             (info.default_text != nullptr ? info.default_text : "") + "\"";
       break;
     case LIVE_PARAM_FLOAT_ARRAY: {
       text = sdk::describe_array_shape(info) + " in " + sdk::describe_bounds(info);
@@ -65,9 +66,11 @@ int plugins_command(const std::vector<std::string>& args) {
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
     // Program_options keeps stray words aside silently; a word here is a mistake worth naming.
-    const std::vector<std::string> stray = po::collect_unrecognized(parsed.options, po::include_positional);
+    const std::vector<std::string> stray =
+        po::collect_unrecognized(parsed.options, po::include_positional);
     if (!stray.empty()) {
-      std::cerr << "live plugins: unexpected argument '" << stray.front() << "'" << "\n";
+      std::cerr << "live plugins: unexpected argument '" << stray.front() << "'"
+                << "\n";
       return kExitUsage;
     }
     po::store(parsed, values);
@@ -84,7 +87,8 @@ int plugins_command(const std::vector<std::string>& args) {
   load_plugins(registry, plugin_paths, false);
 
   std::cout << "Searched:\n";
-  for (const auto& path : registry.searched()) std::cout << "  " << path.string() << "\n";
+  for (const auto& path : registry.searched())
+    std::cout << "  " << path.string() << "\n";
   std::cout << "Loaded (" << registry.loaded().size() << "):\n";
   for (const LoadedPlugin& plugin : registry.loaded()) {
     const live_plugin_descriptor& d = *plugin.descriptor;
@@ -92,7 +96,8 @@ int plugins_command(const std::vector<std::string>& args) {
     if (d.vendor != nullptr && d.vendor[0] != '\0') std::cout << " (" << d.vendor << ")";
     std::cout << "\n    file: " << plugin.file.string() << "\n";
     for (const live_mcm_descriptor* mcm : plugin.mcms) {
-      std::cout << "    MCM " << mcm->id << ": " << (mcm->description ? mcm->description : "") << "\n";
+      std::cout << "    MCM " << mcm->id << ": " << (mcm->description ? mcm->description : "")
+                << "\n";
       for (uint32_t i = 0; i < mcm->param_count; ++i) {
         const live_param_info& info = mcm->params[i];
         std::cout << "      " << info.id << ": " << describe_param(info) << "\n";

@@ -1,7 +1,7 @@
 // `live run`: tasks on a scene for a duration at a frame rate; writes the poses, the timeline
 // (JSON and SVG) and a summary under one folder.
-#include <live/cpp/params.hpp>
 #include <unistd.h>
+#include <live/cpp/params.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -93,31 +93,35 @@ Status write_text(const fs::path& file, const std::string& text) {
 int run_command(const std::vector<std::string>& args) {
   RunOptions options;
   po::options_description described("Usage: live run [options]\n\nOptions");
-  described.add_options()
-      ("help,h", "this help")
-      ("scene", po::value(&options.scene), "scene file (JSON); default: the embedded scene "
-                                           "(built-in humanoid, red box, chair)")
-      ("tasks", po::value(&options.tasks), "task file (JSON); default: the embedded demo")
-      ("duration", po::value(&options.duration), "seconds to run; default: the last task's end + 2 s")
-      ("fps", po::value(&options.fps)->default_value(30.0), "frames per second")
-      ("blend-mode", po::value(&options.blend_mode),
-       "quaternion or euler; default: the task file's, else quaternion")
-      ("output,o", po::value(&options.output)->default_value("live-output"),
-       "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")
-      ("dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")
-      ("timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")
-      ("plugin-path", po::value(&options.plugin_paths)->composing(),
-       "a folder (or file) of plugins, searched first; repeatable")
-      ("quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+  described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
+                                                 "scene file (JSON); default: the embedded scene "
+                                                 "(built-in humanoid, red box, chair)")(
+      "tasks", po::value(&options.tasks), "task file (JSON); default: the embedded demo")(
+      "duration", po::value(&options.duration),
+      "seconds to run; default: the last task's end + 2 s")(
+      "fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
+      "blend-mode", po::value(&options.blend_mode),
+      "quaternion or euler; default: the task file's, else quaternion")(
+      "output,o", po::value(&options.output)->default_value("live-output"),
+      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")(
+      "dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")(
+      "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
+      "plugin-path", po::value(&options.plugin_paths)->composing(),
+      "a folder (or file) of plugins, searched first; repeatable")(
+      "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
     // Program_options keeps stray words aside silently; a word here is a mistake worth naming.
-    const std::vector<std::string> stray = po::collect_unrecognized(parsed.options, po::include_positional);
+    const std::vector<std::string> stray =
+        po::collect_unrecognized(parsed.options, po::include_positional);
     if (!stray.empty()) {
-      std::cerr << "live run: unexpected argument '" << stray.front() << "'" << (stray.front().size() > 5 && stray.front().rfind(".json") == stray.front().size() - 5
-                       ? " (did you mean --tasks " + stray.front() + "?)"
-                       : std::string()) << "\n";
+      std::cerr << "live run: unexpected argument '" << stray.front() << "'"
+                << (stray.front().size() > 5 &&
+                            stray.front().rfind(".json") == stray.front().size() - 5
+                        ? " (did you mean --tasks " + stray.front() + "?)"
+                        : std::string())
+                << "\n";
       return kExitUsage;
     }
     po::store(parsed, values);
@@ -154,7 +158,8 @@ int run_command(const std::vector<std::string>& args) {
   PluginRegistry plugins;
   load_plugins(plugins, options.plugin_paths, true);
 
-  Result<Scene> scene = options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene);
+  Result<Scene> scene =
+      options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene);
   if (!scene) return fail(scene.error().message);
 
   Result<TaskFile> tasks = options.tasks.empty()
@@ -164,19 +169,23 @@ int run_command(const std::vector<std::string>& args) {
 
   SessionSettings settings;
   settings.fps = options.fps;
-  settings.blend_mode = blend_mode.value_or(tasks.value().blend_mode.value_or(BlendMode::quaternion));
+  settings.blend_mode =
+      blend_mode.value_or(tasks.value().blend_mode.value_or(BlendMode::quaternion));
   settings.euler_order = tasks.value().euler_order.value_or(EulerOrder::XYZ);
   const std::string scene_name = scene.value().source;
   Session session(std::move(scene.value()), plugins, settings);
   auto added = add_tasks(session, tasks.value());
   if (!added) return fail(added.error().message);
 
-  const double duration = values.count("duration") ? options.duration : default_duration(tasks.value());
+  const double duration =
+      values.count("duration") ? options.duration : default_duration(tasks.value());
   const uint64_t frames = static_cast<uint64_t>(std::floor(duration * options.fps + 1e-9)) + 1;
 
   const fs::path output_dir = options.output;
-  const fs::path poses_path = options.dump_poses.empty() ? output_dir / "poses.csv" : fs::path(options.dump_poses);
-  const fs::path timeline_path = options.timeline.empty() ? output_dir / "timeline.json" : fs::path(options.timeline);
+  const fs::path poses_path =
+      options.dump_poses.empty() ? output_dir / "poses.csv" : fs::path(options.dump_poses);
+  const fs::path timeline_path =
+      options.timeline.empty() ? output_dir / "timeline.json" : fs::path(options.timeline);
   const fs::path svg_path = output_dir / "timeline.svg";
   const fs::path summary_path = output_dir / "summary.txt";
   OutputFiles outputs;
@@ -207,9 +216,9 @@ int run_command(const std::vector<std::string>& args) {
                         " fps (" + sdk::format_number(session.time()) + " s), " +
                         blend_mode_name(settings.blend_mode) + " blending\n" +
                         run_summary(timeline, settings.euler_order);
-  for (auto [path, text] : {std::pair{temporary[1], timeline.to_json()},
-                            std::pair{temporary[2], timeline.to_svg()},
-                            std::pair{temporary[3], summary}}) {
+  for (auto [path, text] :
+       {std::pair{temporary[1], timeline.to_json()}, std::pair{temporary[2], timeline.to_svg()},
+        std::pair{temporary[3], summary}}) {
     if (Status written = write_text(path, text); !written) return fail(written.error().message);
   }
   if (Status committed = outputs.commit(); !committed) return fail(committed.error().message);

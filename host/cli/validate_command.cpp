@@ -17,17 +17,17 @@ int plugin_validate_command(const std::vector<std::string>& args) {
   ValidatorSettings settings;
   bool verbose = false;
   po::options_description described("Usage: live plugin validate FILE [options]\n\nOptions");
-  described.add_options()("help,h", "this help")(
-      "file", po::value(&file), "the plugin library")(
+  described.add_options()("help,h", "this help")("file", po::value(&file), "the plugin library")(
       "seed", po::value(&settings.seed)->default_value(1), "seed of the random bone subsets")(
       "timeout", po::value(&settings.timeout_seconds)->default_value(60.0),
-      "seconds before a hanging plugin is stopped")(
-      "verbose,v", po::bool_switch(&verbose), "list every check, not only the failures");
+      "seconds before a hanging plugin is stopped")("verbose,v", po::bool_switch(&verbose),
+                                                    "list every check, not only the failures");
   po::positional_options_description positional;
   positional.add("file", 1);
   po::variables_map values;
   try {
-    po::store(po::command_line_parser(args).options(described).positional(positional).run(), values);
+    po::store(po::command_line_parser(args).options(described).positional(positional).run(),
+              values);
     po::notify(values);
   } catch (const po::error& e) {
     std::cerr << "live plugin validate: " << e.what() << "\n";

@@ -23,9 +23,11 @@ BoneTaskMap BoneTaskMap::build(uint32_t bone_count,
   map.task_count = static_cast<uint32_t>(task_bones.size());
   map.offsets.assign(bone_count + 1, 0);
   for (const std::vector<uint32_t>& bones : task_bones) {
-    for (uint32_t bone : bones) ++map.offsets[bone + 1];
+    for (uint32_t bone : bones)
+      ++map.offsets[bone + 1];
   }
-  for (uint32_t b = 0; b < bone_count; ++b) map.offsets[b + 1] += map.offsets[b];
+  for (uint32_t b = 0; b < bone_count; ++b)
+    map.offsets[b + 1] += map.offsets[b];
   map.entries.resize(map.offsets[bone_count]);
   std::vector<uint32_t> cursor(map.offsets.begin(), map.offsets.end() - 1);
   for (uint32_t task = 0; task < task_bones.size(); ++task) {
@@ -35,10 +37,9 @@ BoneTaskMap BoneTaskMap::build(uint32_t bone_count,
   }
   // Ascending priority within each bone; among equals, the order the tasks were added.
   for (uint32_t b = 0; b < bone_count; ++b) {
-    std::stable_sort(map.entries.begin() + map.offsets[b], map.entries.begin() + map.offsets[b + 1],
-                     [&](const Entry& x, const Entry& y) {
-                       return priorities[x.task] < priorities[y.task];
-                     });
+    std::stable_sort(
+        map.entries.begin() + map.offsets[b], map.entries.begin() + map.offsets[b + 1],
+        [&](const Entry& x, const Entry& y) { return priorities[x.task] < priorities[y.task]; });
   }
   return map;
 }
@@ -78,13 +79,15 @@ bool ResolveJob::run() const {
 
 namespace {
 
-inline live_quat negated(const live_quat& q) { return live_quat{-q.x, -q.y, -q.z, -q.w}; }
+inline live_quat negated(const live_quat& q) {
+  return live_quat{-q.x, -q.y, -q.z, -q.w};
+}
 
 // The tasks of one priority level that drive one bone, gathered for blending.
 struct Level {
   uint32_t count = 0;
-  float fade = 0.0f;        // the level's coverage: its most faded-in task
-  bool use_fades = false;   // every weight is zero: fall back to the fades as weights
+  float fade = 0.0f;       // the level's coverage: its most faded-in task
+  bool use_fades = false;  // every weight is zero: fall back to the fades as weights
   float weight_sum = 0.0f;
   uint32_t root_count = 0;
   float root_weight_sum = 0.0f;
@@ -150,8 +153,9 @@ live_quat level_quaternion(const BoneTaskMap::Entry* begin, const BoneTaskMap::E
                            std::span<const TaskFrame> tasks, int floor, const Level& level) {
   if (level.count == 1) {
     live_quat only{};
-    for_each_contributor(begin, end, tasks, floor,
-                         [&](const TaskFrame& task, uint32_t slot) { only = task.rotations[slot]; });
+    for_each_contributor(begin, end, tasks, floor, [&](const TaskFrame& task, uint32_t slot) {
+      only = task.rotations[slot];
+    });
     return only;
   }
   if (level.count == 2) {
@@ -289,9 +293,10 @@ void slerp_pairs(BlendScratch& scratch, uint32_t count, std::span<live_quat> rot
   for (uint32_t i = 0; i < count; ++i) {
     const float ca = scratch.from_share[i];
     const float cb = scratch.to_share[i];
-    rotations[scratch.bones[i]] = live_quat{
-        ca * scratch.from[0][i] + cb * scratch.to[0][i], ca * scratch.from[1][i] + cb * scratch.to[1][i],
-        ca * scratch.from[2][i] + cb * scratch.to[2][i], ca * scratch.from[3][i] + cb * scratch.to[3][i]};
+    rotations[scratch.bones[i]] = live_quat{ca * scratch.from[0][i] + cb * scratch.to[0][i],
+                                            ca * scratch.from[1][i] + cb * scratch.to[1][i],
+                                            ca * scratch.from[2][i] + cb * scratch.to[2][i],
+                                            ca * scratch.from[3][i] + cb * scratch.to[3][i]};
   }
 }
 
@@ -344,7 +349,8 @@ bool BlendJob::run() const {
     }
     if (count == 1 && all_full) {
       rotations[b] = first->rotations[first_slot];
-      if (b == 0 && first->root_translation != nullptr) *root_translation = *first->root_translation;
+      if (b == 0 && first->root_translation != nullptr)
+        *root_translation = *first->root_translation;
       continue;
     }
     if (count == 2 && all_full && mode == BlendMode::quaternion) {
@@ -387,7 +393,8 @@ bool BlendJob::run() const {
           result = level_quaternion(e, level_end, tasks, floor, level);  // passed through
           angles_valid = false;
         } else {
-          const glm::dvec3 level_angles = level_euler(e, level_end, tasks, floor, level, euler_order);
+          const glm::dvec3 level_angles =
+              level_euler(e, level_end, tasks, floor, level, euler_order);
           if (!angles_valid) angles = quat_to_euler(result, euler_order);
           angles = glm::mix(angles, level_angles, static_cast<double>(level.fade));
           angles_valid = true;

@@ -15,12 +15,24 @@ glm::dvec3 quat_to_euler(const live_quat& q, EulerOrder order) {
   // GLM extracts the angles in the order's own sequence (t1 about the first axis, ...).
   double t1 = 0, t2 = 0, t3 = 0;
   switch (order) {
-    case EulerOrder::XYZ: glm::extractEulerAngleXYZ(m, t1, t2, t3); return {t1, t2, t3};
-    case EulerOrder::XZY: glm::extractEulerAngleXZY(m, t1, t2, t3); return {t1, t3, t2};
-    case EulerOrder::YXZ: glm::extractEulerAngleYXZ(m, t1, t2, t3); return {t2, t1, t3};
-    case EulerOrder::YZX: glm::extractEulerAngleYZX(m, t1, t2, t3); return {t3, t1, t2};
-    case EulerOrder::ZXY: glm::extractEulerAngleZXY(m, t1, t2, t3); return {t2, t3, t1};
-    case EulerOrder::ZYX: glm::extractEulerAngleZYX(m, t1, t2, t3); return {t3, t2, t1};
+    case EulerOrder::XYZ:
+      glm::extractEulerAngleXYZ(m, t1, t2, t3);
+      return {t1, t2, t3};
+    case EulerOrder::XZY:
+      glm::extractEulerAngleXZY(m, t1, t2, t3);
+      return {t1, t3, t2};
+    case EulerOrder::YXZ:
+      glm::extractEulerAngleYXZ(m, t1, t2, t3);
+      return {t2, t1, t3};
+    case EulerOrder::YZX:
+      glm::extractEulerAngleYZX(m, t1, t2, t3);
+      return {t3, t1, t2};
+    case EulerOrder::ZXY:
+      glm::extractEulerAngleZXY(m, t1, t2, t3);
+      return {t2, t3, t1};
+    case EulerOrder::ZYX:
+      glm::extractEulerAngleZYX(m, t1, t2, t3);
+      return {t3, t2, t1};
   }
   return {0, 0, 0};
 }

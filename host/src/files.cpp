@@ -26,7 +26,8 @@ Result<std::string> read_text_file(const fs::path& file) {
 OutputFiles::~OutputFiles() {
   if (committed_) return;
   std::error_code error;
-  for (const Entry& entry : entries_) fs::remove(entry.temporary, error);
+  for (const Entry& entry : entries_)
+    fs::remove(entry.temporary, error);
   // Directories made for these outputs go too, when nothing else was put in them.
   for (auto it = created_directories_.rbegin(); it != created_directories_.rend(); ++it) {
     if (fs::is_empty(*it, error)) fs::remove(*it, error);
@@ -35,7 +36,8 @@ OutputFiles::~OutputFiles() {
 
 Result<fs::path> OutputFiles::add(const fs::path& final_path) {
   std::error_code error;
-  const fs::path directory = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
+  const fs::path directory =
+      final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
   if (!fs::exists(directory, error)) {
     // Remember each level created, to remove them if the run fails.
     std::vector<fs::path> missing;

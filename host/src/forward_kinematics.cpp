@@ -49,7 +49,8 @@ bool LocalToWorldJob::run() const {
   for (uint32_t bone = 1; bone < n; ++bone) {
     const uint32_t parent = static_cast<uint32_t>(parents[bone]);
     world_rotations[bone] = world_rotations[parent] * to_glm(local_rotations[bone]);
-    world_positions[bone] = world_positions[parent] + world_rotations[parent] * to_glm(offsets[bone]);
+    world_positions[bone] =
+        world_positions[parent] + world_rotations[parent] * to_glm(offsets[bone]);
     write_matrix(world_rotations[bone], world_positions[bone], world_matrices[bone]);
   }
   return true;

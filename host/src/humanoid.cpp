@@ -20,9 +20,11 @@ SkeletonSettings humanoid_settings() {
     const std::string s = side == 0 ? "Left" : "Right";
     auto name = [&](const char* part) { return s + part; };
     settings.bones.push_back({name("Shoulder"), "Chest", {0.04f * x, 0.17f, 0.0f}, {1, 0, 0, 0}});
-    settings.bones.push_back({name("Arm"), name("Shoulder"), {0.14f * x, 0.0f, 0.0f}, {1, 0, 0, 0}});
+    settings.bones.push_back(
+        {name("Arm"), name("Shoulder"), {0.14f * x, 0.0f, 0.0f}, {1, 0, 0, 0}});
     settings.bones.push_back({name("ForeArm"), name("Arm"), {0.28f * x, 0.0f, 0.0f}, {1, 0, 0, 0}});
-    settings.bones.push_back({name("Hand"), name("ForeArm"), {0.25f * x, 0.0f, 0.0f}, {1, 0, 0, 0}});
+    settings.bones.push_back(
+        {name("Hand"), name("ForeArm"), {0.25f * x, 0.0f, 0.0f}, {1, 0, 0, 0}});
   }
   for (int side = 0; side < 2; ++side) {
     const float x = side == 0 ? 1.0f : -1.0f;

@@ -20,15 +20,22 @@ using nlohmann::json;
 // How a value reads in a message: 3, "text", an object, an array of 2, null.
 inline std::string describe(const json& value) {
   switch (value.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return value.get<bool>() ? "true" : "false";
-    case json::value_t::string: return value.dump();
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return value.get<bool>() ? "true" : "false";
+    case json::value_t::string:
+      return value.dump();
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return value.dump();
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array of " + std::to_string(value.size());
-    default: return "a value of another kind";
+    case json::value_t::number_float:
+      return value.dump();
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array of " + std::to_string(value.size());
+    default:
+      return "a value of another kind";
   }
 }
 
@@ -84,10 +91,12 @@ class Reader {
                                   std::initializer_list<std::string_view> allowed) const {
     for (auto it = object.begin(); it != object.end(); ++it) {
       bool known = false;
-      for (std::string_view key : allowed) known = known || it.key() == key;
+      for (std::string_view key : allowed)
+        known = known || it.key() == key;
       if (!known) {
         std::string list;
-        for (std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
+        for (std::string_view key : allowed)
+          list += (list.empty() ? "" : ", ") + std::string(key);
         return fail(key_path(path, it.key()), "unknown key; expected one of " + list);
       }
     }

@@ -35,7 +35,8 @@ const live_param_set& ParamSet::c_set() const {
   c_texts_.assign(values_.size(), {});
   for (size_t i = 0; i < values_.size(); ++i) {
     const Value& value = values_[i];
-    for (const std::string& text : value.texts) c_texts_[i].push_back(text.c_str());
+    for (const std::string& text : value.texts)
+      c_texts_[i].push_back(text.c_str());
     live_param_value c{};
     c.id = value.id.c_str();
     c.type = value.type;

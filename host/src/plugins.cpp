@@ -94,8 +94,8 @@ std::string check_mcm_descriptor(const live_mcm_descriptor* descriptor) {
   const std::string id = descriptor->id != nullptr ? descriptor->id : "";
   if (id.empty()) return "an MCM descriptor has no id";
   for (char c : id) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
-                    c == '-';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
     if (!ok) return "MCM id '" + id + "' may hold only a-z, 0-9, _, . and -";
   }
   if (!live_version_is_compatible(descriptor->abi_version)) {
@@ -132,7 +132,8 @@ PluginRegistry::~PluginRegistry() {
 
 void PluginRegistry::load_search_path(const std::vector<fs::path>& directories,
                                       size_t explicit_count) {
-  for (size_t i = 0; i < directories.size(); ++i) load_path(directories[i], i < explicit_count);
+  for (size_t i = 0; i < directories.size(); ++i)
+    load_path(directories[i], i < explicit_count);
 }
 
 void PluginRegistry::load_path(const fs::path& path, bool explicit_path) {
@@ -157,7 +158,8 @@ void PluginRegistry::load_path(const fs::path& path, bool explicit_path) {
     }
   }
   std::sort(files.begin(), files.end());
-  for (const fs::path& file : files) load_file(file);
+  for (const fs::path& file : files)
+    load_file(file);
 }
 
 bool PluginRegistry::load_file(const fs::path& file) {
@@ -169,7 +171,8 @@ bool PluginRegistry::load_file(const fs::path& file) {
   try {
     // Resolve every symbol now: a library with a missing dependency is refused here rather
     // than failing in the middle of a frame.
-    library->library.load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+    library->library.load(file,
+                          boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
     return skip("cannot be loaded: " + load_failure(file, e));
   }
@@ -192,7 +195,8 @@ bool PluginRegistry::load_file(const fs::path& file) {
   plugin.file = file;
   plugin.entry = entry;
   plugin.descriptor = entry->descriptor;
-  plugin.mcm_factory = static_cast<const live_mcm_factory*>(entry->get_factory(LIVE_MCM_FACTORY_ID));
+  plugin.mcm_factory =
+      static_cast<const live_mcm_factory*>(entry->get_factory(LIVE_MCM_FACTORY_ID));
   plugin.decision_factory =
       static_cast<const live_decision_factory*>(entry->get_factory(LIVE_DECISION_FACTORY_ID));
 
@@ -205,7 +209,8 @@ bool PluginRegistry::load_file(const fs::path& file) {
     return refuse("it offers neither an MCM nor a decision unit");
   }
   if (const live_mcm_factory* factory = plugin.mcm_factory) {
-    if (factory->count == nullptr || factory->get_descriptor == nullptr || factory->create == nullptr) {
+    if (factory->count == nullptr || factory->get_descriptor == nullptr ||
+        factory->create == nullptr) {
       return refuse("its MCM factory lacks count, get_descriptor or create");
     }
     const uint32_t count = factory->count(factory);
@@ -225,7 +230,8 @@ bool PluginRegistry::load_file(const fs::path& file) {
     }
   }
   if (const live_decision_factory* factory = plugin.decision_factory) {
-    if (factory->count == nullptr || factory->get_descriptor == nullptr || factory->create == nullptr) {
+    if (factory->count == nullptr || factory->get_descriptor == nullptr ||
+        factory->create == nullptr) {
       return refuse("its decision factory lacks count, get_descriptor or create");
     }
     const uint32_t count = factory->count(factory);

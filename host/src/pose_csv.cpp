@@ -38,7 +38,8 @@ PoseCsvWriter::~PoseCsvWriter() {
 
 Status PoseCsvWriter::open(const std::filesystem::path& file) {
   file_ = std::fopen(file.c_str(), "wb");
-  if (file_ == nullptr) return Error{file.string() + ": cannot be written: " + std::strerror(errno)};
+  if (file_ == nullptr)
+    return Error{file.string() + ": cannot be written: " + std::strerror(errno)};
   path_ = file;
   std::fputs(kPoseCsvHeader, file_);
   std::fputc('\n', file_);

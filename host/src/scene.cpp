@@ -138,8 +138,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
     const std::string path = jsonio::index_path("objects", i);
     const nlohmann::json& item = objects[i];
     if (!item.is_object()) return reader.expected(path, "an object", item);
-    if (auto bad = reader.check_keys(item, path,
-                                     {"name", "shape", "size", "color", "position", "rotation_deg"})) {
+    if (auto bad = reader.check_keys(
+            item, path, {"name", "shape", "size", "color", "position", "rotation_deg"})) {
       return *bad;
     }
     SceneObject o;
@@ -152,7 +152,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
     }
     o.name = name.value();
     const nlohmann::json shape = item.value("shape", nlohmann::json("box"));
-    const auto parsed_shape = shape.is_string() ? parse_shape(shape.get<std::string>()) : std::nullopt;
+    const auto parsed_shape =
+        shape.is_string() ? parse_shape(shape.get<std::string>()) : std::nullopt;
     if (!parsed_shape) {
       return reader.expected(jsonio::key_path(path, "shape"), "box, sphere or capsule", shape);
     }
@@ -164,7 +165,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
       o.size = size.value();
     }
     if (item.contains("color")) {
-      auto color = read_vector<4>(reader, item["color"], jsonio::key_path(path, "color"), 0.0f, 1.0f);
+      auto color =
+          read_vector<4>(reader, item["color"], jsonio::key_path(path, "color"), 0.0f, 1.0f);
       if (!color) return color.error();
       o.color = color.value();
     }
@@ -178,8 +180,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
       auto r = read_vector<3>(reader, item["rotation_deg"], jsonio::key_path(path, "rotation_deg"),
                               -360.0f, 360.0f);
       if (!r) return r.error();
-      o.rotation = to_glm(euler_to_quat(glm::dvec3(r.value()) * sdk::kDegreesToRadians,
-                                        EulerOrder::XYZ));
+      o.rotation =
+          to_glm(euler_to_quat(glm::dvec3(r.value()) * sdk::kDegreesToRadians, EulerOrder::XYZ));
     }
     scene.objects.push_back(std::move(o));
   }

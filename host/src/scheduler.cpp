@@ -10,8 +10,6 @@ namespace live {
 
 namespace {
 
-// Fades follow a smoothstep rather than a straight ramp, so that a bone's angular velocity is
-// continuous at both ends of a fade instead of jumping from zero to the fade's speed.
 inline float smooth_ramp(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return static_cast<float>(x * x * (3.0 - 2.0 * x));
@@ -25,6 +23,13 @@ inline bool is_unit_quaternion(live_quat& q) {
 }
 
 }  // namespace
+
+float fade_factor(double time, double start, double end, double fade_in, double fade_out) {
+  const float in = fade_in > 0.0 ? smooth_ramp((time - start) / fade_in) : 1.0f;
+  const float out =
+      fade_out > 0.0 && std::isfinite(end) ? smooth_ramp((end - time) / fade_out) : 1.0f;
+  return std::min(in, out);
+}
 
 void Pose::resize(uint32_t bone_count) {
   local_rotations.assign(bone_count, kIdentityQuat);
@@ -109,14 +114,10 @@ void Scheduler::kill(uint32_t task, double time) {
 }
 
 live_task_info Scheduler::task_info(const Slot& slot) const {
-  return live_task_info{slot.spec.id.c_str(),
-                        static_cast<uint32_t>(slot.bones.size()),
-                        slot.bones.data(),
-                        slot.spec.start,
-                        slot.spec.end,
-                        static_cast<uint32_t>(slot.spec.priority),
-                        slot.spec.fade_in,
-                        slot.spec.fade_out};
+  return live_task_info{slot.spec.id.c_str(), static_cast<uint32_t>(slot.bones.size()),
+                        slot.bones.data(),    slot.spec.start,
+                        slot.spec.end,        static_cast<uint32_t>(slot.spec.priority),
+                        slot.spec.fade_in,    slot.spec.fade_out};
 }
 
 live_eval_context Scheduler::context(const Slot& slot, uint64_t frame, double time,
@@ -126,9 +127,10 @@ live_eval_context Scheduler::context(const Slot& slot, uint64_t frame, double ti
   context.time = time;
   context.dt = dt;
   context.task_time = std::max(0.0, time - slot.spec.start);
-  context.u = std::isfinite(slot.spec.end)
-                  ? std::clamp((time - slot.spec.start) / (slot.spec.end - slot.spec.start), 0.0, 1.0)
-                  : 0.0;
+  context.u =
+      std::isfinite(slot.spec.end)
+          ? std::clamp((time - slot.spec.start) / (slot.spec.end - slot.spec.start), 0.0, 1.0)
+          : 0.0;
   return context;
 }
 
@@ -204,12 +206,8 @@ void Scheduler::update_states(uint64_t frame, double time, double dt) {
     }
 
     task_frame.active = true;
-    const double since_start = time - slot.spec.start;
-    const float fade_in = slot.spec.fade_in > 0.0 ? smooth_ramp(since_start / slot.spec.fade_in) : 1.0f;
-    const float fade_out = slot.spec.fade_out > 0.0 && std::isfinite(slot.end_time)
-                               ? smooth_ramp((slot.end_time - time) / slot.spec.fade_out)
-                               : 1.0f;
-    task_frame.fade = std::min(fade_in, fade_out);
+    task_frame.fade =
+        fade_factor(time, slot.spec.start, slot.end_time, slot.spec.fade_in, slot.spec.fade_out);
     task_frame.weight = slot.spec.weight.evaluate(context(slot, frame, time, dt).u);
   }
 }

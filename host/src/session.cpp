@@ -15,13 +15,18 @@ namespace live {
 namespace {
 
 // Names of things in single quotes, found values in double quotes (as JSON writes them).
-std::string in_quotes(const std::string& text) { return "'" + text + "'"; }
-std::string found(const std::string& text) { return "\"" + text + "\""; }
+std::string in_quotes(const std::string& text) {
+  return "'" + text + "'";
+}
+std::string found(const std::string& text) {
+  return "\"" + text + "\"";
+}
 
 // The edit distance between two names, for "did you mean" suggestions.
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
   for (size_t i = 1; i <= a.size(); ++i) {
     size_t diagonal = row[0];
     row[0] = i;
@@ -48,21 +53,23 @@ std::string suggestion(const Skeleton& skeleton, const std::string& name) {
       best = candidate;
     }
   };
-  for (uint32_t b = 0; b < skeleton.bone_count(); ++b) consider(skeleton.bone_name(b));
-  for (const BoneGroup& group : skeleton.groups()) consider(group.name);
+  for (uint32_t b = 0; b < skeleton.bone_count(); ++b)
+    consider(skeleton.bone_name(b));
+  for (const BoneGroup& group : skeleton.groups())
+    consider(group.name);
   return best.empty() ? "" : "; did you mean " + in_quotes(best) + "?";
 }
 
 std::string character_names(const Scene& scene) {
   std::string names;
-  for (const SceneCharacter& c : scene.characters) names += (names.empty() ? "" : ", ") + c.name;
+  for (const SceneCharacter& c : scene.characters)
+    names += (names.empty() ? "" : ", ") + c.name;
   return names;
 }
 
 }  // namespace
 
-Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings settings,
-                 LogSink log)
+Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings settings, LogSink log)
     : scene_(std::move(scene)), plugins_(plugins), settings_(settings), log_(std::move(log)) {
   host_.abi_version = LIVE_ABI_VERSION_INIT;
   host_.host_data = this;
@@ -95,7 +102,8 @@ Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings set
 Session::~Session() {
   finish();
   schedulers_.clear();  // every task has ended before its generator goes
-  for (auto& [key, mcm] : instances_) mcm->destroy(mcm);
+  for (auto& [key, mcm] : instances_)
+    mcm->destroy(mcm);
 }
 
 void Session::log(live_log_level level, const std::string& message) const {
@@ -111,14 +119,13 @@ Result<const live_mcm*> Session::instance(uint32_t character, const std::string&
   if (auto found = instances_.find(key); found != instances_.end()) return found->second;
   const PluginRegistry::McmRef ref = plugins_.find_mcm(mcm_id);
   if (ref.descriptor == nullptr) {
-    return Error{"expected one of the loaded MCMs (" + plugins_.mcm_ids() + "), found " +
-                     found(mcm_id),
-                 "mcm"};
+    return Error{
+        "expected one of the loaded MCMs (" + plugins_.mcm_ids() + "), found " + found(mcm_id),
+        "mcm"};
   }
   live_error error{};
-  const live_mcm* mcm = ref.plugin->mcm_factory->create(ref.plugin->mcm_factory, &host_,
-                                                        mcm_id.c_str(), &characters_[character],
-                                                        &error);
+  const live_mcm* mcm = ref.plugin->mcm_factory->create(
+      ref.plugin->mcm_factory, &host_, mcm_id.c_str(), &characters_[character], &error);
   if (mcm == nullptr) {
     return Error{"MCM " + in_quotes(mcm_id) + " could not be created for character " +
                      in_quotes(scene_.characters[character].name) + ": " +
@@ -164,8 +171,9 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
   size_t unknown = 0;
   auto bones = skeleton.resolve(spec.bones, &unknown);
   if (!bones) {
-    return Error{"expected a bone or group of " + in_quotes(scene_.characters[resolved.character].name) +
-                     ", found " + found(spec.bones[unknown]) + suggestion(skeleton, spec.bones[unknown]),
+    return Error{"expected a bone or group of " +
+                     in_quotes(scene_.characters[resolved.character].name) + ", found " +
+                     found(spec.bones[unknown]) + suggestion(skeleton, spec.bones[unknown]),
                  "bones[" + std::to_string(unknown) + "]"};
   }
   resolved.bones = std::move(bones.value());
@@ -177,7 +185,8 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
   const live_mcm_descriptor& descriptor = *resolved.mcm->descriptor;
   const live_param_set& params = spec.params.c_set();
   live_error error{};
-  live_status status = sdk::check_param_set(descriptor.params, descriptor.param_count, &params, &error);
+  live_status status =
+      sdk::check_param_set(descriptor.params, descriptor.param_count, &params, &error);
   if (status == LIVE_OK) {
     const live_task_info info{spec.id.c_str(),
                               static_cast<uint32_t>(resolved.bones.size()),
@@ -190,8 +199,10 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
     status = resolved.mcm->validate_task(resolved.mcm, &info, &params, &error);
   }
   if (status != LIVE_OK) {
-    const std::string message = error.message[0] != '\0' ? error.message : "refused without a reason";
-    const std::string where = error.param[0] != '\0' ? "params." + std::string(error.param) : "params";
+    const std::string message =
+        error.message[0] != '\0' ? error.message : "refused without a reason";
+    const std::string where =
+        error.param[0] != '\0' ? "params." + std::string(error.param) : "params";
     return Error{"MCM " + in_quotes(spec.mcm) + " refused: " + message, where};
   }
   return resolved;
@@ -211,22 +222,30 @@ Result<TaskRef> Session::add_task(const TaskSpec& spec) {
   return TaskRef{r.character, index};
 }
 
-void Session::kill(TaskRef task, double time) { schedulers_[task.character]->kill(task.task, time); }
+void Session::kill(TaskRef task, double time) {
+  schedulers_[task.character]->kill(task.task, time);
+}
 
 void Session::step() {
   clock_frame_ = next_frame_;
   const double time = static_cast<double>(next_frame_) / settings_.fps;
-  for (auto& scheduler : schedulers_) scheduler->step(next_frame_, time, dt());
+  for (auto& scheduler : schedulers_)
+    scheduler->step(next_frame_, time, dt());
   ++next_frame_;
 }
 
 void Session::finish() {
-  for (auto& scheduler : schedulers_) scheduler->end_all(frame(), time(), dt());
+  for (auto& scheduler : schedulers_)
+    scheduler->end_all(frame(), time(), dt());
 }
 
-Session& Session::self(const live_host* host) { return *static_cast<Session*>(host->host_data); }
+Session& Session::self(const live_host* host) {
+  return *static_cast<Session*>(host->host_data);
+}
 
-const void* Session::host_get_extension(const live_host*, const char*) { return nullptr; }
+const void* Session::host_get_extension(const live_host*, const char*) {
+  return nullptr;
+}
 
 void Session::host_log(const live_host* host, uint32_t level, const char* message) {
   if (host == nullptr || message == nullptr) return;
@@ -259,7 +278,8 @@ static void fill_object(const SceneObject& o, live_scene_object* out) {
   out->name = o.name.c_str();
   out->shape = o.shape;
   out->size = to_live(o.size);
-  for (int i = 0; i < 4; ++i) out->color[i] = o.color[i];
+  for (int i = 0; i < 4; ++i)
+    out->color[i] = o.color[i];
   out->position = to_live(o.position);
   out->rotation = to_live(o.rotation);
 }

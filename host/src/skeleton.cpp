@@ -55,7 +55,8 @@ Result<std::shared_ptr<const Skeleton>> SkeletonSettings::create() const {
   }
   if (skeleton->find_group("all") == nullptr && index_of.count("all") == 0) {
     std::vector<uint32_t> all(skeleton->bone_count());
-    for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+    for (uint32_t i = 0; i < all.size(); ++i)
+      all[i] = i;
     add_group("all", std::move(all));
   }
   skeleton->build_c_view();
@@ -64,16 +65,16 @@ Result<std::shared_ptr<const Skeleton>> SkeletonSettings::create() const {
 
 void Skeleton::build_c_view() {
   c_names_.clear();
-  for (const std::string& name : names_) c_names_.push_back(name.c_str());
+  for (const std::string& name : names_)
+    c_names_.push_back(name.c_str());
   c_groups_.clear();
   for (const BoneGroup& group : groups_) {
-    c_groups_.push_back(live_bone_group{group.name.c_str(),
-                                        static_cast<uint32_t>(group.bones.size()),
-                                        group.bones.data()});
+    c_groups_.push_back(live_bone_group{
+        group.name.c_str(), static_cast<uint32_t>(group.bones.size()), group.bones.data()});
   }
-  c_view_ = live_skeleton{bone_count(),           c_names_.data(),
-                          parents_.data(),        rest_rotations_.data(),
-                          rest_offsets_.data(),   static_cast<uint32_t>(c_groups_.size()),
+  c_view_ = live_skeleton{bone_count(),         c_names_.data(),
+                          parents_.data(),      rest_rotations_.data(),
+                          rest_offsets_.data(), static_cast<uint32_t>(c_groups_.size()),
                           c_groups_.data()};
 }
 

@@ -29,21 +29,24 @@ class TaskFileReader {
     if (!parsed) return parsed.error();
     const json& root = parsed.value();
     if (!root.is_object()) return reader_.expected("", "a JSON object with \"tasks\"", root);
-    if (auto bad = reader_.check_keys(root, "", {"description", "blend_mode", "euler_order", "tasks"})) {
+    if (auto bad =
+            reader_.check_keys(root, "", {"description", "blend_mode", "euler_order", "tasks"})) {
       return *bad;
     }
     TaskFile file;
     file.source = reader_.source();
     if (root.contains("blend_mode")) {
       const json& mode = root["blend_mode"];
-      const auto parsed_mode = mode.is_string() ? parse_blend_mode(mode.get<std::string>()) : std::nullopt;
+      const auto parsed_mode =
+          mode.is_string() ? parse_blend_mode(mode.get<std::string>()) : std::nullopt;
       if (!parsed_mode) return reader_.expected("blend_mode", "quaternion or euler", mode);
       file.blend_mode = parsed_mode;
     }
     if (root.contains("euler_order")) {
       const json& order = root["euler_order"];
       EulerOrder parsed_order{};
-      if (!order.is_string() || !sdk::parse_euler_order(order.get<std::string>().c_str(), parsed_order)) {
+      if (!order.is_string() ||
+          !sdk::parse_euler_order(order.get<std::string>().c_str(), parsed_order)) {
         return reader_.expected("euler_order", "one of XYZ, XZY, YXZ, YZX, ZXY, ZYX", order);
       }
       file.euler_order = parsed_order;
@@ -72,10 +75,10 @@ class TaskFileReader {
 
   Result<TaskSpec> read_task(const json& task, const std::string& path, size_t index) {
     if (!task.is_object()) return reader_.expected(path, "a task object", task);
-    if (auto bad = reader_.check_keys(task, path,
-                                      {"id", "description", "mcm", "character", "bones", "start",
-                                       "end", "priority", "weight", "fade_in", "fade_out",
-                                       "kill_at", "params"})) {
+    if (auto bad = reader_.check_keys(
+            task, path,
+            {"id", "description", "mcm", "character", "bones", "start", "end", "priority", "weight",
+             "fade_in", "fade_out", "kill_at", "params"})) {
       return *bad;
     }
     TaskSpec spec;
@@ -83,10 +86,12 @@ class TaskFileReader {
     if (task.contains("id")) {
       auto id = reader_.text(task["id"], key_path(path, "id"));
       if (!id) return id.error();
-      if (id.value().empty()) return reader_.expected(key_path(path, "id"), "a non-empty id", task["id"]);
+      if (id.value().empty())
+        return reader_.expected(key_path(path, "id"), "a non-empty id", task["id"]);
       spec.id = id.value();
     }
-    if (!task.contains("mcm")) return reader_.fail(path, "expected an \"mcm\" (" + plugins_.mcm_ids() + ")");
+    if (!task.contains("mcm"))
+      return reader_.fail(path, "expected an \"mcm\" (" + plugins_.mcm_ids() + ")");
     auto mcm = reader_.text(task["mcm"], key_path(path, "mcm"));
     if (!mcm) return mcm.error();
     spec.mcm = mcm.value();
@@ -101,7 +106,8 @@ class TaskFileReader {
       spec.character = character.value();
     }
 
-    if (!task.contains("bones")) return reader_.fail(path, "expected \"bones\": bone or group names");
+    if (!task.contains("bones"))
+      return reader_.fail(path, "expected \"bones\": bone or group names");
     const json& bones = task["bones"];
     const std::string bones_path = key_path(path, "bones");
     if (bones.is_string()) {
@@ -123,9 +129,9 @@ class TaskFileReader {
       auto end = reader_.number(task["end"], key_path(path, "end"), 0.0, kMaxTime);
       if (!end) return end.error();
       if (!(end.value() > spec.start)) {
-        return reader_.expected(key_path(path, "end"),
-                                "an end after the start (" + jsonio::Reader::format(spec.start) + ")",
-                                task["end"]);
+        return reader_.expected(
+            key_path(path, "end"),
+            "an end after the start (" + jsonio::Reader::format(spec.start) + ")", task["end"]);
       }
       spec.end = end.value();
     }
@@ -141,8 +147,10 @@ class TaskFileReader {
 
     if (task.contains("priority")) {
       const json& priority = task["priority"];
-      const auto parsed = priority.is_string() ? parse_priority(priority.get<std::string>()) : std::nullopt;
-      if (!parsed) return reader_.expected(key_path(path, "priority"), "low, medium or high", priority);
+      const auto parsed =
+          priority.is_string() ? parse_priority(priority.get<std::string>()) : std::nullopt;
+      if (!parsed)
+        return reader_.expected(key_path(path, "priority"), "low, medium or high", priority);
       spec.priority = *parsed;
     }
     if (task.contains("weight")) {
@@ -151,9 +159,10 @@ class TaskFileReader {
       spec.weight = std::move(weight.value());
     }
     if (spec.weight.needs_end() && !std::isfinite(spec.end)) {
-      return reader_.fail(key_path(path, "weight.shape"),
-                          std::string("the shape \"") + weight_shape_name(spec.weight.shape) +
-                              "\" is placed on the task's normalised time, so the task needs an \"end\"");
+      return reader_.fail(
+          key_path(path, "weight.shape"),
+          std::string("the shape \"") + weight_shape_name(spec.weight.shape) +
+              "\" is placed on the task's normalised time, so the task needs an \"end\"");
     }
 
     auto params = read_params(task.contains("params") ? task["params"] : json::object(),
@@ -175,9 +184,11 @@ class TaskFileReader {
     if (auto bad = reader_.check_keys(value, path, {"shape", "value", "keys"})) return *bad;
     if (value.contains("shape")) {
       const json& shape = value["shape"];
-      const auto parsed = shape.is_string() ? parse_weight_shape(shape.get<std::string>()) : std::nullopt;
+      const auto parsed =
+          shape.is_string() ? parse_weight_shape(shape.get<std::string>()) : std::nullopt;
       if (!parsed) {
-        return reader_.expected(key_path(path, "shape"), "constant, rise, ease_in, bell or keys", shape);
+        return reader_.expected(key_path(path, "shape"), "constant, rise, ease_in, bell or keys",
+                                shape);
       }
       weight.shape = *parsed;
     }
@@ -203,9 +214,10 @@ class TaskFileReader {
         auto w = reader_.number(keys[k][1], index_path(key, 1), 0.0, 1e6);
         if (!w) return w.error();
         if (k > 0 && !(u.value() > weight.keys.back().first)) {
-          return reader_.expected(index_path(key, 0),
-                                  "a u above the previous key's " + jsonio::Reader::format(weight.keys.back().first),
-                                  keys[k][0]);
+          return reader_.expected(
+              index_path(key, 0),
+              "a u above the previous key's " + jsonio::Reader::format(weight.keys.back().first),
+              keys[k][0]);
         }
         weight.keys.emplace_back(u.value(), w.value());
       }
@@ -266,7 +278,8 @@ class TaskFileReader {
         value.number = v.get<double>();
         return std::nullopt;
       case LIVE_PARAM_CHOICE:
-        if (!v.is_string()) return reader_.expected(path, "one of " + sdk::describe_choices(info), v);
+        if (!v.is_string())
+          return reader_.expected(path, "one of " + sdk::describe_choices(info), v);
         value.text = v.get<std::string>();
         return std::nullopt;
       case LIVE_PARAM_STRING:
@@ -284,10 +297,12 @@ class TaskFileReader {
             value.numbers.push_back(v[i].get<double>());
           } else if (v[i].is_array() && tuple > 1) {
             if (v[i].size() != tuple) {
-              return reader_.expected(item, "an element of " + std::to_string(tuple) + " numbers", v[i]);
+              return reader_.expected(item, "an element of " + std::to_string(tuple) + " numbers",
+                                      v[i]);
             }
             for (size_t k = 0; k < v[i].size(); ++k) {
-              if (!v[i][k].is_number()) return reader_.expected(index_path(item, k), "a number", v[i][k]);
+              if (!v[i][k].is_number())
+                return reader_.expected(index_path(item, k), "a number", v[i][k]);
               value.numbers.push_back(v[i][k].get<double>());
             }
           } else {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "live/host/euler.hpp"
+#include "live/host/scheduler.hpp"
 
 namespace live {
 
@@ -29,11 +30,20 @@ std::string escape_xml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -41,10 +51,14 @@ std::string escape_xml(const std::string& text) {
 
 const char* state_color(live_task_state state) {
   switch (state) {
-    case LIVE_TASK_START: return "#f2c744";
-    case LIVE_TASK_RUN: return "#4caf50";
-    case LIVE_TASK_STANDBY: return "#b0b7bf";
-    default: return "none";
+    case LIVE_TASK_START:
+      return "#f2c744";
+    case LIVE_TASK_RUN:
+      return "#4caf50";
+    case LIVE_TASK_STANDBY:
+      return "#b0b7bf";
+    default:
+      return "none";
   }
 }
 
@@ -79,6 +93,7 @@ void TimelineRecorder::add_new_tasks() {
       task.weight = spec.weight;
       task.fade_in = spec.fade_in;
       task.fade_out = spec.fade_out;
+      task.kill_at = spec.kill_at;
       task.states.push_back(StateInterval{LIVE_TASK_WAIT, 0.0, 0.0});
       task_rows_[c].push_back(tasks_.size());
       tasks_.push_back(std::move(task));
@@ -98,8 +113,9 @@ void TimelineRecorder::close(size_t row, double to) {
                                  ? open.first_rotation
                                  : open.samples[std::min<size_t>(open.samples.size() - 1,
                                                                  (open.frames / 2) / open.stride)];
-  const uint32_t character = static_cast<uint32_t>(
-      std::upper_bound(bone_offsets_.begin(), bone_offsets_.end(), row) - bone_offsets_.begin() - 1);
+  const uint32_t character =
+      static_cast<uint32_t>(std::upper_bound(bone_offsets_.begin(), bone_offsets_.end(), row) -
+                            bone_offsets_.begin() - 1);
   for (uint32_t task : open.tasks) {
     interval.tasks.push_back(session_.scheduler(character).task_spec(task).id);
   }
@@ -139,7 +155,8 @@ void TimelineRecorder::record() {
       if (open.tasks.empty()) continue;
       if (open.frames % open.stride == 0) {
         if (open.samples.size() == kMaxSamples) {
-          for (size_t k = 0; k < kMaxSamples / 2; ++k) open.samples[k] = open.samples[2 * k];
+          for (size_t k = 0; k < kMaxSamples / 2; ++k)
+            open.samples[k] = open.samples[2 * k];
           open.samples.resize(kMaxSamples / 2);
           open.stride *= 2;
         }
@@ -164,8 +181,10 @@ void TimelineRecorder::finish(double end_time) {
     }
     events_recorded_[c] = events.size();
   }
-  for (TaskTimeline& task : tasks_) task.states.back().to = std::max(task.states.back().to, end_time);
-  for (size_t row = 0; row < bones_.size(); ++row) close(row, end_time);
+  for (TaskTimeline& task : tasks_)
+    task.states.back().to = std::max(task.states.back().to, end_time);
+  for (size_t row = 0; row < bones_.size(); ++row)
+    close(row, end_time);
 }
 
 std::vector<const BoneTimeline*> TimelineRecorder::driven_bones() const {
@@ -209,7 +228,8 @@ std::string TimelineRecorder::to_json() const {
     b["bone"] = bone->bone;
     b["winners"] = nlohmann::json::array();
     for (const WinnerInterval& w : bone->winners) {
-      b["winners"].push_back({{"from", time_value(w.from)}, {"to", time_value(w.to)}, {"tasks", w.tasks}});
+      b["winners"].push_back(
+          {{"from", time_value(w.from)}, {"to", time_value(w.to)}, {"tasks", w.tasks}});
     }
     root["bones"].push_back(std::move(b));
   }
@@ -239,7 +259,8 @@ std::string TimelineRecorder::to_svg() const {
       const double begin = task.start;
       const double end = std::isinf(task.end) ? duration : task.end;
       int row = 0;
-      while (row < static_cast<int>(row_ends.size()) && row_ends[row] > begin) ++row;
+      while (row < static_cast<int>(row_ends.size()) && row_ends[row] > begin)
+        ++row;
       if (row == static_cast<int>(row_ends.size())) row_ends.push_back(end);
       row_ends[row] = end;
       placed.push_back(Placed{&task, lane, row});
@@ -256,7 +277,8 @@ std::string TimelineRecorder::to_svg() const {
   const int height = axis_y + 70;
   float max_weight = 0.0f;
   for (const TaskTimeline& task : tasks_) {
-    for (int k = 0; k <= 50; ++k) max_weight = std::max(max_weight, task.weight.evaluate(k / 50.0));
+    for (int k = 0; k <= 50; ++k)
+      max_weight = std::max(max_weight, task.weight.evaluate(k / 50.0));
   }
   if (max_weight <= 0.0f) max_weight = 1.0f;
 
@@ -283,18 +305,24 @@ std::string TimelineRecorder::to_svg() const {
       svg << "<rect x=\"" << format("%.2f", x_of(s.from)) << "\" y=\"" << bar_y << "\" width=\""
           << format("%.2f", std::max(0.5, x_of(s.to) - x_of(s.from))) << "\" height=\"" << bar_h
           << "\" fill=\"" << state_color(s.state) << "\"><title>" << escape_xml(task.id) << " "
-          << task_state_name(s.state) << format(" %.2f-%.2f s", s.from, s.to) << "</title></rect>\n";
+          << task_state_name(s.state) << format(" %.2f-%.2f s", s.from, s.to)
+          << "</title></rect>\n";
     }
-    // The planned interval, outlined, with the weight function drawn inside.
+    // The planned interval, outlined, with the weight function drawn inside, times the fades
+    // (so that a hand-over shows as one ramp going down while the other goes up).
     const double end = std::isinf(task.end) ? duration : task.end;
+    const double fade_end =
+        std::isfinite(task.kill_at) ? std::min(task.end, task.kill_at + task.fade_out) : task.end;
     svg << "<rect x=\"" << format("%.2f", x_of(task.start)) << "\" y=\"" << bar_y << "\" width=\""
         << format("%.2f", std::max(0.5, x_of(end) - x_of(task.start))) << "\" height=\"" << bar_h
         << "\" fill=\"none\" stroke=\"#333\"/>\n";
     svg << "<polyline fill=\"none\" stroke=\"#1f3c88\" stroke-width=\"1.5\" points=\"";
-    for (int k = 0; k <= 40; ++k) {
-      const double u = k / 40.0;
+    for (int k = 0; k <= 80; ++k) {
+      const double u = k / 80.0;
       const double t = task.start + u * (end - task.start);
-      const double w = task.weight.evaluate(std::isinf(task.end) ? 0.0 : u) / max_weight;
+      const double w = task.weight.evaluate(std::isinf(task.end) ? 0.0 : u) *
+                       fade_factor(t, task.start, fade_end, task.fade_in, task.fade_out) /
+                       max_weight;
       svg << format("%.2f,%.2f ", x_of(t), bar_y + bar_h - 2 - w * (bar_h - 4));
     }
     svg << "\"/>\n";
@@ -319,9 +347,9 @@ std::string TimelineRecorder::to_svg() const {
       << "\" text-anchor=\"middle\">time (s)</text>\n";
   int legend_x = left;
   for (live_task_state s : {LIVE_TASK_START, LIVE_TASK_RUN, LIVE_TASK_STANDBY}) {
-    svg << "<rect x=\"" << legend_x << "\" y=\"" << axis_y + 46 << "\" width=\"14\" height=\"14\" fill=\""
-        << state_color(s) << "\"/><text x=\"" << legend_x + 20 << "\" y=\"" << axis_y + 57 << "\">"
-        << task_state_name(s) << "</text>\n";
+    svg << "<rect x=\"" << legend_x << "\" y=\"" << axis_y + 46
+        << "\" width=\"14\" height=\"14\" fill=\"" << state_color(s) << "\"/><text x=\""
+        << legend_x + 20 << "\" y=\"" << axis_y + 57 << "\">" << task_state_name(s) << "</text>\n";
     legend_x += 110;
   }
   svg << "<polyline points=\"" << legend_x << "," << axis_y + 57 << " " << legend_x + 14 << ","
@@ -336,19 +364,23 @@ std::string run_summary(const TimelineRecorder& timeline, EulerOrder order) {
   out << "Tasks:\n";
   for (const TaskTimeline& task : timeline.tasks()) {
     out << "  " << task.id << " (" << task.mcm << ", " << priority_name(task.priority) << ", "
-        << format("%g", task.start) << "-"
-        << (std::isinf(task.end) ? std::string("open") : format("%g", task.end)) << " s):";
+        << (std::isinf(task.end) ? format("from %g s, no end", task.start)
+                                 : format("%g-%g s", task.start, task.end));
+    if (std::isfinite(task.kill_at)) out << format(", killed at %g s", task.kill_at);
+    out << "):";
     for (const StateInterval& s : task.states) {
       if (s.to <= s.from && s.state != LIVE_TASK_KILL) continue;
       out << " " << task_state_name(s.state);
-      if (s.state != LIVE_TASK_KILL) out << format(" %.2f-%.2f", s.from, s.to);
-      else out << format(" at %.2f", s.from);
+      if (s.state != LIVE_TASK_KILL)
+        out << format(" %.2f-%.2f", s.from, s.to);
+      else
+        out << format(" at %.2f", s.from);
     }
     if (!task.error.empty()) out << "\n    failed: " << task.error;
     out << "\n";
   }
-  out << "Bones (who won them, and the rotation at the start, middle and end, Euler " << euler_order_name(order)
-      << " in degrees):\n";
+  out << "Bones (who won them, and the rotation at the start, middle and end, Euler "
+      << euler_order_name(order) << " in degrees):\n";
   auto degrees = [&](const live_quat& q) {
     const glm::dvec3 e = quat_to_euler(q, order) / sdk::kDegreesToRadians;
     auto clean = [](double x) { return std::fabs(x) < 0.05 ? 0.0 : x; };  // no "-0.0"
@@ -358,14 +390,16 @@ std::string run_summary(const TimelineRecorder& timeline, EulerOrder order) {
     out << "  " << bone->character << "." << bone->bone << "\n";
     for (const WinnerInterval& w : bone->winners) {
       std::string who;
-      for (const std::string& id : w.tasks) who += (who.empty() ? "" : " + ") + id;
+      for (const std::string& id : w.tasks)
+        who += (who.empty() ? "" : " + ") + id;
       out << "    " << format("%6.2f-%6.2f s  ", w.from, w.to) << who << ": ";
       // The rotation at the start, the middle and the end of the interval, each shown once when
       // they are the same.
       std::string shown;
       for (const live_quat* q : {&w.first_rotation, &w.middle_rotation, &w.last_rotation}) {
         const std::string text = degrees(*q);
-        if (shown.size() >= text.size() && shown.compare(shown.size() - text.size(), text.size(), text) == 0) {
+        if (shown.size() >= text.size() &&
+            shown.compare(shown.size() - text.size(), text.size(), text) == 0) {
           continue;
         }
         shown += (shown.empty() ? "" : " -> ") + text;

@@ -1,7 +1,7 @@
 #include "live/host/validator.hpp"
 
-#include <live/cpp/params.hpp>
 #include <live/live.h>
+#include <live/cpp/params.hpp>
 
 #include <poll.h>
 #include <signal.h>
@@ -25,11 +25,14 @@
 
 namespace live {
 
-bool ValidationReport::passed() const { return abort_reason.empty() && failed_count() == 0 && !checks.empty(); }
+bool ValidationReport::passed() const {
+  return abort_reason.empty() && failed_count() == 0 && !checks.empty();
+}
 
 size_t ValidationReport::failed_count() const {
   size_t failed = 0;
-  for (const ValidationCheck& check : checks) failed += check.passed ? 0 : 1;
+  for (const ValidationCheck& check : checks)
+    failed += check.passed ? 0 : 1;
   return failed;
 }
 
@@ -86,12 +89,14 @@ class PluginChecker {
     check("offers-a-factory", [&] {
       return mcm_factory_ != nullptr || decision_factory_ != nullptr
                  ? Failure()
-                 : Failure("get_factory() returns NULL for both live.mcm-factory/1 and "
-                           "live.decision-factory/1");
+                 : Failure(
+                       "get_factory() returns NULL for both live.mcm-factory/1 and "
+                       "live.decision-factory/1");
     });
     if (mcm_factory_ != nullptr && check("mcm-descriptors", [&] { return mcm_descriptors(); })) {
       check("create-unknown-mcm", [&] { return create_unknown_mcm(); });
-      for (const live_mcm_descriptor* descriptor : mcms_) check_mcm(*descriptor);
+      for (const live_mcm_descriptor* descriptor : mcms_)
+        check_mcm(*descriptor);
     }
     if (decision_factory_ != nullptr) {
       check("decision-descriptors", [&] { return decision_descriptors(); });
@@ -127,7 +132,8 @@ class PluginChecker {
     } catch (const std::exception& e) {
       return "cannot be loaded: " + load_failure(file_, e);
     }
-    if (!library_.has(LIVE_PLUGIN_ENTRY_SYMBOL)) return Failure("it has no live_plugin_entry symbol");
+    if (!library_.has(LIVE_PLUGIN_ENTRY_SYMBOL))
+      return Failure("it has no live_plugin_entry symbol");
     entry_ = &library_.get<const live_entry>(LIVE_PLUGIN_ENTRY_SYMBOL);
     return Failure();
   }
@@ -147,7 +153,8 @@ class PluginChecker {
   }
 
   Failure unknown_factories() {
-    for (const char* id : {"live.no-such-factory/1", "", "live.mcm-factory/999", "live.mcm-factory"}) {
+    for (const char* id :
+         {"live.no-such-factory/1", "", "live.mcm-factory/999", "live.mcm-factory"}) {
       if (entry_->get_factory(id) != nullptr) {
         return std::string("get_factory(\"") + id + "\") should return NULL";
       }
@@ -185,8 +192,8 @@ class PluginChecker {
 
   Failure create_unknown_mcm() {
     live_error error{};
-    const live_mcm* mcm = mcm_factory_->create(mcm_factory_, session_.host(), "no-such-mcm",
-                                               &character(), &error);
+    const live_mcm* mcm =
+        mcm_factory_->create(mcm_factory_, session_.host(), "no-such-mcm", &character(), &error);
     if (mcm != nullptr) {
       mcm->destroy(mcm);
       return Failure("create(\"no-such-mcm\") should return NULL");
@@ -210,9 +217,11 @@ class PluginChecker {
       if (!live_version_is_compatible(d->abi_version)) {
         return std::string("decision unit '") + d->id + "' was built for another ABI";
       }
-      if (!ids.insert(d->id).second) return std::string("decision id '") + d->id + "' is offered twice";
+      if (!ids.insert(d->id).second)
+        return std::string("decision id '") + d->id + "' is offered twice";
     }
-    if (f->get_descriptor(f, count) != nullptr) return Failure("get_descriptor(count) should return NULL");
+    if (f->get_descriptor(f, count) != nullptr)
+      return Failure("get_descriptor(count) should return NULL");
     live_error error{};
     if (const live_decision_unit* unit = f->create(f, session_.host(), "no-such-unit", &error)) {
       unit->destroy(unit);
@@ -223,8 +232,8 @@ class PluginChecker {
 
   const live_character& character() {
     const SceneCharacter& c = session_.scene().characters[0];
-    character_ = live_character{0, c.name.c_str(), &c.skeleton->c_view(),
-                                to_live(c.rest_root_translation)};
+    character_ =
+        live_character{0, c.name.c_str(), &c.skeleton->c_view(), to_live(c.rest_root_translation)};
     return character_;
   }
 
@@ -232,9 +241,14 @@ class PluginChecker {
 
   // A task over `bones` with a finite end, so that every weight and parameter makes sense.
   live_task_info task(const std::vector<uint32_t>& bones) const {
-    return live_task_info{"validator-task", static_cast<uint32_t>(bones.size()),
-                          bones.empty() ? nullptr : bones.data(), 0.0, 10.0, LIVE_PRIORITY_LOW,
-                          0.0, 0.0};
+    return live_task_info{"validator-task",
+                          static_cast<uint32_t>(bones.size()),
+                          bones.empty() ? nullptr : bones.data(),
+                          0.0,
+                          10.0,
+                          LIVE_PRIORITY_LOW,
+                          0.0,
+                          0.0};
   }
 
   static live_eval_context context(uint32_t frame, uint32_t frames) {
@@ -272,20 +286,23 @@ class PluginChecker {
       }
       std::fill(rotations.begin(), rotations.end(), live_quat{0, 0, 0, 1});
       live_vec3 root{0.0f, 0.95f, 0.0f};
-      live_pose_view view{static_cast<uint32_t>(bones.size()), bones.empty() ? nullptr : bones.data(),
-                          rotations.empty() ? nullptr : rotations.data(), drives_root ? &root : nullptr};
+      live_pose_view view{
+          static_cast<uint32_t>(bones.size()), bones.empty() ? nullptr : bones.data(),
+          rotations.empty() ? nullptr : rotations.data(), drives_root ? &root : nullptr};
       error = live_error{};
       if (mcm->evaluate(mcm, task_data, &ctx, &view, &error) != LIVE_OK) {
-        failure = "evaluate failed at frame " + std::to_string(frame) + " (" + error_text(error) + ")";
+        failure =
+            "evaluate failed at frame " + std::to_string(frame) + " (" + error_text(error) + ")";
         break;
       }
       for (size_t k = 0; k < rotations.size(); ++k) {
         const live_quat& q = rotations[k];
         const float norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
         if (!std::isfinite(norm) || std::fabs(norm - 1.0f) > 1e-3f) {
-          failure = "frame " + std::to_string(frame) + ", bone " + std::to_string(bones[k]) +
-                    ": the rotation is not a finite unit quaternion (|q| = " +
-                    sdk::format_number(norm) + ")";
+          failure =
+              "frame " + std::to_string(frame) + ", bone " + std::to_string(bones[k]) +
+              ": the rotation is not a finite unit quaternion (|q| = " + sdk::format_number(norm) +
+              ")";
           break;
         }
       }
@@ -312,7 +329,8 @@ class PluginChecker {
     }
     if (error.message[0] == '\0') return what + ": refused without a message";
     if (param != nullptr && std::strcmp(error.param, param) != 0) {
-      return what + ": refused, but live_error.param is '" + error.param + "' instead of '" + param + "'";
+      return what + ": refused, but live_error.param is '" + error.param + "' instead of '" +
+             param + "'";
     }
     live_eval_context ctx = context(0, 1);
     void* task_data = nullptr;
@@ -355,7 +373,8 @@ class PluginChecker {
     const ParamSet defaults = ParamSet::defaults(descriptor);
     const bool required = has_required(descriptor);
     std::vector<uint32_t> all(bone_count());
-    for (uint32_t b = 0; b < all.size(); ++b) all[b] = b;
+    for (uint32_t b = 0; b < all.size(); ++b)
+      all[b] = b;
     check(id + ": defaults", [&]() -> Failure {
       std::vector<uint32_t> bones = all;
       const live_task_info info = task(bones);
@@ -372,7 +391,8 @@ class PluginChecker {
       return run_task(mcm, bones, defaults, settings_.frames, false);
     });
     if (!required) {
-      check(id + ": zero-bones", [&] { return run_task(mcm, {}, defaults, settings_.frames, true); });
+      check(id + ": zero-bones",
+            [&] { return run_task(mcm, {}, defaults, settings_.frames, true); });
       check(id + ": random-bone-subsets", [&]() -> Failure {
         for (uint32_t round = 0; round < settings_.random_subsets; ++round) {
           std::vector<uint32_t> bones;
@@ -405,7 +425,8 @@ class PluginChecker {
     }
     for (uint32_t i = 0; i < descriptor.param_count; ++i) {
       const live_param_info& info = descriptor.params[i];
-      check(id + ": parameter " + info.id, [&] { return check_param(mcm, descriptor, info, required); });
+      check(id + ": parameter " + info.id,
+            [&] { return check_param(mcm, descriptor, info, required); });
     }
     check(id + ": malformed-sets", [&] { return malformed_sets(mcm, descriptor, defaults); });
     mcm->destroy(mcm);
@@ -417,8 +438,8 @@ class PluginChecker {
       const live_mcm* mcm =
           mcm_factory_->create(mcm_factory_, session_.host(), descriptor.id, &character(), &error);
       if (mcm == nullptr) return "create returned NULL (" + error_text(error) + ")";
-      if (mcm->descriptor != &descriptor && (mcm->descriptor == nullptr ||
-                                             std::strcmp(mcm->descriptor->id, descriptor.id) != 0)) {
+      if (mcm->descriptor != &descriptor &&
+          (mcm->descriptor == nullptr || std::strcmp(mcm->descriptor->id, descriptor.id) != 0)) {
         mcm->destroy(mcm);
         return Failure("the instance's descriptor is not the factory's");
       }
@@ -463,33 +484,39 @@ class PluginChecker {
     const std::string name = std::string("'") + info.id + "'";
     const double span = std::max(1.0, std::fabs(info.max_value - info.min_value));
     // Out of bounds and ill-typed values must be refused, naming the parameter.
-    if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                     v.type = info.type == LIVE_PARAM_BOOL ? LIVE_PARAM_STRING : LIVE_PARAM_BOOL;
-                                   }),
+    if (Failure f = expect_refusal(mcm,
+                                   with(base, info.id,
+                                        [&](ParamSet::Value& v) {
+                                          v.type = info.type == LIVE_PARAM_BOOL ? LIVE_PARAM_STRING
+                                                                                : LIVE_PARAM_BOOL;
+                                        }),
                                    info.id, "a value of the wrong type for " + name)) {
       return f;
     }
     switch (info.type) {
       case LIVE_PARAM_BOOL:
-        if (Failure f = expect_refusal(mcm, with(base, info.id, [](ParamSet::Value& v) { v.number = 2; }),
-                                       info.id, "the boolean 2 for " + name)) {
+        if (Failure f =
+                expect_refusal(mcm, with(base, info.id, [](ParamSet::Value& v) { v.number = 2; }),
+                               info.id, "the boolean 2 for " + name)) {
           return f;
         }
         break;
       case LIVE_PARAM_INT:
       case LIVE_PARAM_FLOAT: {
-        for (double bad : {info.min_value - 0.5 * span, info.max_value + 0.5 * span,
-                           std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
-          if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) { v.number = bad; }),
-                                         info.id, sdk::format_number(bad) + " for " + name)) {
+        for (double bad :
+             {info.min_value - 0.5 * span, info.max_value + 0.5 * span,
+              std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+          if (Failure f = expect_refusal(
+                  mcm, with(base, info.id, [&](ParamSet::Value& v) { v.number = bad; }), info.id,
+                  sdk::format_number(bad) + " for " + name)) {
             return f;
           }
         }
         if (!required) {
           for (double good : {info.min_value, info.max_value}) {
-            if (Failure f = expect_accepted(mcm, with(base, info.id, [&](ParamSet::Value& v) { v.number = good; }),
-                                            "the bound " + sdk::format_number(good) + " for " + name)) {
+            if (Failure f = expect_accepted(
+                    mcm, with(base, info.id, [&](ParamSet::Value& v) { v.number = good; }),
+                    "the bound " + sdk::format_number(good) + " for " + name)) {
               return f;
             }
           }
@@ -497,15 +524,17 @@ class PluginChecker {
         break;
       }
       case LIVE_PARAM_CHOICE: {
-        if (Failure f = expect_refusal(mcm, with(base, info.id, [](ParamSet::Value& v) { v.text = "no-such-choice"; }),
-                                       info.id, "an unknown choice for " + name)) {
+        if (Failure f = expect_refusal(
+                mcm, with(base, info.id, [](ParamSet::Value& v) { v.text = "no-such-choice"; }),
+                info.id, "an unknown choice for " + name)) {
           return f;
         }
         if (!required) {
           for (uint32_t c = 0; c < info.choice_count; ++c) {
             const std::string choice = info.choices[c];
-            if (Failure f = expect_accepted(mcm, with(base, info.id, [&](ParamSet::Value& v) { v.text = choice; }),
-                                            "the choice '" + choice + "' for " + name)) {
+            if (Failure f = expect_accepted(
+                    mcm, with(base, info.id, [&](ParamSet::Value& v) { v.text = choice; }),
+                    "the choice '" + choice + "' for " + name)) {
               return f;
             }
           }
@@ -515,39 +544,51 @@ class PluginChecker {
       case LIVE_PARAM_FLOAT_ARRAY: {
         const uint32_t tuple = info.tuple_size == 0 ? 1 : info.tuple_size;
         if (info.max_count < 1000000) {
-          if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                           v.numbers.assign(static_cast<size_t>(info.max_count + 1) * tuple, info.min_value);
-                                         }),
-                                         info.id, "one element more than the maximum for " + name)) {
+          if (Failure f = expect_refusal(
+                  mcm,
+                  with(base, info.id,
+                       [&](ParamSet::Value& v) {
+                         v.numbers.assign(static_cast<size_t>(info.max_count + 1) * tuple,
+                                          info.min_value);
+                       }),
+                  info.id, "one element more than the maximum for " + name)) {
             return f;
           }
         }
         if (tuple > 1) {
-          if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                           v.numbers.assign(tuple + 1, info.min_value);
-                                         }),
-                                         info.id, "a count that is not a multiple of " + std::to_string(tuple) + " for " + name)) {
+          if (Failure f = expect_refusal(
+                  mcm,
+                  with(base, info.id,
+                       [&](ParamSet::Value& v) { v.numbers.assign(tuple + 1, info.min_value); }),
+                  info.id,
+                  "a count that is not a multiple of " + std::to_string(tuple) + " for " + name)) {
             return f;
           }
         }
         const size_t count = std::max<size_t>(info.min_count, 1) * tuple;
         for (double bad : {info.min_value - 0.5 * span, info.max_value + 0.5 * span,
                            std::numeric_limits<double>::quiet_NaN()}) {
-          if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                           v.numbers.assign(count, info.min_value);
-                                           v.numbers[0] = bad;
-                                         }),
-                                         info.id, "the element " + sdk::format_number(bad) + " for " + name)) {
+          if (Failure f = expect_refusal(
+                  mcm,
+                  with(base, info.id,
+                       [&](ParamSet::Value& v) {
+                         v.numbers.assign(count, info.min_value);
+                         v.numbers[0] = bad;
+                       }),
+                  info.id, "the element " + sdk::format_number(bad) + " for " + name)) {
             return f;
           }
         }
         // The declared default with every number moved to a bound is within bounds.
         if (!required && info.default_number_count > 0) {
           for (double good : {info.min_value, info.max_value}) {
-            if (Failure f = expect_accepted(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                              std::fill(v.numbers.begin(), v.numbers.end(), good);
-                                            }),
-                                            "the default of " + name + " at the bound " + sdk::format_number(good))) {
+            if (Failure f = expect_accepted(
+                    mcm,
+                    with(base, info.id,
+                         [&](ParamSet::Value& v) {
+                           std::fill(v.numbers.begin(), v.numbers.end(), good);
+                         }),
+                    "the default of " + name + " at the bound " + sdk::format_number(good))) {
               return f;
             }
           }
@@ -556,10 +597,11 @@ class PluginChecker {
       }
       case LIVE_PARAM_STRING_LIST:
         if (info.max_count < 1000000) {
-          if (Failure f = expect_refusal(mcm, with(base, info.id, [&](ParamSet::Value& v) {
-                                           v.texts.assign(info.max_count + 1, "x");
-                                         }),
-                                         info.id, "one entry more than the maximum for " + name)) {
+          if (Failure f = expect_refusal(
+                  mcm,
+                  with(base, info.id,
+                       [&](ParamSet::Value& v) { v.texts.assign(info.max_count + 1, "x"); }),
+                  info.id, "one entry more than the maximum for " + name)) {
             return f;
           }
         }
@@ -611,19 +653,27 @@ class PluginChecker {
 
 const char* signal_name(int signal) {
   switch (signal) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGABRT: return "SIGABRT";
-    case SIGBUS: return "SIGBUS";
-    case SIGFPE: return "SIGFPE";
-    case SIGILL: return "SIGILL";
-    case SIGKILL: return "SIGKILL";
-    default: return "a signal";
+    case SIGSEGV:
+      return "SIGSEGV";
+    case SIGABRT:
+      return "SIGABRT";
+    case SIGBUS:
+      return "SIGBUS";
+    case SIGFPE:
+      return "SIGFPE";
+    case SIGILL:
+      return "SIGILL";
+    case SIGKILL:
+      return "SIGKILL";
+    default:
+      return "a signal";
   }
 }
 
 }  // namespace
 
-ValidationReport validate_plugin(const std::filesystem::path& file, const ValidatorSettings& settings) {
+ValidationReport validate_plugin(const std::filesystem::path& file,
+                                 const ValidatorSettings& settings) {
   ValidationReport report;
   report.file = file;
   int pipe_fds[2];
@@ -684,8 +734,8 @@ ValidationReport validate_plugin(const std::filesystem::path& file, const Valida
         current.clear();
       } else if (line.rfind("FAIL ", 0) == 0) {
         const size_t tab = line.find('\t');
-        report.checks.push_back({line.substr(5, tab - 5), false,
-                                 tab == std::string::npos ? "" : line.substr(tab + 1)});
+        report.checks.push_back(
+            {line.substr(5, tab - 5), false, tab == std::string::npos ? "" : line.substr(tab + 1)});
         current.clear();
       }
     }
@@ -700,7 +750,8 @@ ValidationReport validate_plugin(const std::filesystem::path& file, const Valida
     report.abort_reason = "the plugin did not finish within " +
                           sdk::format_number(settings.timeout_seconds) + " s" + during;
   } else if (WIFSIGNALED(status)) {
-    report.abort_reason = std::string("the plugin crashed with ") + signal_name(WTERMSIG(status)) + during;
+    report.abort_reason =
+        std::string("the plugin crashed with ") + signal_name(WTERMSIG(status)) + during;
   } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
     report.abort_reason = "the plugin ended the process with exit code " +
                           std::to_string(WEXITSTATUS(status)) + during;

@@ -14,9 +14,15 @@ float WeightFunction::evaluate(double u) const {
   u = std::clamp(u, 0.0, 1.0);
   double w = 0.0;
   switch (shape) {
-    case LIVE_WEIGHT_CONSTANT: w = value; break;
-    case LIVE_WEIGHT_RISE: w = value * u; break;
-    case LIVE_WEIGHT_EASE_IN: w = value * u * u * (3.0 - 2.0 * u); break;
+    case LIVE_WEIGHT_CONSTANT:
+      w = value;
+      break;
+    case LIVE_WEIGHT_RISE:
+      w = value * u;
+      break;
+    case LIVE_WEIGHT_EASE_IN:
+      w = value * u * u * (3.0 - 2.0 * u);
+      break;
     case LIVE_WEIGHT_BELL: {
       const double s = std::sin(kPi * u);
       w = value * s * s;
@@ -34,7 +40,8 @@ float WeightFunction::evaluate(double u) const {
       }
       // Few keys (a hand-drawn curve): a linear walk is the fastest search.
       size_t i = 1;
-      while (keys[i].first < u) ++i;
+      while (keys[i].first < u)
+        ++i;
       const auto& [u0, w0] = keys[i - 1];
       const auto& [u1, w1] = keys[i];
       w = w0 + (w1 - w0) * (u - u0) / (u1 - u0);

@@ -37,9 +37,13 @@ constexpr live_plugin_descriptor kPluginDescriptor = {
     "org.live.pose", "Pose", "LIVE", "1.0.0",
     "Holds bones at a rotation, or moves them through keyed rotations."};
 
-glm::quat to_glm(const live_quat& q) { return glm::quat(q.w, q.x, q.y, q.z); }
+glm::quat to_glm(const live_quat& q) {
+  return glm::quat(q.w, q.x, q.y, q.z);
+}
 
-live_quat to_live(const glm::quat& q) { return live_quat{q.x, q.y, q.z, q.w}; }
+live_quat to_live(const glm::quat& q) {
+  return live_quat{q.x, q.y, q.z, q.w};
+}
 
 // The rotation of Euler angles in degrees, per axis.
 glm::quat rotation_from_degrees(const double* degrees, live::sdk::EulerOrder order) {
@@ -57,7 +61,8 @@ class PoseTask final : public live::sdk::Task {
   live_status evaluate(const live_eval_context& context, live_pose_view& pose,
                        live::sdk::Error&) override {
     const live_quat rotation = to_live(rotation_at(static_cast<float>(context.u)));
-    for (uint32_t i = 0; i < pose.bone_count; ++i) pose.rotations[i] = rotation;
+    for (uint32_t i = 0; i < pose.bone_count; ++i)
+      pose.rotations[i] = rotation;
     return LIVE_OK;
   }
 
@@ -69,7 +74,8 @@ class PoseTask final : public live::sdk::Task {
     // Time runs forward, so the segment is found from where the last frame left it: amortised
     // constant time. Moving back (a seek) restarts the walk.
     if (u < key_times_[cursor_]) cursor_ = 0;
-    while (u >= key_times_[cursor_ + 1]) ++cursor_;
+    while (u >= key_times_[cursor_ + 1])
+      ++cursor_;
     const float span = key_times_[cursor_ + 1] - key_times_[cursor_];
     const float t = span > 0 ? (u - key_times_[cursor_]) / span : 1.0f;
     // glm::slerp takes the shortest arc and falls back to a linear blend for tiny angles.
@@ -103,13 +109,14 @@ class PoseMcm final : public live::sdk::Mcm {
     for (uint32_t k = 0; k < keys.number_count / 4; ++k) {
       const double u = keys.numbers[4 * k];
       if (u < 0 || u > 1) {
-        return error.invalid_parameter(
-            "keys", "the key at index " + std::to_string(k) + ": expected u in [0, 1], found " +
-                        live::sdk::format_number(u));
+        return error.invalid_parameter("keys", "the key at index " + std::to_string(k) +
+                                                   ": expected u in [0, 1], found " +
+                                                   live::sdk::format_number(u));
       }
       if (k > 0 && u <= keys.numbers[4 * (k - 1)]) {
         return error.invalid_parameter(
-            "keys", "the key at index " + std::to_string(k) + ": expected u above the previous key's " +
+            "keys", "the key at index " + std::to_string(k) +
+                        ": expected u above the previous key's " +
                         live::sdk::format_number(keys.numbers[4 * (k - 1)]) + ", found " +
                         live::sdk::format_number(u));
       }

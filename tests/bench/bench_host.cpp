@@ -45,7 +45,8 @@ std::shared_ptr<const Skeleton> skeleton64() {
       parent = limb < 2 ? "b7" : "b0";
       for (int k = 0; k < 14; ++k, ++next) {
         const std::string name = numbered("b", next);
-        settings.bones.push_back({name, parent, {limb % 2 ? -0.05f : 0.05f, -0.05f, 0}, {1, 0, 0, 0}});
+        settings.bones.push_back(
+            {name, parent, {limb % 2 ? -0.05f : 0.05f, -0.05f, 0}, {1, 0, 0, 0}});
         parent = name;
       }
     }
@@ -56,18 +57,22 @@ std::shared_ptr<const Skeleton> skeleton64() {
 
 std::vector<std::string> bone_range(uint32_t first, uint32_t last) {
   std::vector<std::string> names;
-  for (uint32_t b = first; b <= last; ++b) names.push_back(numbered("b", b));
+  for (uint32_t b = first; b <= last; ++b)
+    names.push_back(numbered("b", b));
   return names;
 }
 
 // The four tasks: a low base over every bone, two medium tasks blended on bones 16-63, a high
 // task on bones 0-7. The base drives bones 8-15.
 std::vector<TaskSpec> four_tasks(const PluginRegistry& plugins) {
-  std::vector<TaskSpec> tasks = {
-      test::pose_task(plugins, "base", bone_range(0, 63), 0, kOpenEnd, LIVE_PRIORITY_LOW, {5, 0, 0}),
-      test::pose_task(plugins, "walk", bone_range(16, 63), 0, kOpenEnd, LIVE_PRIORITY_MEDIUM, {0, 30, 0}, 2),
-      test::pose_task(plugins, "wave", bone_range(16, 63), 0, kOpenEnd, LIVE_PRIORITY_MEDIUM, {20, 0, 10}, 3),
-      test::pose_task(plugins, "look", bone_range(0, 7), 0, kOpenEnd, LIVE_PRIORITY_HIGH, {0, 0, 15})};
+  std::vector<TaskSpec> tasks = {test::pose_task(plugins, "base", bone_range(0, 63), 0, kOpenEnd,
+                                                 LIVE_PRIORITY_LOW, {5, 0, 0}),
+                                 test::pose_task(plugins, "walk", bone_range(16, 63), 0, kOpenEnd,
+                                                 LIVE_PRIORITY_MEDIUM, {0, 30, 0}, 2),
+                                 test::pose_task(plugins, "wave", bone_range(16, 63), 0, kOpenEnd,
+                                                 LIVE_PRIORITY_MEDIUM, {20, 0, 10}, 3),
+                                 test::pose_task(plugins, "look", bone_range(0, 7), 0, kOpenEnd,
+                                                 LIVE_PRIORITY_HIGH, {0, 0, 15})};
   return tasks;
 }
 
@@ -96,9 +101,9 @@ Scene scene_of(int64_t characters) {
 }
 
 void per_character(benchmark::State& state, int64_t characters) {
-  state.counters["per_character"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * characters),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_character"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * characters),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_SessionStep(benchmark::State& state) {
@@ -154,10 +159,12 @@ struct JobWorld {
     std::vector<uint8_t> p;
     for (int t = 0; t < 4; ++t) {
       std::vector<uint32_t> b;
-      for (uint32_t i = ranges[t].first; i <= ranges[t].second; ++i) b.push_back(i);
+      for (uint32_t i = ranges[t].first; i <= ranges[t].second; ++i)
+        b.push_back(i);
       std::vector<live_quat> buffer;
       for (size_t i = 0; i < b.size(); ++i) {
-        buffer.push_back(normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
+        buffer.push_back(
+            normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
       }
       bones.push_back(std::move(b));
       buffers.push_back(std::move(buffer));
@@ -264,8 +271,10 @@ struct SlerpInputs {
     std::normal_distribution<float> normal;
     std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
     for (int i = 0; i < 1024; ++i) {
-      a.push_back(normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
-      b.push_back(normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
+      a.push_back(
+          normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
+      b.push_back(
+          normalize(live_quat{normal(random), normal(random), normal(random), normal(random)}));
       t.push_back(uniform(random));
     }
   }
@@ -274,7 +283,8 @@ struct SlerpInputs {
 void BM_SlerpHost(benchmark::State& state) {
   const SlerpInputs in;
   for (auto _ : state) {
-    for (size_t i = 0; i < in.a.size(); ++i) benchmark::DoNotOptimize(slerp(in.a[i], in.b[i], in.t[i]));
+    for (size_t i = 0; i < in.a.size(); ++i)
+      benchmark::DoNotOptimize(slerp(in.a[i], in.b[i], in.t[i]));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(in.a.size()));
 }

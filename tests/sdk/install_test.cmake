@@ -102,7 +102,7 @@ if(NOT EXISTS ${_plugin})
   fail("the example build made no ${_plugin}")
 endif()
 
-# 3. A plugin exports its entry and nothing else (DESIGN.md, "The SDK ABI").
+# 3. A plugin exports its entry and nothing else (docs/DESIGN.md, "The SDK ABI").
 foreach(library ${_plugin} ${_prefix}/lib/live/plugins/pose.so)
   run(nm ${LIVE_NM} -D --defined-only ${library})
   string(REPLACE "\n" ";" _lines "${nm_OUT}")

@@ -12,14 +12,26 @@
 
 namespace live::test {
 
-inline std::filesystem::path plugin_dir() { return LIVE_PLUGIN_DIR; }
-inline std::filesystem::path test_plugin_dir() { return LIVE_TEST_PLUGIN_DIR; }
-inline std::filesystem::path source_dir() { return LIVE_SOURCE_DIR; }
-inline std::filesystem::path data_dir() { return LIVE_TEST_DATA_DIR; }
-inline std::filesystem::path live_binary() { return LIVE_BINARY; }
+inline std::filesystem::path plugin_dir() {
+  return LIVE_PLUGIN_DIR;
+}
+inline std::filesystem::path test_plugin_dir() {
+  return LIVE_TEST_PLUGIN_DIR;
+}
+inline std::filesystem::path source_dir() {
+  return LIVE_SOURCE_DIR;
+}
+inline std::filesystem::path data_dir() {
+  return LIVE_TEST_DATA_DIR;
+}
+inline std::filesystem::path live_binary() {
+  return LIVE_BINARY;
+}
 
 // The plugins of plugins/, as built: the real ones, loaded at run time.
-inline void load_real_plugins(PluginRegistry& registry) { registry.load_path(plugin_dir(), true); }
+inline void load_real_plugins(PluginRegistry& registry) {
+  registry.load_path(plugin_dir(), true);
+}
 
 // The angle in radians of the rotation between two unit quaternions, accurate near zero (the
 // atan2 of the relative rotation, not the acos of a dot product).

@@ -38,10 +38,18 @@ void* counted_or_throw(std::size_t size, std::size_t alignment) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 constexpr std::size_t kDefault = alignof(std::max_align_t);
-void* operator new(std::size_t n) { return counted_or_throw(n, kDefault); }
-void* operator new[](std::size_t n) { return counted_or_throw(n, kDefault); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n, kDefault); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n, kDefault); }
+void* operator new(std::size_t n) {
+  return counted_or_throw(n, kDefault);
+}
+void* operator new[](std::size_t n) {
+  return counted_or_throw(n, kDefault);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n, kDefault);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n, kDefault);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   return counted_or_throw(n, static_cast<std::size_t>(a));
 }
@@ -54,18 +62,42 @@ void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noe
 void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return counted(n, static_cast<std::size_t>(a));
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
 #pragma GCC diagnostic pop
 
 namespace live {
@@ -82,14 +114,18 @@ TEST(NoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
     Session session(default_scene(), plugins, settings);
     // Every task starts in the first frame, so only frame 0 may allocate (start_task).
     TaskSpec base = test::pose_task(plugins, "base", {"all"}, 0, 20, LIVE_PRIORITY_LOW, {5, 10, 0});
-    TaskSpec a = test::pose_task(plugins, "a", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {0, 40, 0}, 2);
-    TaskSpec b = test::pose_task(plugins, "b", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {30, 0, 0}, 3);
+    TaskSpec a =
+        test::pose_task(plugins, "a", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {0, 40, 0}, 2);
+    TaskSpec b =
+        test::pose_task(plugins, "b", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {30, 0, 0}, 3);
     b.weight.shape = LIVE_WEIGHT_BELL;
     b.fade_in = 0.5;
-    TaskSpec cover = test::pose_task(plugins, "cover", {"all"}, 0, 3, LIVE_PRIORITY_HIGH, {0, 0, 20});
+    TaskSpec cover =
+        test::pose_task(plugins, "cover", {"all"}, 0, 3, LIVE_PRIORITY_HIGH, {0, 0, 20});
     cover.fade_in = 0.0;
     cover.fade_out = 1.0;  // base goes STANDBY -> RUN while this fades out, then cover ends
-    TaskSpec keyed = test::pose_task(plugins, "keyed", {"Head"}, 0, 8, LIVE_PRIORITY_HIGH, {0, 0, 0});
+    TaskSpec keyed =
+        test::pose_task(plugins, "keyed", {"Head"}, 0, 8, LIVE_PRIORITY_HIGH, {0, 0, 0});
     keyed.params.find("keys")->numbers = {0, 0, 0, 0, 0.5, 0, 60, 0, 1, 0, -60, 0};
     keyed.kill_at = 4.0;
     for (const TaskSpec* spec : {&base, &a, &b, &cover, &keyed}) {

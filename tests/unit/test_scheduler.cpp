@@ -46,7 +46,9 @@ class SchedulerTest : public ::testing::Test {
   const live_quat& rotation(const char* name) const {
     return session_->scheduler(0).pose().local_rotations[bone(name)];
   }
-  live_task_state state(TaskRef task) const { return session_->scheduler(task.character).task_state(task.task); }
+  live_task_state state(TaskRef task) const {
+    return session_->scheduler(task.character).task_state(task.task);
+  }
 
   // Steps until `time` (inclusive), calling `each` after every frame.
   template <class Each>
@@ -81,7 +83,8 @@ TEST_F(SchedulerTest, ReproducesFigure5OfThePaperExactly) {
     if (t >= 2 && t < 10) expected = ori1;
     if (t >= 10 && t < 20) expected = ori2;
     if (t >= 20 && t < 30) expected = both;
-    for (int k = 0; k < 3; ++k) ASSERT_NEAR(got[k], expected[k], 1e-4) << "t = " << t;
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(got[k], expected[k], 1e-4) << "t = " << t;
     if (t > 2.05 && t < 10) {
       EXPECT_EQ(state(t1), LIVE_TASK_RUN);
     }
@@ -119,10 +122,10 @@ TEST_F(SchedulerTest, EveryStateChangeIsAnEventAtItsFrame) {
   });
   using E = std::tuple<double, uint32_t, live_task_state, live_task_state>;
   const std::vector<E> expected = {
-      E{2.0, 0, LIVE_TASK_WAIT, LIVE_TASK_START},     E{2.1, 0, LIVE_TASK_START, LIVE_TASK_RUN},
-      E{10.0, 1, LIVE_TASK_WAIT, LIVE_TASK_START},    E{10.0, 0, LIVE_TASK_RUN, LIVE_TASK_STANDBY},
-      E{10.1, 1, LIVE_TASK_START, LIVE_TASK_RUN},     E{20.0, 1, LIVE_TASK_RUN, LIVE_TASK_KILL},
-      E{20.0, 0, LIVE_TASK_STANDBY, LIVE_TASK_RUN},   E{30.0, 0, LIVE_TASK_RUN, LIVE_TASK_KILL}};
+      E{2.0, 0, LIVE_TASK_WAIT, LIVE_TASK_START},   E{2.1, 0, LIVE_TASK_START, LIVE_TASK_RUN},
+      E{10.0, 1, LIVE_TASK_WAIT, LIVE_TASK_START},  E{10.0, 0, LIVE_TASK_RUN, LIVE_TASK_STANDBY},
+      E{10.1, 1, LIVE_TASK_START, LIVE_TASK_RUN},   E{20.0, 1, LIVE_TASK_RUN, LIVE_TASK_KILL},
+      E{20.0, 0, LIVE_TASK_STANDBY, LIVE_TASK_RUN}, E{30.0, 0, LIVE_TASK_RUN, LIVE_TASK_KILL}};
   ASSERT_EQ(events.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_NEAR(std::get<0>(events[i]), std::get<0>(expected[i]), 1e-9) << "event " << i;
@@ -138,7 +141,8 @@ TEST_F(SchedulerTest, QuaternionModeSlerpsTwoConcurrentTasksAtTheirWeightRatio) 
   add(pose("b", {"RightForeArm"}, 0, 10, LIVE_PRIORITY_MEDIUM, {30, 20, 0}, 3));
   run_until(5.0);
   const live_quat a = test::from_degrees(0, 80, 0), b = test::from_degrees(30, 20, 0);
-  const glm::dquat expected = glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), 0.6);
+  const glm::dquat expected =
+      glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), 0.6);
   const live_quat e{static_cast<float>(expected.x), static_cast<float>(expected.y),
                     static_cast<float>(expected.z), static_cast<float>(expected.w)};
   EXPECT_LT(test::angle_between(rotation("RightForeArm"), e), 2e-6);
@@ -218,12 +222,15 @@ TEST_F(SchedulerTest, KillInEveryState) {
   add(pose("cover", {"Chest"}, 0, 10, LIVE_PRIORITY_HIGH, {0, 30, 0}));
   std::map<uint32_t, std::vector<live_task_state>> seen;
   run_until(6.0, [&] {
-    for (const TaskEvent& e : session_->scheduler(0).events()) seen[e.task].push_back(e.to);
+    for (const TaskEvent& e : session_->scheduler(0).events())
+      seen[e.task].push_back(e.to);
   });
   EXPECT_EQ(seen[w.task], (std::vector<live_task_state>{LIVE_TASK_KILL}));
   EXPECT_EQ(seen[s.task], (std::vector<live_task_state>{LIVE_TASK_START, LIVE_TASK_KILL}));
-  EXPECT_EQ(seen[r.task], (std::vector<live_task_state>{LIVE_TASK_START, LIVE_TASK_RUN, LIVE_TASK_KILL}));
-  EXPECT_EQ(seen[h.task], (std::vector<live_task_state>{LIVE_TASK_START, LIVE_TASK_STANDBY, LIVE_TASK_KILL}));
+  EXPECT_EQ(seen[r.task],
+            (std::vector<live_task_state>{LIVE_TASK_START, LIVE_TASK_RUN, LIVE_TASK_KILL}));
+  EXPECT_EQ(seen[h.task],
+            (std::vector<live_task_state>{LIVE_TASK_START, LIVE_TASK_STANDBY, LIVE_TASK_KILL}));
   // A killed task no longer drives its bones: they are back at rest.
   EXPECT_EQ(rotation("Spine").w, 1.0f);
   EXPECT_EQ(rotation("Head").w, 1.0f);
@@ -323,7 +330,8 @@ TEST_F(SchedulerTest, TheSameInputsGiveTheSameOutputBitForBit) {
 
 TEST_F(SchedulerTest, TheClockIsFrameOverFps) {
   start(BlendMode::quaternion, 30.0);
-  for (int i = 0; i < 301; ++i) session_->step();
+  for (int i = 0; i < 301; ++i)
+    session_->step();
   EXPECT_EQ(session_->frame(), 300u);
   EXPECT_EQ(session_->time(), 10.0) << "exactly: computed, not accumulated";
 }

@@ -99,9 +99,10 @@ TEST(Skeleton, CViewPointsIntoTheSkeleton) {
 TEST(Humanoid, HasTheNamedBonesAndGroups) {
   const auto humanoid = builtin_humanoid();
   for (const char* name :
-       {"Hips", "Spine", "Chest", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm",
-        "LeftHand", "RightShoulder", "RightArm", "RightForeArm", "RightHand", "LeftUpLeg",
-        "LeftLeg", "LeftFoot", "LeftToe", "RightUpLeg", "RightLeg", "RightFoot", "RightToe"}) {
+       {"Hips",      "Spine",       "Chest",    "Neck",          "Head",     "LeftShoulder",
+        "LeftArm",   "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm",
+        "RightHand", "LeftUpLeg",   "LeftLeg",  "LeftFoot",      "LeftToe",  "RightUpLeg",
+        "RightLeg",  "RightFoot",   "RightToe"}) {
     EXPECT_TRUE(humanoid->find_bone(name).has_value()) << name;
   }
   EXPECT_EQ(humanoid->bone_count(), 21u);

@@ -75,8 +75,9 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             "tasks.json: tasks[0].end: expected an end after the start (5), found 1");
   EXPECT_EQ(refusal(one_task(R"("start": -1)")),
             "tasks.json: tasks[0].start: expected a number in [0, 1000000], found -1");
-  EXPECT_EQ(refusal(one_task(R"("weight": {"shape": "triangle"})")),
-            R"(tasks.json: tasks[0].weight.shape: expected constant, rise, ease_in, bell or keys, found "triangle")");
+  EXPECT_EQ(
+      refusal(one_task(R"("weight": {"shape": "triangle"})")),
+      R"(tasks.json: tasks[0].weight.shape: expected constant, rise, ease_in, bell or keys, found "triangle")");
   EXPECT_EQ(refusal(one_task(R"("priorty": "low")")),
             "tasks.json: tasks[0].priorty: unknown key; expected one of id, description, mcm, "
             "character, bones, start, end, priority, weight, fade_in, fade_out, kill_at, params");
@@ -126,8 +127,9 @@ TEST_F(TaskFileTest, AddingToASessionNamesTheRefusedField) {
   Session session(default_scene(), plugins_, SessionSettings{});
   auto added = add_tasks(session, file.value());
   ASSERT_FALSE(added);
-  EXPECT_EQ(added.error().message,
-            "tasks.json: tasks[1].bones[1]: expected a bone or group of 'humanoid', found \"Tail\"");
+  EXPECT_EQ(
+      added.error().message,
+      "tasks.json: tasks[1].bones[1]: expected a bone or group of 'humanoid', found \"Tail\"");
 
   auto keys = parse(one_task(R"("params": {"keys": [[0, 0, 0, 0], [0, 1, 1, 1]]}, "end": 4)"));
   ASSERT_TRUE(keys) << keys.error().message;

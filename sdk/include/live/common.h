@@ -35,7 +35,7 @@ enum {
   LIVE_ERROR_NOT_FOUND = 3,         /* an unknown id, bone, object or clip */
   LIVE_ERROR_UNSUPPORTED = 4,       /* the request is valid but this implementation cannot do it */
   LIVE_ERROR_FAILED = 5,            /* the operation ran and failed; the message says why */
-  LIVE_ERROR_INTERNAL = 6           /* a bug: an exception caught at the boundary, a broken invariant */
+  LIVE_ERROR_INTERNAL = 6 /* a bug: an exception caught at the boundary, a broken invariant */
 };
 
 /* Capacities of the fixed text fields below, terminating NUL included. */

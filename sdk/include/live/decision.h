@@ -22,16 +22,16 @@ extern "C" {
 
 /* A task a script asks for. Owned by the unit, valid during the add_task() call. */
 typedef struct live_task_request {
-  const char* id;        /* unique among the host's tasks; NULL lets the host choose one */
-  const char* mcm;       /* an MCM id */
-  const char* character; /* a character name; NULL for the first character */
+  const char* id;           /* unique among the host's tasks; NULL lets the host choose one */
+  const char* mcm;          /* an MCM id */
+  const char* character;    /* a character name; NULL for the first character */
   const char* const* bones; /* bone or group names */
   uint32_t bone_count;
-  double start;             /* seconds, relative to the order's `now` */
-  double end;               /* seconds, relative; HUGE_VAL when open */
-  const char* after;        /* the id of a task this one starts after (its start is then
-                               relative to that task's end), or NULL */
-  uint32_t priority;        /* a live_priority */
+  double start;      /* seconds, relative to the order's `now` */
+  double end;        /* seconds, relative; HUGE_VAL when open */
+  const char* after; /* the id of a task this one starts after (its start is then
+                        relative to that task's end), or NULL */
+  uint32_t priority; /* a live_priority */
   live_weight_function weight;
   double fade_in;
   double fade_out;
@@ -73,7 +73,7 @@ struct live_diagnostic_sink {
 
 typedef struct live_decision_descriptor {
   live_version abi_version;
-  const char* id;          /* "livescript", "lua" */
+  const char* id; /* "livescript", "lua" */
   const char* name;
   const char* vendor;
   const char* version;
@@ -101,8 +101,7 @@ struct live_decision_unit {
    * Returns LIVE_ERROR_NOT_FOUND when no loaded script understands the order. The unit bounds the
    * work one order may do and fails with a diagnostic instead of running on. */
   live_status (*handle_order)(const live_decision_unit* unit, const char* order, double now,
-                              const live_task_sink* tasks,
-                              const live_diagnostic_sink* diagnostics);
+                              const live_task_sink* tasks, const live_diagnostic_sink* diagnostics);
 };
 
 typedef struct live_decision_factory live_decision_factory;
@@ -112,9 +111,8 @@ struct live_decision_factory {
   const live_decision_descriptor* (*get_descriptor)(const live_decision_factory* factory,
                                                     uint32_t index);
   /* Returns NULL and fills `error` when the id is unknown. */
-  const live_decision_unit* (*create)(const live_decision_factory* factory,
-                                      const live_host* host, const char* unit_id,
-                                      live_error* error);
+  const live_decision_unit* (*create)(const live_decision_factory* factory, const live_host* host,
+                                      const char* unit_id, live_error* error);
 };
 
 #ifdef __cplusplus

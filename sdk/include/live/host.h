@@ -28,11 +28,11 @@ typedef enum live_shape {
 /* A named object of the scene ("red box", "chair"). */
 typedef struct live_scene_object {
   const char* name;
-  uint32_t shape;      /* a live_shape */
-  live_vec3 size;      /* metres, see live_shape */
-  float color[4];      /* linear RGBA in [0, 1] */
-  live_vec3 position;  /* world position of the object's centre */
-  live_quat rotation;  /* world orientation */
+  uint32_t shape;     /* a live_shape */
+  live_vec3 size;     /* metres, see live_shape */
+  float color[4];     /* linear RGBA in [0, 1] */
+  live_vec3 position; /* world position of the object's centre */
+  live_quat rotation; /* world orientation */
 } live_scene_object;
 
 /* The host clock. Fixed rate: time is frame / fps exactly, never an accumulated sum. */

@@ -37,8 +37,8 @@ typedef struct live_mcm_descriptor {
   const char* id;           /* the name tasks use ("pose", "playback"): [a-z0-9_.-]+, unique */
   const char* name;         /* for people: "Pose" */
   const char* vendor;
-  const char* version;      /* the MCM's own version, "1.2.0" */
-  const char* description;  /* one sentence */
+  const char* version;     /* the MCM's own version, "1.2.0" */
+  const char* description; /* one sentence */
   uint32_t param_count;
   const live_param_info* params; /* [param_count], ids unique */
 } live_mcm_descriptor;
@@ -99,8 +99,7 @@ struct live_mcm_factory {
    * `error` when the id is unknown or the character cannot be driven. `host` and `character` are
    * owned by the host and outlive the instance. */
   const live_mcm* (*create)(const live_mcm_factory* factory, const live_host* host,
-                            const char* mcm_id, const live_character* character,
-                            live_error* error);
+                            const char* mcm_id, const live_character* character, live_error* error);
 };
 
 #ifdef __cplusplus

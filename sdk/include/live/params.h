@@ -70,10 +70,10 @@ typedef struct live_param_info {
 
 /* One value. Only the fields of its type are meaningful. */
 typedef struct live_param_value {
-  const char* id; /* the declared id */
-  uint32_t type;  /* the declared live_param_type */
-  double number;  /* BOOL, INT, FLOAT */
-  const char* text; /* CHOICE, STRING; never NULL for those types */
+  const char* id;        /* the declared id */
+  uint32_t type;         /* the declared live_param_type */
+  double number;         /* BOOL, INT, FLOAT */
+  const char* text;      /* CHOICE, STRING; never NULL for those types */
   const double* numbers; /* FLOAT_ARRAY, flattened: number_count = elements * tuple_size */
   uint32_t number_count;
   const char* const* texts; /* STRING_LIST */

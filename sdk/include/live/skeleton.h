@@ -25,8 +25,8 @@ typedef struct live_bone_group {
  * as long as any MCM instance created for it. Readable from any thread. */
 typedef struct live_skeleton {
   uint32_t bone_count;
-  const char* const* bone_names;  /* [bone_count], unique */
-  const int32_t* parents;         /* [bone_count], -1 for the root */
+  const char* const* bone_names;   /* [bone_count], unique */
+  const int32_t* parents;          /* [bone_count], -1 for the root */
   const live_quat* rest_rotations; /* [bone_count], local */
   const live_vec3* rest_offsets;   /* [bone_count], metres, in the parent's frame */
   uint32_t group_count;

@@ -54,8 +54,8 @@ typedef enum live_weight_shape {
 } live_weight_shape;
 
 typedef struct live_weight_function {
-  uint32_t shape; /* a live_weight_shape */
-  double value;   /* the scale of CONSTANT, RISE, EASE_IN and BELL */
+  uint32_t shape;     /* a live_weight_shape */
+  double value;       /* the scale of CONSTANT, RISE, EASE_IN and BELL */
   const double* keys; /* KEYS: key_count pairs (u, weight), u ascending; owned by the caller */
   uint32_t key_count;
 } live_weight_function;

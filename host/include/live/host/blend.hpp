@@ -1,6 +1,6 @@
 // The blending layer: which tasks win each bone, and how their outputs combine.
 //
-// Per bone, each frame (DESIGN.md, "Blending"): the tasks that drive the bone are grouped by
+// Per bone, each frame (docs/DESIGN.md, "Blending"): the tasks that drive the bone are grouped by
 // priority; a level whose tasks are fully faded in hides every level below it; within a level,
 // one task passes through and several are averaged by weight; a level that is fading in moves the
 // bone from the result below it towards its own result by its fade.
@@ -32,12 +32,12 @@ const char* blend_mode_name(BlendMode mode);
 
 // One task as the jobs see it in one frame.
 struct TaskFrame {
-  uint8_t priority = 0;  // a live_priority
-  bool active = false;   // started and not ended: it may drive its bones
-  float fade = 1.0f;     // coverage in [0, 1] from its fade-in and fade-out
-  float weight = 1.0f;   // its weight function at this frame
-  const live_quat* rotations = nullptr;           // its pose buffer, one entry per task bone
-  const glm::vec3* root_translation = nullptr;    // set when the task drives bone 0
+  uint8_t priority = 0;                         // a live_priority
+  bool active = false;                          // started and not ended: it may drive its bones
+  float fade = 1.0f;                            // coverage in [0, 1] from its fade-in and fade-out
+  float weight = 1.0f;                          // its weight function at this frame
+  const live_quat* rotations = nullptr;         // its pose buffer, one entry per task bone
+  const glm::vec3* root_translation = nullptr;  // set when the task drives bone 0
 };
 
 // For each bone, the tasks that drive it and where the bone sits in each task's buffer, in
@@ -47,7 +47,8 @@ struct BoneTaskMap {
     uint32_t task;  // index into the TaskFrame span
     uint32_t slot;  // index of the bone in that task's buffer
   };
-  std::vector<uint32_t> offsets;  // [bone_count + 1]: entries of bone b are [offsets[b], offsets[b+1])
+  std::vector<uint32_t>
+      offsets;  // [bone_count + 1]: entries of bone b are [offsets[b], offsets[b+1])
   std::vector<Entry> entries;
   uint32_t task_count = 0;  // the tasks it was built for: entries refer to [0, task_count)
 
@@ -81,9 +82,9 @@ struct BlendScratch {
   uint32_t capacity() const { return static_cast<uint32_t>(bones.size()); }
 
   std::vector<uint32_t> bones;
-  std::vector<float> from[4];  // x, y, z, w of the first input
-  std::vector<float> to[4];    // of the second
-  std::vector<float> t;        // the second's share of the weight
+  std::vector<float> from[4];               // x, y, z, w of the first input
+  std::vector<float> to[4];                 // of the second
+  std::vector<float> t;                     // the second's share of the weight
   std::vector<float> from_share, to_share;  // the slerp's coefficients
 };
 
@@ -98,7 +99,7 @@ struct BlendJob {
 
   BlendScratch* scratch = nullptr;  // working memory, capacity >= bone_count
 
-  std::span<live_quat> rotations;  // out, [bone_count]
+  std::span<live_quat> rotations;         // out, [bone_count]
   glm::vec3* root_translation = nullptr;  // out
 
   bool validate() const;

@@ -9,10 +9,18 @@
 
 namespace live {
 
-inline glm::quat to_glm(const live_quat& q) { return glm::quat(q.w, q.x, q.y, q.z); }
-inline live_quat to_live(const glm::quat& q) { return live_quat{q.x, q.y, q.z, q.w}; }
-inline glm::vec3 to_glm(const live_vec3& v) { return glm::vec3(v.x, v.y, v.z); }
-inline live_vec3 to_live(const glm::vec3& v) { return live_vec3{v.x, v.y, v.z}; }
+inline glm::quat to_glm(const live_quat& q) {
+  return glm::quat(q.w, q.x, q.y, q.z);
+}
+inline live_quat to_live(const glm::quat& q) {
+  return live_quat{q.x, q.y, q.z, q.w};
+}
+inline glm::vec3 to_glm(const live_vec3& v) {
+  return glm::vec3(v.x, v.y, v.z);
+}
+inline live_vec3 to_live(const glm::vec3& v) {
+  return live_vec3{v.x, v.y, v.z};
+}
 
 inline constexpr live_quat kIdentityQuat = {0.0f, 0.0f, 0.0f, 1.0f};
 

@@ -10,8 +10,8 @@
 #include <live/entry.h>
 #include <live/mcm.h>
 
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>

@@ -41,7 +41,9 @@ class [[nodiscard]] Result {
 // For operations that return nothing but may fail.
 struct Done {};
 using Status = Result<Done>;
-inline Status success() { return Done{}; }
+inline Status success() {
+  return Done{};
+}
 
 }  // namespace live
 

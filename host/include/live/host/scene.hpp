@@ -21,7 +21,7 @@ struct SceneCharacter {
   std::string name;
   std::string model;  // "builtin:humanoid"
   std::shared_ptr<const Skeleton> skeleton;
-  glm::vec3 position{0.0f};  // where it stands on the ground
+  glm::vec3 position{0.0f};               // where it stands on the ground
   glm::vec3 rest_root_translation{0.0f};  // where its bone 0 stands at rest, in the world
 };
 

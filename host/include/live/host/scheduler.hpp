@@ -23,6 +23,11 @@
 
 namespace live {
 
+// How much of a task shows at `time`, in [0, 1]: its fade-in from `start` and its fade-out to
+// `end` (its end, or a kill plus its fade-out). The ramps follow a smoothstep, so that a bone's
+// angular velocity is continuous at both ends of a fade instead of jumping.
+float fade_factor(double time, double start, double end, double fade_in, double fade_out);
+
 struct TaskEvent {
   uint64_t frame = 0;
   double time = 0.0;
@@ -47,7 +52,7 @@ class Scheduler {
  public:
   struct Settings {
     std::shared_ptr<const Skeleton> skeleton;
-    uint32_t character_index = 0;          // what the host services call this character
+    uint32_t character_index = 0;           // what the host services call this character
     glm::vec3 rest_root_translation{0.0f};  // where bone 0 stands when no task moves it
     BlendMode blend_mode = BlendMode::quaternion;
     EulerOrder euler_order = EulerOrder::XYZ;

@@ -24,7 +24,7 @@ class Skeleton;
 
 struct BoneSettings {
   std::string name;
-  std::string parent;  // empty for the root, which must come first
+  std::string parent;      // empty for the root, which must come first
   glm::vec3 offset{0.0f};  // from the parent's joint, in the parent's frame, metres
   glm::quat rest_rotation{1.0f, 0.0f, 0.0f, 0.0f};  // local
 };
@@ -35,8 +35,8 @@ struct BoneGroupSettings {
 };
 
 struct SkeletonSettings {
-  std::vector<BoneSettings> bones;       // parents before children
-  std::vector<BoneGroupSettings> groups; // "all" is added unless given
+  std::vector<BoneSettings> bones;        // parents before children
+  std::vector<BoneGroupSettings> groups;  // "all" is added unless given
 
   Result<std::shared_ptr<const Skeleton>> create() const;
 };

@@ -19,8 +19,8 @@ inline constexpr double kOpenEnd = std::numeric_limits<double>::infinity();
 
 struct TaskSpec {
   std::string id;
-  std::string mcm;        // the MCM's id
-  std::string character;  // empty: the scene's first character
+  std::string mcm;                 // the MCM's id
+  std::string character;           // empty: the scene's first character
   std::vector<std::string> bones;  // bone and group names
   double start = 0.0;
   double end = kOpenEnd;

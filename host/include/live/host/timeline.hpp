@@ -27,6 +27,7 @@ struct TaskTimeline {
   WeightFunction weight;
   double fade_in = 0.0;
   double fade_out = 0.0;
+  double kill_at = 0.0;  // +infinity when no kill command is planned
   std::vector<StateInterval> states;
   std::string error;
 };

@@ -31,7 +31,8 @@ struct ValidatorSettings {
   double timeout_seconds = 60;  // for the whole validation
 };
 
-ValidationReport validate_plugin(const std::filesystem::path& file, const ValidatorSettings& settings);
+ValidationReport validate_plugin(const std::filesystem::path& file,
+                                 const ValidatorSettings& settings);
 
 }  // namespace live
 

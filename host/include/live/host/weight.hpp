@@ -1,4 +1,4 @@
-// Weight functions of normalised task time u in [0, 1] (DESIGN.md, "Tasks").
+// Weight functions of normalised task time u in [0, 1] (docs/DESIGN.md, "Tasks").
 #ifndef LIVE_HOST_WEIGHT_HPP
 #define LIVE_HOST_WEIGHT_HPP
 
@@ -13,7 +13,7 @@ namespace live {
 
 struct WeightFunction {
   live_weight_shape shape = LIVE_WEIGHT_CONSTANT;
-  double value = 1.0;  // the scale of constant, rise, ease_in and bell
+  double value = 1.0;                           // the scale of constant, rise, ease_in and bell
   std::vector<std::pair<double, double>> keys;  // (u, weight), u ascending, for keys
 
   // The weight at u (clamped to [0, 1]); never negative.

@@ -36,7 +36,8 @@ inline const char* euler_order_name(EulerOrder order) {
 // The axes of an order, outermost first: XYZ gives {0, 1, 2}, ZYX gives {2, 1, 0}.
 inline void euler_order_axes(EulerOrder order, int axes[3]) {
   const char* name = euler_order_name(order);
-  for (int i = 0; i < 3; ++i) axes[i] = name[i] - 'X';
+  for (int i = 0; i < 3; ++i)
+    axes[i] = name[i] - 'X';
 }
 
 // The unit quaternion of Euler angles in radians, computed in double precision.

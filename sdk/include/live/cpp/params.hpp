@@ -27,14 +27,22 @@ inline live_status fail(live_error* error, live_status status, const char* param
 
 inline const char* param_type_name(uint32_t type) {
   switch (type) {
-    case LIVE_PARAM_BOOL: return "a boolean";
-    case LIVE_PARAM_INT: return "a whole number";
-    case LIVE_PARAM_FLOAT: return "a number";
-    case LIVE_PARAM_CHOICE: return "one of the choices";
-    case LIVE_PARAM_STRING: return "a text";
-    case LIVE_PARAM_FLOAT_ARRAY: return "an array of numbers";
-    case LIVE_PARAM_STRING_LIST: return "a list of texts";
-    default: return "an unknown type";
+    case LIVE_PARAM_BOOL:
+      return "a boolean";
+    case LIVE_PARAM_INT:
+      return "a whole number";
+    case LIVE_PARAM_FLOAT:
+      return "a number";
+    case LIVE_PARAM_CHOICE:
+      return "one of the choices";
+    case LIVE_PARAM_STRING:
+      return "a text";
+    case LIVE_PARAM_FLOAT_ARRAY:
+      return "an array of numbers";
+    case LIVE_PARAM_STRING_LIST:
+      return "a list of texts";
+    default:
+      return "an unknown type";
   }
 }
 
@@ -79,10 +87,10 @@ inline bool is_choice(const live_param_info& info, const char* text) {
 // What a FLOAT_ARRAY takes, in words: "3 numbers", "0 to 8 elements of 4 numbers".
 inline std::string describe_array_shape(const live_param_info& info) {
   const uint32_t tuple = info.tuple_size == 0 ? 1 : info.tuple_size;
-  const std::string count = info.min_count == info.max_count
-                                ? std::to_string(info.min_count)
-                                : std::to_string(info.min_count) + " to " +
-                                      std::to_string(info.max_count);
+  const std::string count =
+      info.min_count == info.max_count
+          ? std::to_string(info.min_count)
+          : std::to_string(info.min_count) + " to " + std::to_string(info.max_count);
   if (tuple == 1) return count + " numbers";
   if (info.max_count == 1 && info.min_count == 1) return std::to_string(tuple) + " numbers";
   return count + " elements of " + std::to_string(tuple) + " numbers";
@@ -202,8 +210,9 @@ inline live_status check_param_set(const live_param_info* infos, uint32_t info_c
 // passes its own check. Used by the validator and by the host when it loads a plugin.
 inline live_status check_param_info(const live_param_info& info, live_error* error) {
   auto refuse = [&](const std::string& why) {
-    return fail(error, LIVE_ERROR_INVALID_PARAMETER, info.id,
-                std::string("parameter '") + (info.id != nullptr ? info.id : "(null)") + "': " + why);
+    return fail(
+        error, LIVE_ERROR_INVALID_PARAMETER, info.id,
+        std::string("parameter '") + (info.id != nullptr ? info.id : "(null)") + "': " + why);
   };
   if (info.id == nullptr || info.id[0] == '\0') return refuse("has no id");
   for (const char* c = info.id; *c != '\0'; ++c) {
@@ -309,9 +318,8 @@ constexpr live_param_info text(const char* id, const char* name, const char* des
 // max_count elements, each number within [min_value, max_value].
 constexpr live_param_info numbers(const char* id, const char* name, const char* description,
                                   uint32_t tuple_size, uint32_t min_count, uint32_t max_count,
-                                  double min_value, double max_value,
-                                  const double* default_numbers, uint32_t default_number_count,
-                                  const char* unit) {
+                                  double min_value, double max_value, const double* default_numbers,
+                                  uint32_t default_number_count, const char* unit) {
   live_param_info info{};
   info.id = id;
   info.name = name;

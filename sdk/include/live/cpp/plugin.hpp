@@ -19,8 +19,8 @@
 
 #include <cstring>
 #include <exception>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "../live.h"
@@ -143,9 +143,7 @@ struct Instance {
   live_mcm c_mcm;
   std::unique_ptr<McmT> impl;
 
-  static McmT& self(const live_mcm* mcm) {
-    return *static_cast<Instance*>(mcm->mcm_data)->impl;
-  }
+  static McmT& self(const live_mcm* mcm) { return *static_cast<Instance*>(mcm->mcm_data)->impl; }
 
   static void destroy(const live_mcm* mcm) { delete static_cast<Instance*>(mcm->mcm_data); }
 
@@ -244,10 +242,9 @@ struct Instance {
   static const live_mcm* create(const live_host* host, const live_character& character) {
     auto instance = std::make_unique<Instance>();
     instance->impl = std::make_unique<McmT>(Host(host), character);
-    instance->c_mcm = live_mcm{&McmT::descriptor(), instance.get(), &destroy,
-                               &get_extension,       &validate_task, &start_task,
-                               &evaluate,            &standby,       &resume,
-                               &end_task};
+    instance->c_mcm =
+        live_mcm{&McmT::descriptor(), instance.get(), &destroy, &get_extension, &validate_task,
+                 &start_task,         &evaluate,      &standby, &resume,        &end_task};
     return &instance.release()->c_mcm;
   }
 };
@@ -262,9 +259,8 @@ struct McmFactory {
     return index < sizeof...(McmTs) ? descriptors[index] : nullptr;
   }
 
-  static const live_mcm* create(const live_mcm_factory*, const live_host* host,
-                                const char* mcm_id, const live_character* character,
-                                live_error* error) {
+  static const live_mcm* create(const live_mcm_factory*, const live_host* host, const char* mcm_id,
+                                const live_character* character, live_error* error) {
     if (mcm_id == nullptr || character == nullptr || character->skeleton == nullptr) {
       fail(error, LIVE_ERROR_INVALID_ARGUMENT, nullptr, "no MCM id or character was given");
       return nullptr;
@@ -317,17 +313,17 @@ template <uint32_t N>
 constexpr live_mcm_descriptor mcm_descriptor(const char* id, const char* name, const char* vendor,
                                              const char* version, const char* description,
                                              const live_param_info (&params)[N]) {
-  return live_mcm_descriptor{LIVE_ABI_VERSION_INIT, id, name, vendor, version, description, N,
-                             params};
+  return live_mcm_descriptor{LIVE_ABI_VERSION_INIT, id, name,  vendor, version,
+                             description,           N,  params};
 }
 
 }  // namespace live::sdk
 
 // Defines the plugin's entry symbol, offering the listed MCM classes. Use once per library.
-#define LIVE_SDK_PLUGIN(PLUGIN_DESCRIPTOR, ...)                                     \
-  LIVE_DEFINE_ENTRY = {LIVE_ABI_VERSION_INIT, &(PLUGIN_DESCRIPTOR),                \
-                       &::live::sdk::detail::Entry<__VA_ARGS__>::init,            \
-                       &::live::sdk::detail::Entry<__VA_ARGS__>::deinit,          \
+#define LIVE_SDK_PLUGIN(PLUGIN_DESCRIPTOR, ...)                          \
+  LIVE_DEFINE_ENTRY = {LIVE_ABI_VERSION_INIT, &(PLUGIN_DESCRIPTOR),      \
+                       &::live::sdk::detail::Entry<__VA_ARGS__>::init,   \
+                       &::live::sdk::detail::Entry<__VA_ARGS__>::deinit, \
                        &::live::sdk::detail::Entry<__VA_ARGS__>::get_factory}
 
 #endif  // LIVE_CPP_PLUGIN_HPP
