@@ -26,20 +26,20 @@ set(_libs ${CMAKE_CURRENT_SOURCE_DIR}/libs)
 live_add_test_plugin(good_c SOURCES ${_libs}/good_c.c)
 target_link_libraries(live_test_plugin_good_c PRIVATE m)
 live_add_test_plugin(accepts_anything SOURCES ${_libs}/accepts_anything.c)
-live_add_test_plugin(abi_major_2 SOURCES ${_libs}/stub_plugin.c
-  DEFINITIONS STUB_NAME="abi_major_2" STUB_ABI_MAJOR=2)
-live_add_test_plugin(init_refuses SOURCES ${_libs}/stub_plugin.c
-  DEFINITIONS STUB_NAME="init_refuses" STUB_INIT_REFUSES)
+live_add_test_plugin(abi_major_2 SOURCES ${_libs}/variant_plugin.c
+  DEFINITIONS VARIANT_NAME="abi_major_2" VARIANT_ABI_MAJOR=2)
+live_add_test_plugin(init_refuses SOURCES ${_libs}/variant_plugin.c
+  DEFINITIONS VARIANT_NAME="init_refuses" VARIANT_INIT_REFUSES)
 foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
   target_compile_options(live_test_plugin_${_c_plugin} PRIVATE -Wpedantic -Wstrict-prototypes)
 endforeach()
 
 # Not through live_add_plugin(): the point is a library that misses the rule. It defines
 # live_plugin_entry with hidden visibility, so the symbol is in the file but not exported.
-add_library(live_test_plugin_no_entry MODULE ${_libs}/stub_plugin.c)
+add_library(live_test_plugin_no_entry MODULE ${_libs}/variant_plugin.c)
 target_link_libraries(live_test_plugin_no_entry PRIVATE LiveSDK::sdk)
 target_compile_definitions(live_test_plugin_no_entry PRIVATE
-  STUB_NAME="no_entry" STUB_HIDDEN_ENTRY)
+  VARIANT_NAME="no_entry" VARIANT_HIDDEN_ENTRY)
 target_compile_options(live_test_plugin_no_entry PRIVATE -Wpedantic -Wstrict-prototypes)
 set_target_properties(live_test_plugin_no_entry PROPERTIES
   PREFIX ""

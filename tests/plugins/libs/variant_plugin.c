@@ -1,12 +1,13 @@
 /* A minimal plugin in C with one MCM that holds its bones at rest, built several times with one
  * rule broken per build, so that the broken rule is the only reason the host has to refuse it:
  *
- *   STUB_ABI_MAJOR=2     the entry claims another ABI major;
- *   STUB_INIT_REFUSES    init() returns false;
- *   STUB_HIDDEN_ENTRY    the entry is defined but not exported (no LIVE_EXPORT, hidden
+ *   VARIANT_ABI_MAJOR=2     the entry claims another ABI major;
+ *   VARIANT_INIT_REFUSES    init() returns false;
+ *   VARIANT_HIDDEN_ENTRY    the entry is defined but not exported (no LIVE_EXPORT, hidden
  *                        visibility): a plugin author's likeliest way to lose the symbol.
  *
- * STUB_NAME names the build: the plugin id is "org.live.test.<STUB_NAME>", the MCM id STUB_NAME.
+ * VARIANT_NAME names the build: the plugin id is "org.live.test.<VARIANT_NAME>", the MCM id
+ * VARIANT_NAME.
  */
 #include <live/live.h>
 
@@ -14,21 +15,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef STUB_NAME
-#error "STUB_NAME must name the build"
+#ifndef VARIANT_NAME
+#error "VARIANT_NAME must name the build"
 #endif
-#ifndef STUB_ABI_MAJOR
-#define STUB_ABI_MAJOR LIVE_ABI_VERSION_MAJOR
+#ifndef VARIANT_ABI_MAJOR
+#define VARIANT_ABI_MAJOR LIVE_ABI_VERSION_MAJOR
 #endif
 
 static const live_plugin_descriptor kPluginDescriptor = {
-    "org.live.test." STUB_NAME, "Stub " STUB_NAME, "LIVE tests", "1.0.0",
+    "org.live.test." VARIANT_NAME, "Variant " VARIANT_NAME, "LIVE tests", "1.0.0",
     "A minimal plugin with one rule broken on purpose."};
 
 static const live_mcm_descriptor kMcmDescriptor = {
-    {STUB_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
-    STUB_NAME,
-    "Stub",
+    {VARIANT_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    VARIANT_NAME,
+    "Variant",
     "LIVE tests",
     "1.0.0",
     "Leaves its bones where they are.",
@@ -115,7 +116,7 @@ static const live_mcm* create(const live_mcm_factory* factory, const live_host* 
   (void)factory;
   (void)host;
   (void)character;
-  if (mcm_id == NULL || strcmp(mcm_id, STUB_NAME) != 0) {
+  if (mcm_id == NULL || strcmp(mcm_id, VARIANT_NAME) != 0) {
     fail(error, LIVE_ERROR_NOT_FOUND, "this plugin has no such MCM");
     return NULL;
   }
@@ -134,7 +135,7 @@ static bool initialised = false;
 
 static bool init(const char* plugin_path) {
   (void)plugin_path;
-#ifdef STUB_INIT_REFUSES
+#ifdef VARIANT_INIT_REFUSES
   return false;
 #else
   initialised = true;
@@ -151,7 +152,7 @@ static const void* get_factory(const char* factory_id) {
   return strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0 ? &kFactory : NULL;
 }
 
-#ifdef STUB_HIDDEN_ENTRY
+#ifdef VARIANT_HIDDEN_ENTRY
 /* What LIVE_DEFINE_ENTRY would give, minus LIVE_EXPORT. Another function is exported instead,
  * so that a test can tell "exports the wrong symbol" from "exports nothing at all". */
 LIVE_EXPORT int live_test_not_an_entry(void) {
@@ -161,7 +162,7 @@ const live_entry live_plugin_entry = {
 #else
 LIVE_DEFINE_ENTRY = {
 #endif
-    {STUB_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    {VARIANT_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
     &kPluginDescriptor,
     init,
     deinit,
