@@ -24,6 +24,11 @@ inline bool is_unit_quaternion(live_quat& q) {
 
 }  // namespace
 
+double normalised_time(const TaskSpec& spec, double time) {
+  if (!std::isfinite(spec.end)) return 0.0;
+  return std::clamp((time - spec.start) / (spec.end - spec.start), 0.0, 1.0);
+}
+
 float fade_factor(double time, double start, double end, double fade_in, double fade_out) {
   const float in = fade_in > 0.0 ? smooth_ramp((time - start) / fade_in) : 1.0f;
   const float out =
@@ -127,10 +132,7 @@ live_eval_context Scheduler::context(const Slot& slot, uint64_t frame, double ti
   context.time = time;
   context.dt = dt;
   context.task_time = std::max(0.0, time - slot.spec.start);
-  context.u =
-      std::isfinite(slot.spec.end)
-          ? std::clamp((time - slot.spec.start) / (slot.spec.end - slot.spec.start), 0.0, 1.0)
-          : 0.0;
+  context.u = normalised_time(slot.spec, time);
   return context;
 }
 
@@ -208,7 +210,7 @@ void Scheduler::update_states(uint64_t frame, double time, double dt) {
     task_frame.active = true;
     task_frame.fade =
         fade_factor(time, slot.spec.start, slot.end_time, slot.spec.fade_in, slot.spec.fade_out);
-    task_frame.weight = slot.spec.weight.evaluate(context(slot, frame, time, dt).u);
+    task_frame.weight = slot.spec.weight.evaluate(normalised_time(slot.spec, time));
   }
 }
 
@@ -276,11 +278,14 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
     // comes with the next frame.
     const bool start_frame = slot.state == LIVE_TASK_START && slot.start_frame == frame;
     if (start_frame) continue;
-    const live_eval_context ctx = context(slot, frame, time, dt);
     if (drives_[i] && slot.state != LIVE_TASK_RUN) {
-      if (slot.state == LIVE_TASK_STANDBY) slot.mcm->resume(slot.mcm, slot.task_data, &ctx);
+      if (slot.state == LIVE_TASK_STANDBY) {
+        const live_eval_context ctx = context(slot, frame, time, dt);
+        slot.mcm->resume(slot.mcm, slot.task_data, &ctx);
+      }
       change_state(i, LIVE_TASK_RUN, frame, time);
     } else if (!drives_[i] && slot.state != LIVE_TASK_STANDBY) {
+      const live_eval_context ctx = context(slot, frame, time, dt);
       slot.mcm->standby(slot.mcm, slot.task_data, &ctx);
       change_state(i, LIVE_TASK_STANDBY, frame, time);
     }

@@ -208,12 +208,6 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
   return resolved;
 }
 
-Status Session::check_task(const TaskSpec& spec) {
-  auto resolved = resolve(spec);
-  if (!resolved) return resolved.error();
-  return success();
-}
-
 Result<TaskRef> Session::add_task(const TaskSpec& spec) {
   auto resolved = resolve(spec);
   if (!resolved) return resolved.error();

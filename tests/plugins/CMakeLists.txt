@@ -21,25 +21,30 @@ endfunction()
 
 set(_libs ${CMAKE_CURRENT_SOURCE_DIR}/libs)
 
-# Written in plain C against the C headers alone. -Wpedantic keeps them honest C, so that they
-# prove the ABI needs no C++.
+# good_c.c, a sound plugin in plain C against the C headers alone, and the same file built once
+# per rule broken on purpose. -Wpedantic keeps it honest C, so that it proves the ABI needs no
+# C++.
 live_add_test_plugin(good_c SOURCES ${_libs}/good_c.c)
-target_link_libraries(live_test_plugin_good_c PRIVATE m)
-live_add_test_plugin(accepts_anything SOURCES ${_libs}/accepts_anything.c)
-live_add_test_plugin(abi_major_2 SOURCES ${_libs}/variant_plugin.c
-  DEFINITIONS VARIANT_NAME="abi_major_2" VARIANT_ABI_MAJOR=2)
-live_add_test_plugin(init_refuses SOURCES ${_libs}/variant_plugin.c
-  DEFINITIONS VARIANT_NAME="init_refuses" VARIANT_INIT_REFUSES)
+live_add_test_plugin(accepts_anything SOURCES ${_libs}/good_c.c
+  DEFINITIONS C_PLUGIN_NAME="accepts_anything" C_PLUGIN_ID="org.live.test.accepts-anything"
+              C_PLUGIN_TRUSTS_PARAMETERS)
+live_add_test_plugin(abi_major_2 SOURCES ${_libs}/good_c.c
+  DEFINITIONS C_PLUGIN_NAME="abi_major_2" C_PLUGIN_ID="org.live.test.abi_major_2"
+              C_PLUGIN_ABI_MAJOR=2)
+live_add_test_plugin(init_refuses SOURCES ${_libs}/good_c.c
+  DEFINITIONS C_PLUGIN_NAME="init_refuses" C_PLUGIN_ID="org.live.test.init_refuses"
+              C_PLUGIN_INIT_REFUSES)
 foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
   target_compile_options(live_test_plugin_${_c_plugin} PRIVATE -Wpedantic -Wstrict-prototypes)
+  target_link_libraries(live_test_plugin_${_c_plugin} PRIVATE m)
 endforeach()
 
 # Not through live_add_plugin(): the point is a library that misses the rule. It defines
 # live_plugin_entry with hidden visibility, so the symbol is in the file but not exported.
-add_library(live_test_plugin_no_entry MODULE ${_libs}/variant_plugin.c)
-target_link_libraries(live_test_plugin_no_entry PRIVATE LiveSDK::sdk)
+add_library(live_test_plugin_no_entry MODULE ${_libs}/good_c.c)
+target_link_libraries(live_test_plugin_no_entry PRIVATE LiveSDK::sdk m)
 target_compile_definitions(live_test_plugin_no_entry PRIVATE
-  VARIANT_NAME="no_entry" VARIANT_HIDDEN_ENTRY)
+  C_PLUGIN_NAME="no_entry" C_PLUGIN_ID="org.live.test.no_entry" C_PLUGIN_HIDDEN_ENTRY)
 target_compile_options(live_test_plugin_no_entry PRIVATE -Wpedantic -Wstrict-prototypes)
 set_target_properties(live_test_plugin_no_entry PROPERTIES
   PREFIX ""

@@ -144,10 +144,12 @@ INSTANTIATE_TEST_SUITE_P(
     TestPlugins, PluginValidatorFails,
     testing::Values(
         FailingCase{"accepts_anything",
-                    {{"  FAIL accepts_anything: parameter speed: a value of the wrong type for "
-                      "'speed' was accepted by validate_task"},
-                     {"  FAIL accepts_anything: parameter style: a value of the wrong type for "
-                      "'style' was accepted by validate_task"},
+                    {{"  FAIL accepts_anything: parameter angle_deg: a value of the wrong type "
+                      "for 'angle_deg' was accepted by validate_task"},
+                     {"  FAIL accepts_anything: parameter axis: a value of the wrong type for "
+                      "'axis' was accepted by validate_task"},
+                     {"  FAIL accepts_anything: parameter mirror: a value of the wrong type for "
+                      "'mirror' was accepted by validate_task"},
                      {"  FAIL accepts_anything: malformed-sets: a set missing its last value was "
                       "accepted"}}},
         FailingCase{"nan_in_evaluate",

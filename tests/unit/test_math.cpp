@@ -1,8 +1,9 @@
-// The blending layer's slerp (Eberly's polynomial form) against GLM's trigonometric one.
+// Slerps: the blending layer's batched one against an exact slerp, and the scalar one's contract.
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "live/host/blend.hpp"
 #include "live/host/math.hpp"
 #include "live_test.hpp"
 
@@ -14,26 +15,41 @@ live_quat random_unit(std::mt19937& random) {
   return normalize(live_quat{normal(random), normal(random), normal(random), normal(random)});
 }
 
-TEST(Slerp, MatchesGlmSlerpInDoublePrecision) {
+// The blending layer slerps the bones two tasks share in one batch, with Eberly's series instead
+// of trigonometry; blend.hpp promises it stays within 1e-6 rad of an exact slerp.
+TEST(SlerpPairs, MatchesADoublePrecisionSlerpOverTheWholeRange) {
   std::mt19937 random(11);
   std::uniform_real_distribution<float> t_of(0.0f, 1.0f);
-  double worst = 0.0;
-  for (int i = 0; i < 20000; ++i) {
-    const live_quat a = random_unit(random);
-    const live_quat b = random_unit(random);
-    const float t = t_of(random);
-    const live_quat fast = slerp(a, b, t);
-    // GLM in double precision is the reference; it takes the shorter arc like ours.
-    glm::dquat ga(a.w, a.x, a.y, a.z), gb(b.w, b.x, b.y, b.z);
-    if (glm::dot(ga, gb) < 0.0) gb = -gb;
-    const glm::dquat reference = glm::slerp(ga, gb, static_cast<double>(t));
-    const live_quat r{static_cast<float>(reference.x), static_cast<float>(reference.y),
-                      static_cast<float>(reference.z), static_cast<float>(reference.w)};
-    worst = std::max(worst, test::angle_between(fast, r));
-    const float norm = std::sqrt(dot(fast, fast));
-    ASSERT_NEAR(norm, 1.0f, 2e-6f);
+  constexpr uint32_t kPairs = 20000;
+  BlendScratch scratch(kPairs);
+  std::vector<live_quat> a(kPairs), b(kPairs), out(kPairs);
+  for (uint32_t i = 0; i < kPairs; ++i) {
+    a[i] = random_unit(random);
+    b[i] = random_unit(random);
+    // Every tenth pair nearly equal, where a trigonometric slerp loses precision.
+    if (i % 10 == 0) b[i] = normalize(live_quat{a[i].x + 1e-4f, a[i].y, a[i].z, a[i].w});
+    scratch.bones[i] = kPairs - 1 - i;  // written back through the bone index
+    const float* qa = &a[i].x;
+    const float* qb = &b[i].x;
+    for (int k = 0; k < 4; ++k) {
+      scratch.from[k][i] = qa[k];
+      scratch.to[k][i] = qb[k];
+    }
+    scratch.t[i] = t_of(random);
   }
-  EXPECT_LT(worst, 2e-6) << "worst angle from glm::slerp, radians";
+  slerp_pairs(scratch, kPairs, out);
+  double worst = 0.0;
+  for (uint32_t i = 0; i < kPairs; ++i) {
+    glm::dquat ga(a[i].w, a[i].x, a[i].y, a[i].z), gb(b[i].w, b[i].x, b[i].y, b[i].z);
+    if (glm::dot(ga, gb) < 0.0) gb = -gb;  // the shorter arc, as the batch takes
+    const glm::dquat r = glm::slerp(ga, gb, static_cast<double>(scratch.t[i]));
+    const live_quat reference{static_cast<float>(r.x), static_cast<float>(r.y),
+                              static_cast<float>(r.z), static_cast<float>(r.w)};
+    const live_quat& got = out[scratch.bones[i]];
+    worst = std::max(worst, test::angle_between(got, reference));
+    ASSERT_NEAR(std::sqrt(dot(got, got)), 1.0f, 2e-6f) << "pair " << i;
+  }
+  EXPECT_LT(worst, 1e-6) << "worst angle from the exact slerp, radians";
 }
 
 TEST(Slerp, EndsAreTheInputs) {

@@ -24,14 +24,9 @@ class CrashingTask final : public live::sdk::Task {
 
 struct Descriptor {
   static const live_mcm_descriptor& descriptor() {
-    static constexpr live_mcm_descriptor kDescriptor = {LIVE_ABI_VERSION_INIT,
-                                                        "crash_in_evaluate",
-                                                        "Crash in evaluate",
-                                                        "LIVE tests",
-                                                        "1.0.0",
-                                                        "Crashes at its first frame.",
-                                                        0,
-                                                        nullptr};
+    static constexpr live_mcm_descriptor kDescriptor =
+        live::sdk::mcm_descriptor("crash_in_evaluate", "Crash in evaluate", "LIVE tests", "1.0.0",
+                                  "Crashes at its first frame.");
     return kDescriptor;
   }
 };

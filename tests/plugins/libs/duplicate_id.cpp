@@ -17,14 +17,8 @@ constexpr live_plugin_descriptor kPluginDescriptor = {
 
 struct Descriptor {
   static const live_mcm_descriptor& descriptor() {
-    static constexpr live_mcm_descriptor kDescriptor = {LIVE_ABI_VERSION_INIT,
-                                                        DUPLICATE_MCM_ID,
-                                                        DUPLICATE_NAME,
-                                                        "LIVE tests",
-                                                        "1.0.0",
-                                                        "Holds its bones at rest.",
-                                                        0,
-                                                        nullptr};
+    static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
+        DUPLICATE_MCM_ID, DUPLICATE_NAME, "LIVE tests", "1.0.0", "Holds its bones at rest.");
     return kDescriptor;
   }
 };

@@ -1,9 +1,21 @@
 /* A complete plugin in plain C, without the SDK's C++ layer: it proves that the ABI is usable
  * from C alone and that a C plugin can follow every rule the validator checks.
  *
- * Its one MCM, "good_c", holds the task's bones at a rotation of `angle_deg` about one axis
- * (`axis`), mirrored when `mirror` is set. Every parameter set is checked against the
- * declarations before anything else happens, and a refusal names the parameter.
+ * Its one MCM holds the task's bones at a rotation of `angle_deg` about one axis (`axis`),
+ * mirrored when `mirror` is set. Every parameter set is checked against the declarations before
+ * anything else happens, and a refusal names the parameter.
+ *
+ * The same file is built once more per rule the tests need broken (see CMakeLists.txt), so that
+ * the broken rule is the only thing that differs from a sound plugin:
+ *
+ *   C_PLUGIN_TRUSTS_PARAMETERS  declares its parameters and then accepts any set, of any shape;
+ *   C_PLUGIN_ABI_MAJOR=2        the entry claims another ABI major;
+ *   C_PLUGIN_INIT_REFUSES       init() returns false;
+ *   C_PLUGIN_HIDDEN_ENTRY       the entry is defined but not exported (no LIVE_EXPORT, hidden
+ *                               visibility): a plugin author's likeliest way to lose the symbol.
+ *
+ * C_PLUGIN_NAME names the build: it is the MCM's id; C_PLUGIN_ID is the plugin's id and
+ * C_PLUGIN_TITLE its name for people.
  */
 #include <live/live.h>
 
@@ -13,7 +25,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define GOOD_C_MCM_ID "good_c"
+#ifndef C_PLUGIN_NAME
+#define C_PLUGIN_NAME "good_c"
+#endif
+#ifndef C_PLUGIN_ID
+#define C_PLUGIN_ID "org.live.test.good-c"
+#endif
+#ifndef C_PLUGIN_TITLE
+#define C_PLUGIN_TITLE "Good C"
+#endif
+#ifndef C_PLUGIN_ABI_MAJOR
+#define C_PLUGIN_ABI_MAJOR LIVE_ABI_VERSION_MAJOR
+#endif
 
 static const char* const kAxes[] = {"x", "y", "z"};
 
@@ -46,13 +69,18 @@ static const live_param_info kParams[kParamCount] = {
 };
 
 static const live_plugin_descriptor kPluginDescriptor = {
-    "org.live.test.good-c", "Good C", "LIVE tests", "1.0.0",
-    "A plugin written in plain C that follows every rule."};
+    C_PLUGIN_ID, C_PLUGIN_TITLE, "LIVE tests", "1.0.0",
+    "A plugin written in plain C (good_c.c says which rule a build breaks, if any)."};
 
 static const live_mcm_descriptor kMcmDescriptor = {
-    LIVE_ABI_VERSION_INIT, GOOD_C_MCM_ID, "Good C",
-    "LIVE tests",          "1.0.0",       "Holds the task's bones at a rotation about one axis.",
-    kParamCount,           kParams};
+    {C_PLUGIN_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    C_PLUGIN_NAME,
+    "Good C",
+    "LIVE tests",
+    "1.0.0",
+    "Holds the task's bones at a rotation about one axis.",
+    kParamCount,
+    kParams};
 
 /* Writes a failure into the caller's record (which may be NULL) and returns `status`. */
 static live_status fail(live_error* error, live_status status, const char* param,
@@ -75,6 +103,17 @@ typedef struct good_values {
 } good_values;
 
 static live_status check_params(const live_param_set* set, good_values* out, live_error* error) {
+#ifdef C_PLUGIN_TRUSTS_PARAMETERS
+  /* The fault on purpose: nothing is checked, and the values are the declared defaults. */
+  (void)set;
+  (void)error;
+  if (out != NULL) {
+    out->angle_deg = kParams[kAngle].default_value;
+    out->axis = 1;
+    out->mirror = 0;
+  }
+  return LIVE_OK;
+#else
   if (set == NULL || (set->count > 0 && set->values == NULL)) {
     return fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no parameter set was given");
   }
@@ -118,6 +157,7 @@ static live_status check_params(const live_param_set* set, good_values* out, liv
     out->mirror = mirror != 0.0;
   }
   return LIVE_OK;
+#endif
 }
 
 static live_status check_task(const live_task_info* task, live_error* error) {
@@ -213,7 +253,7 @@ static const live_mcm* create(const live_mcm_factory* factory, const live_host* 
     fail(error, LIVE_ERROR_INVALID_ARGUMENT, NULL, "no MCM id or character was given");
     return NULL;
   }
-  if (strcmp(mcm_id, GOOD_C_MCM_ID) != 0) {
+  if (strcmp(mcm_id, C_PLUGIN_NAME) != 0) {
     fail(error, LIVE_ERROR_NOT_FOUND, NULL, "this plugin has no MCM '%s'", mcm_id);
     return NULL;
   }
@@ -235,8 +275,12 @@ static bool initialised = false;
 
 static bool init(const char* plugin_path) {
   (void)plugin_path;
+#ifdef C_PLUGIN_INIT_REFUSES
+  return false;
+#else
   initialised = true;
   return true;
+#endif
 }
 
 static void deinit(void) {
@@ -248,4 +292,18 @@ static const void* get_factory(const char* factory_id) {
   return strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0 ? &kFactory : NULL;
 }
 
-LIVE_DEFINE_ENTRY = {LIVE_ABI_VERSION_INIT, &kPluginDescriptor, init, deinit, get_factory};
+#ifdef C_PLUGIN_HIDDEN_ENTRY
+/* What LIVE_DEFINE_ENTRY would give, minus LIVE_EXPORT. Another function is exported instead,
+ * so that a test can tell "exports the wrong symbol" from "exports nothing at all". */
+LIVE_EXPORT int live_test_not_an_entry(void) {
+  return 0;
+}
+const live_entry live_plugin_entry = {
+#else
+LIVE_DEFINE_ENTRY = {
+#endif
+    {C_PLUGIN_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    &kPluginDescriptor,
+    init,
+    deinit,
+    get_factory};

@@ -13,14 +13,8 @@ constexpr live_plugin_descriptor kPluginDescriptor = {"org.live.test.hang-in-sta
 
 struct Descriptor {
   static const live_mcm_descriptor& descriptor() {
-    static constexpr live_mcm_descriptor kDescriptor = {LIVE_ABI_VERSION_INIT,
-                                                        "hang_in_start",
-                                                        "Hang in start",
-                                                        "LIVE tests",
-                                                        "1.0.0",
-                                                        "Never starts a task.",
-                                                        0,
-                                                        nullptr};
+    static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
+        "hang_in_start", "Hang in start", "LIVE tests", "1.0.0", "Never starts a task.");
     return kDescriptor;
   }
 };

@@ -22,14 +22,8 @@ class NanTask final : public live::sdk::Task {
 
 struct Descriptor {
   static const live_mcm_descriptor& descriptor() {
-    static constexpr live_mcm_descriptor kDescriptor = {LIVE_ABI_VERSION_INIT,
-                                                        "nan_in_evaluate",
-                                                        "NaN in evaluate",
-                                                        "LIVE tests",
-                                                        "1.0.0",
-                                                        "Writes NaN rotations.",
-                                                        0,
-                                                        nullptr};
+    static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
+        "nan_in_evaluate", "NaN in evaluate", "LIVE tests", "1.0.0", "Writes NaN rotations.");
     return kDescriptor;
   }
 };

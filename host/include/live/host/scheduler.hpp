@@ -28,6 +28,9 @@ namespace live {
 // angular velocity is continuous at both ends of a fade instead of jumping.
 float fade_factor(double time, double start, double end, double fade_in, double fade_out);
 
+// The task's normalised time u in [0, 1] at `time`; 0 for a task whose end is open.
+double normalised_time(const TaskSpec& spec, double time);
+
 struct TaskEvent {
   uint64_t frame = 0;
   double time = 0.0;
@@ -81,7 +84,6 @@ class Scheduler {
   const Skeleton& skeleton() const { return *settings_.skeleton; }
   uint32_t task_count() const { return static_cast<uint32_t>(tasks_.size()); }
   const TaskSpec& task_spec(uint32_t task) const { return tasks_[task].spec; }
-  std::span<const uint32_t> task_bones(uint32_t task) const { return tasks_[task].bones; }
   live_task_state task_state(uint32_t task) const { return tasks_[task].state; }
   // Why the task failed, or empty.
   const std::string& task_error(uint32_t task) const { return tasks_[task].error; }
@@ -90,9 +92,9 @@ class Scheduler {
   // The state changes of the last step() (and of end_all() after it), in order.
   std::span<const TaskEvent> events() const { return events_; }
 
-  // The pose of the last step(), and of the step before it (what plugins see as "current").
+  // The pose of the last step(); while a step runs, the previous frame's, which is what plugins
+  // see through live_host::get_previous_pose.
   const Pose& pose() const { return poses_[current_]; }
-  const Pose& previous_pose() const { return poses_[1 - current_]; }
 
   // The tasks that drove `bone` in the last step, ascending.
   void bone_winners(uint32_t bone, std::vector<uint32_t>& out) const;

@@ -46,8 +46,6 @@ class Session {
   // Checks a task against the scene and its MCM (character, bones, parameters: the MCM's own
   // validate_task) and adds it. An error's `where` names the field ("bones[1]", "params.speed").
   Result<TaskRef> add_task(const TaskSpec& spec);
-  // The same checks, without adding.
-  Status check_task(const TaskSpec& spec);
 
   void kill(TaskRef task, double time);
 

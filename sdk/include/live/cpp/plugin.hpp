@@ -317,6 +317,13 @@ constexpr live_mcm_descriptor mcm_descriptor(const char* id, const char* name, c
                              description,           N,  params};
 }
 
+// A descriptor for an MCM that takes no parameters.
+constexpr live_mcm_descriptor mcm_descriptor(const char* id, const char* name, const char* vendor,
+                                             const char* version, const char* description) {
+  return live_mcm_descriptor{LIVE_ABI_VERSION_INIT, id, name,   vendor, version,
+                             description,           0,  nullptr};
+}
+
 }  // namespace live::sdk
 
 // Defines the plugin's entry symbol, offering the listed MCM classes. Use once per library.
