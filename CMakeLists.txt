@@ -9,6 +9,7 @@ set(CMAKE_C_STANDARD 11)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LIVE_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(LIVE_BUILD_FUZZERS "Build the libFuzzer targets of the importers (clang)" OFF)
 
 include(GNUInstallDirs)
 
@@ -34,4 +35,8 @@ add_subdirectory(plugins)
 if(LIVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LIVE_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -15,6 +15,9 @@ add_custom_command(
 
 add_library(live_host STATIC
   src/blend.cpp
+  src/character.cpp
+  src/character_description.cpp
+  src/clip.cpp
   src/euler.cpp
   src/files.cpp
   src/forward_kinematics.cpp
@@ -23,6 +26,7 @@ add_library(live_host STATIC
   src/params.cpp
   src/plugins.cpp
   src/pose_csv.cpp
+  src/recorder.cpp
   src/scene.cpp
   src/scheduler.cpp
   src/session.cpp
@@ -42,11 +46,14 @@ target_compile_definitions(live_host PRIVATE
   LIVE_INSTALL_PLUGIN_RELDIR="${LIVE_INSTALL_PLUGIN_DIR}")
 set_target_properties(live_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+add_subdirectory(io)
+
 add_executable(live
+  cli/clip_command.cpp
   cli/common.cpp
   cli/main.cpp
   cli/plugins_command.cpp
   cli/run_command.cpp
   cli/validate_command.cpp)
-target_link_libraries(live PRIVATE live_host Boost::program_options)
+target_link_libraries(live PRIVATE live_io Boost::program_options)
 install(TARGETS live RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

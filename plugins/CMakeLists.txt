@@ -1,3 +1,5 @@
 # One folder per plugin; each builds with live_add_plugin() from the SDK, as an out-of-tree
 # plugin would.
+add_subdirectory(ik)
+add_subdirectory(playback)
 add_subdirectory(pose)

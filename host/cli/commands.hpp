@@ -23,6 +23,7 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
 int run_command(const std::vector<std::string>& args);
 int plugins_command(const std::vector<std::string>& args);
 int plugin_validate_command(const std::vector<std::string>& args);
+int clip_command(const std::vector<std::string>& args);
 
 }  // namespace live::cli
 

@@ -1,4 +1,4 @@
-// `live`: run tasks on a scene, list and check plugins.
+// `live`: run tasks on a scene, list and check plugins, read clips.
 #include <iostream>
 #include <string>
 #include <vector>
@@ -19,6 +19,8 @@ Commands:
   run                 run tasks on a scene; write the poses, the timeline and a summary
   plugins             list the plugins found, and those skipped and why
   plugin validate F   check the plugin library F (in a child process)
+  clip info F         the skeleton, groups and clips of a glTF or BVH file
+  clip dump F         sample a clip of F into CSV (the columns of run --dump-poses)
 
 Options:
   -h, --help          this help; `live <command> --help` for a command's options
@@ -46,6 +48,7 @@ int run(int argc, char** argv) {
   }
   if (command == "run") return live::cli::run_command(rest);
   if (command == "plugins") return live::cli::plugins_command(rest);
+  if (command == "clip") return live::cli::clip_command(rest);
   if (command == "plugin") {
     if (!rest.empty() && rest.front() == "validate") {
       return live::cli::plugin_validate_command(
@@ -58,7 +61,7 @@ int run(int argc, char** argv) {
     std::cerr << "live: unknown option '" << command << "'\nTry `live --help`.\n";
   } else {
     std::cerr << "live: unknown command '" << command
-              << "'; expected run, plugins or plugin validate\nTry `live --help`.\n";
+              << "'; expected run, plugins, plugin validate or clip\nTry `live --help`.\n";
   }
   return live::cli::kExitUsage;
 }

@@ -17,6 +17,9 @@
 #include "live/host/session.hpp"
 #include "live/host/task_file.hpp"
 #include "live/host/timeline.hpp"
+#include "live/io/bvh.hpp"
+#include "live/io/gltf_export.hpp"
+#include "live/io/load.hpp"
 
 namespace live::cli {
 
@@ -38,8 +41,38 @@ struct RunOptions {
   std::string dump_poses;
   std::string timeline;
   std::vector<std::string> plugin_paths;
+  std::string glb;        // --out: the run as binary glTF
+  std::string bvh;        // --bvh: the run as BVH
+  std::string character;  // which character --out and --bvh write; default: the first
   bool quiet = false;
 };
+
+bool has_extension(const std::string& name, std::string_view extension) {
+  return name.size() > extension.size() &&
+         name.compare(name.size() - extension.size(), extension.size(), extension) == 0;
+}
+
+// A clip as the bytes of a file: .glb with the character's mesh and skin, or .bvh.
+Result<std::vector<uint8_t>> clip_file(const fs::path& file, const Character& character,
+                                       const Clip& clip) {
+  if (has_extension(file.string(), ".bvh")) {
+    auto text = io::format_bvh(character, clip);
+    if (!text) return Error{file.string() + ": " + text.error().message};
+    return std::vector<uint8_t>(text.value().begin(), text.value().end());
+  }
+  const Clip* clips[] = {&clip};
+  auto bytes = io::format_glb(character, clips);
+  if (!bytes) return Error{file.string() + ": " + bytes.error().message};
+  return std::move(bytes.value());
+}
+
+Status write_bytes(const fs::path& file, const std::vector<uint8_t>& bytes) {
+  std::ofstream out(file, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) return Error{file.string() + ": writing failed"};
+  return success();
+}
 
 // The end of the last finite task (or kill), plus two seconds to show the ends; ten seconds when
 // every task is open-ended.
@@ -108,6 +141,11 @@ int run_command(const std::vector<std::string>& args) {
       "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
       "plugin-path", po::value(&options.plugin_paths)->composing(),
       "a folder (or file) of plugins, searched first; repeatable")(
+      "out", po::value(&options.glb),
+      "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
+      "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
+      "character", po::value(&options.character),
+      "the character --out and --bvh write; default: the scene's first")(
       "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
   po::variables_map values;
   try {
@@ -154,12 +192,24 @@ int run_command(const std::vector<std::string>& args) {
     }
   }
 
+  if (!options.glb.empty() && !has_extension(options.glb, ".glb")) {
+    std::cerr << "live run: --out: expected a .glb file name, found '" << options.glb << "'\n";
+    return kExitUsage;
+  }
+  if (!options.bvh.empty() && !has_extension(options.bvh, ".bvh")) {
+    std::cerr << "live run: --bvh: expected a .bvh file name, found '" << options.bvh << "'\n";
+    return kExitUsage;
+  }
+
   // Everything is read and checked before anything is written.
   PluginRegistry plugins;
   load_plugins(plugins, options.plugin_paths, true);
 
-  Result<Scene> scene =
-      options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene);
+  SceneLoaders loaders;
+  loaders.character = [](const std::string& model) { return io::load_character(model); };
+  loaders.clips = [](const fs::path& file) { return io::load_clips(file); };
+  Result<Scene> scene = options.scene.empty() ? Result<Scene>(default_scene())
+                                              : load_scene(options.scene, loaders);
   if (!scene) return fail(scene.error().message);
 
   Result<TaskFile> tasks = options.tasks.empty()
@@ -176,6 +226,29 @@ int run_command(const std::vector<std::string>& args) {
   Session session(std::move(scene.value()), plugins, settings);
   auto added = add_tasks(session, tasks.value());
   if (!added) return fail(added.error().message);
+  auto records = add_records(session, tasks.value());
+  if (!records) return fail(records.error().message);
+
+  // --out and --bvh bake the whole run, every bone at every frame, into one clip.
+  std::optional<size_t> run_recording;
+  uint32_t exported_character = 0;
+  if (!options.glb.empty() || !options.bvh.empty()) {
+    if (!options.character.empty()) {
+      const int index = session.scene().character_index(options.character);
+      if (index < 0) return fail("--character: the scene has no character named '" +
+                                 options.character + "'");
+      exported_character = static_cast<uint32_t>(index);
+    }
+    const Character& model = *session.scene().characters[exported_character].character;
+    std::string name = "run";
+    for (int n = 2; model.library.find(name) != nullptr; ++n) name = "run_" + std::to_string(n);
+    RecordSpec spec;
+    spec.character = session.scene().characters[exported_character].name;
+    spec.clip = name;
+    auto recording = session.add_recording(spec);
+    if (!recording) return fail(recording.error().message);
+    run_recording = recording.value();
+  }
 
   const double duration =
       values.count("duration") ? options.duration : default_duration(tasks.value());
@@ -194,6 +267,24 @@ int run_command(const std::vector<std::string>& args) {
     auto added_output = outputs.add(path);
     if (!added_output) return fail(added_output.error().message);
     temporary.push_back(added_output.value());
+  }
+  // Clip files: a record entry's `save`, then --out and --bvh.
+  struct ClipOutput {
+    size_t recording;
+    fs::path final_path, temporary;
+  };
+  std::vector<ClipOutput> clip_outputs;
+  for (size_t r = 0; r < records.value().size(); ++r)
+    if (!tasks.value().records[r].save.empty())
+      clip_outputs.push_back({records.value()[r], tasks.value().records[r].save, {}});
+  if (run_recording) {
+    if (!options.glb.empty()) clip_outputs.push_back({*run_recording, options.glb, {}});
+    if (!options.bvh.empty()) clip_outputs.push_back({*run_recording, options.bvh, {}});
+  }
+  for (ClipOutput& output : clip_outputs) {
+    auto added_output = outputs.add(output.final_path);
+    if (!added_output) return fail(added_output.error().message);
+    output.temporary = added_output.value();
   }
   PoseCsvWriter poses;
   if (Status opened = poses.open(temporary[0]); !opened) return fail(opened.error().message);
@@ -221,11 +312,24 @@ int run_command(const std::vector<std::string>& args) {
         std::pair{temporary[3], summary}}) {
     if (Status written = write_text(path, text); !written) return fail(written.error().message);
   }
+  for (const ClipOutput& output : clip_outputs) {
+    const Clip* clip = session.recorded_clip(output.recording);
+    if (clip == nullptr)
+      return fail(output.final_path.string() + ": the recording for it kept no frame");
+    const Character& model =
+        *session.scene().characters[session.recording_character(output.recording)].character;
+    auto bytes = clip_file(output.final_path, model, *clip);
+    if (!bytes) return fail(bytes.error().message);
+    if (Status written = write_bytes(output.temporary, bytes.value()); !written)
+      return fail(written.error().message);
+  }
   if (Status committed = outputs.commit(); !committed) return fail(committed.error().message);
 
   if (!options.quiet) std::cout << summary;
   std::cout << "Outputs: " << poses_path.string() << ", " << timeline_path.string() << ", "
-            << svg_path.string() << ", " << summary_path.string() << "\n";
+            << svg_path.string() << ", " << summary_path.string();
+  for (const ClipOutput& output : clip_outputs) std::cout << ", " << output.final_path.string();
+  std::cout << "\n";
 
   int failed = 0;
   for (const TaskTimeline& task : timeline.tasks()) {

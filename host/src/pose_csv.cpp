@@ -47,29 +47,36 @@ Status PoseCsvWriter::open(const std::filesystem::path& file) {
 }
 
 void PoseCsvWriter::write_frame(const Session& session) {
-  if (file_ == nullptr) return;
   for (uint32_t c = 0; c < session.character_count(); ++c) {
     const Scheduler& scheduler = session.scheduler(c);
     const Pose& pose = scheduler.pose();
-    const std::string& character = session.scene().characters[c].name;
-    for (uint32_t b = 0; b < scheduler.skeleton().bone_count(); ++b) {
-      line_.clear();
-      append_number(line_, session.frame());
+    write_pose(session.frame(), session.time(), session.scene().characters[c].name,
+               scheduler.skeleton(), pose.local_rotations, pose.world_positions);
+  }
+}
+
+void PoseCsvWriter::write_pose(uint64_t frame, double time, const std::string& character,
+                               const Skeleton& skeleton,
+                               std::span<const live_quat> local_rotations,
+                               std::span<const glm::vec3> world_positions) {
+  if (file_ == nullptr) return;
+  for (uint32_t b = 0; b < skeleton.bone_count(); ++b) {
+    line_.clear();
+    append_number(line_, frame);
+    line_ += ',';
+    append_number(line_, time);
+    line_ += ',';
+    append_field(line_, character);
+    line_ += ',';
+    append_field(line_, skeleton.bone_name(b));
+    const live_quat& q = local_rotations[b];
+    const glm::vec3& p = world_positions[b];
+    for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {
       line_ += ',';
-      append_number(line_, session.time());
-      line_ += ',';
-      append_field(line_, character);
-      line_ += ',';
-      append_field(line_, scheduler.skeleton().bone_name(b));
-      const live_quat& q = pose.local_rotations[b];
-      const glm::vec3& p = pose.world_positions[b];
-      for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {
-        line_ += ',';
-        append_number(line_, x);
-      }
-      line_ += '\n';
-      std::fwrite(line_.data(), 1, line_.size(), file_);
+      append_number(line_, x);
     }
+    line_ += '\n';
+    std::fwrite(line_.data(), 1, line_.size(), file_);
   }
 }
 

@@ -12,14 +12,21 @@ namespace {
 constexpr const char* kBuiltinHumanoid = "builtin:humanoid";
 constexpr float kMaxCoordinate = 1e4f;  // metres: a scene larger than 10 km is a typo
 
+SceneCharacter scene_character(std::string name, std::string model,
+                               std::shared_ptr<Character> character, glm::vec3 position) {
+  SceneCharacter placed;
+  placed.name = std::move(name);
+  placed.model = std::move(model);
+  character->name = placed.name;
+  placed.skeleton = character->skeleton;
+  placed.position = position;
+  placed.rest_root_translation = position + character->rest_root_translation;
+  placed.character = std::move(character);
+  return placed;
+}
+
 SceneCharacter humanoid_character(std::string name, glm::vec3 position) {
-  SceneCharacter character;
-  character.name = std::move(name);
-  character.model = kBuiltinHumanoid;
-  character.skeleton = builtin_humanoid();
-  character.position = position;
-  character.rest_root_translation = position + kHumanoidRootHeight;
-  return character;
+  return scene_character(std::move(name), kBuiltinHumanoid, make_humanoid_character(), position);
 }
 
 SceneObject object(std::string name, live_shape shape, glm::vec3 size, glm::vec4 color,
@@ -91,7 +98,8 @@ Scene default_scene() {
   return scene;
 }
 
-Result<Scene> parse_scene(std::string_view text, const std::string& source) {
+Result<Scene> parse_scene(std::string_view text, const std::string& source,
+                          const SceneLoaders& loaders, const std::filesystem::path& base_dir) {
   const jsonio::Reader reader(source);
   auto parsed = reader.parse(text);
   if (!parsed) return parsed.error();
@@ -109,7 +117,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
     const std::string path = jsonio::index_path("characters", i);
     const nlohmann::json& item = characters[i];
     if (!item.is_object()) return reader.expected(path, "an object", item);
-    if (auto bad = reader.check_keys(item, path, {"name", "model", "position"})) return *bad;
+    if (auto bad = reader.check_keys(item, path, {"name", "model", "position", "clips"}))
+      return *bad;
     if (!item.contains("name")) return reader.fail(path, "a character needs a \"name\"");
     auto name = reader.text(item["name"], jsonio::key_path(path, "name"));
     if (!name) return name.error();
@@ -118,9 +127,40 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
                              item["name"]);
     }
     const nlohmann::json model = item.value("model", nlohmann::json(kBuiltinHumanoid));
-    if (!model.is_string() || model.get<std::string>() != kBuiltinHumanoid) {
-      return reader.expected(jsonio::key_path(path, "model"),
-                             std::string("\"") + kBuiltinHumanoid + "\"", model);
+    const std::string model_path = jsonio::key_path(path, "model");
+    if (!model.is_string() || model.get<std::string>().empty())
+      return reader.expected(model_path, "\"builtin:humanoid\" or a .glb, .gltf or .bvh file",
+                             model);
+    std::string model_name = model.get<std::string>();
+    std::shared_ptr<Character> character;
+    if (model_name == kBuiltinHumanoid) {
+      character = make_humanoid_character();
+    } else {
+      if (!loaders.character)
+        return reader.expected(model_path, "\"builtin:humanoid\" (this program reads no model files)",
+                               model);
+      model_name = (base_dir / model_name).lexically_normal().string();
+      auto loaded = loaders.character(model_name);
+      if (!loaded) return reader.fail(model_path, loaded.error().message);
+      character = loaded.value();
+    }
+    if (item.contains("clips")) {
+      const std::string clips_path = jsonio::key_path(path, "clips");
+      const nlohmann::json& clips = item["clips"];
+      if (!clips.is_array()) return reader.expected(clips_path, "an array of clip files", clips);
+      for (size_t c = 0; c < clips.size(); ++c) {
+        const std::string clip_path = jsonio::index_path(clips_path, c);
+        auto file = reader.text(clips[c], clip_path);
+        if (!file) return file.error();
+        if (!loaders.clips)
+          return reader.fail(clip_path, "this program reads no clip files");
+        auto loaded = loaders.clips(base_dir / file.value());
+        if (!loaded) return reader.fail(clip_path, loaded.error().message);
+        for (Clip& clip : loaded.value()) {
+          if (Status added = character->library.add(std::move(clip)); !added)
+            return reader.fail(clip_path, added.error().message);
+        }
+      }
     }
     glm::vec3 position(0.0f);
     if (item.contains("position")) {
@@ -129,7 +169,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
       if (!p) return p.error();
       position = p.value();
     }
-    scene.characters.push_back(humanoid_character(name.value(), position));
+    scene.characters.push_back(
+        scene_character(name.value(), model_name, std::move(character), position));
   }
 
   const nlohmann::json objects = root.value("objects", nlohmann::json::array());
@@ -188,10 +229,10 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source) {
   return scene;
 }
 
-Result<Scene> load_scene(const std::filesystem::path& file) {
+Result<Scene> load_scene(const std::filesystem::path& file, const SceneLoaders& loaders) {
   auto text = read_text_file(file);
   if (!text) return text.error();
-  return parse_scene(text.value(), file.string());
+  return parse_scene(text.value(), file.string(), loaders, file.parent_path());
 }
 
 }  // namespace live

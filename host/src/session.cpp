@@ -83,6 +83,10 @@ Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings set
   host_.get_object = &host_get_object;
   host_.find_object = &host_find_object;
   host_.get_clock = &host_get_clock;
+  character_extension_.get_bone_properties = &host_get_bone_properties;
+  character_extension_.clip_count = &host_clip_count;
+  character_extension_.get_clip = &host_get_clip;
+  character_extension_.find_clip = &host_find_clip;
 
   characters_.reserve(scene_.characters.size());
   for (uint32_t i = 0; i < scene_.characters.size(); ++i) {
@@ -225,20 +229,188 @@ void Session::step() {
   const double time = static_cast<double>(next_frame_) / settings_.fps;
   for (auto& scheduler : schedulers_)
     scheduler->step(next_frame_, time, dt());
+  for (Recording& recording : recordings_) {
+    if (recording.stored) continue;
+    recording.recorder.capture(time, schedulers_[recording.character]->pose().snapshot());
+    if (recording.recorder.finished(time)) store(recording);
+  }
   ++next_frame_;
 }
 
 void Session::finish() {
   for (auto& scheduler : schedulers_)
     scheduler->end_all(frame(), time(), dt());
+  for (Recording& recording : recordings_)
+    if (!recording.stored) store(recording);
+}
+
+Result<size_t> Session::add_recording(const RecordSpec& spec) {
+  int character = 0;
+  if (!spec.character.empty()) {
+    character = scene_.character_index(spec.character);
+    if (character < 0)
+      return Error{"no character is named \"" + spec.character + "\"", "character"};
+  }
+  const Skeleton& skeleton = *scene_.characters[character].skeleton;
+  std::vector<uint32_t> bones;
+  if (spec.bones.empty()) {
+    for (uint32_t b = 0; b < skeleton.bone_count(); ++b) bones.push_back(b);
+  } else {
+    size_t unknown = 0;
+    auto resolved = skeleton.resolve(spec.bones, &unknown);
+    if (!resolved)
+      return Error{"no bone or group is named \"" + spec.bones[unknown] + "\"" +
+                       suggestion(skeleton, spec.bones[unknown]),
+                   "bones[" + std::to_string(unknown) + "]"};
+    bones = std::move(resolved.value());
+  }
+  if (spec.clip.empty()) return Error{"a recording needs a clip name", "clip"};
+  const Character& model = *scene_.characters[character].character;
+  if (model.library.find(spec.clip) != nullptr)
+    return Error{"character \"" + scene_.characters[character].name +
+                     "\" already has a clip named \"" + spec.clip + "\"",
+                 "clip"};
+  for (const Recording& other : recordings_)
+    if (other.character == static_cast<uint32_t>(character) &&
+        other.recorder.clip_name() == spec.clip)
+      return Error{"another recording already makes clip \"" + spec.clip + "\"", "clip"};
+  if (!(spec.start >= 0.0) || !(spec.end > spec.start))
+    return Error{"a recording needs 0 <= start < end", "end"};
+  recordings_.push_back(Recording{
+      static_cast<uint32_t>(character),
+      ClipRecorder(skeleton, std::move(bones), spec.clip, spec.start, spec.end, settings_.fps,
+                   scene_.characters[character].position),
+      false});
+  return recordings_.size() - 1;
+}
+
+const Clip* Session::recorded_clip(size_t recording) const {
+  const Recording& r = recordings_[recording];
+  if (!r.stored) return nullptr;
+  return scene_.characters[r.character].character->library.find(r.recorder.clip_name());
+}
+
+void Session::store(Recording& recording) {
+  recording.stored = true;
+  auto clip = recording.recorder.make_clip();
+  if (!clip) {
+    log(LIVE_LOG_WARNING, clip.error().message);
+    return;
+  }
+  Character& character = *scene_.characters[recording.character].character;
+  const size_t frames = recording.recorder.frames();
+  if (Status added = character.library.add(std::move(clip.value())); !added) {
+    log(LIVE_LOG_ERROR, added.error().message);
+    return;
+  }
+  log(LIVE_LOG_INFO, "recorded clip \"" + recording.recorder.clip_name() + "\" of " +
+                         scene_.characters[recording.character].name + ": " +
+                         std::to_string(frames) + " frames");
 }
 
 Session& Session::self(const live_host* host) {
   return *static_cast<Session*>(host->host_data);
 }
 
-const void* Session::host_get_extension(const live_host*, const char*) {
+const void* Session::host_get_extension(const live_host* host, const char* extension_id) {
+  if (host == nullptr || extension_id == nullptr) return nullptr;
+  if (std::strcmp(extension_id, LIVE_HOST_CHARACTER_ID) == 0)
+    return &self(host).character_extension_;
   return nullptr;
+}
+
+// The host's enums are handed to plugins by value: they must match the SDK's.
+static_assert(static_cast<uint32_t>(JointLimit::Kind::swing_twist) == LIVE_JOINT_LIMIT_SWING_TWIST);
+static_assert(static_cast<uint32_t>(JointLimit::Kind::euler) == LIVE_JOINT_LIMIT_EULER);
+static_assert(static_cast<uint32_t>(EulerOrder::ZYX) == LIVE_EULER_ZYX);
+static_assert(static_cast<uint32_t>(EulerOrder::YZX) == LIVE_EULER_YZX);
+static_assert(static_cast<uint32_t>(TrackTarget::scale) == LIVE_TRACK_SCALE);
+static_assert(static_cast<uint32_t>(Interpolation::cubic_spline) ==
+              LIVE_INTERPOLATION_CUBIC_SPLINE);
+
+live_status Session::host_get_bone_properties(const live_host* host, uint32_t character,
+                                              uint32_t bone, live_bone_properties* out) {
+  if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  if (character >= session.scene_.characters.size()) return LIVE_ERROR_NOT_FOUND;
+  const Character& model = *session.scene_.characters[character].character;
+  if (bone >= model.bone_properties.size()) return LIVE_ERROR_NOT_FOUND;
+  const BoneProperties& p = model.bone_properties[bone];
+  live_bone_properties c{};
+  c.mass = p.mass;
+  c.stiffness = p.stiffness;
+  c.damping = p.damping;
+  c.limit_kind = static_cast<uint32_t>(p.limit.kind);
+  c.twist_axis = to_live(p.limit.twist_axis);
+  c.swing_max = p.limit.swing_max;
+  c.twist_min = p.limit.twist_min;
+  c.twist_max = p.limit.twist_max;
+  c.euler_order = static_cast<uint32_t>(p.limit.order);
+  for (int axis = 0; axis < 3; ++axis) {
+    c.euler_min[axis] = p.limit.euler_min[axis];
+    c.euler_max[axis] = p.limit.euler_max[axis];
+  }
+  c.shape = static_cast<uint32_t>(p.shape);
+  c.shape_size = to_live(p.shape_size);
+  c.shape_center = to_live(p.shape_center);
+  *out = c;
+  return LIVE_OK;
+}
+
+uint32_t Session::host_clip_count(const live_host* host, uint32_t character) {
+  if (host == nullptr) return 0;
+  Session& session = self(host);
+  if (character >= session.scene_.characters.size()) return 0;
+  return static_cast<uint32_t>(session.scene_.characters[character].character->library.size());
+}
+
+live_status Session::host_get_clip(const live_host* host, uint32_t character, uint32_t index,
+                                   live_clip_view* out) {
+  if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  if (character >= session.scene_.characters.size()) return LIVE_ERROR_NOT_FOUND;
+  const ClipLibrary& library = session.scene_.characters[character].character->library;
+  if (index >= library.size()) return LIVE_ERROR_NOT_FOUND;
+  return session.clip_view(character, library.at(index), out);
+}
+
+live_status Session::host_find_clip(const live_host* host, uint32_t character, const char* name,
+                                    live_clip_view* out) {
+  if (host == nullptr || out == nullptr || name == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  if (character >= session.scene_.characters.size()) return LIVE_ERROR_NOT_FOUND;
+  const Clip* clip = session.scene_.characters[character].character->library.find(name);
+  if (clip == nullptr) return LIVE_ERROR_NOT_FOUND;
+  return session.clip_view(character, *clip, out);
+}
+
+live_status Session::clip_view(uint32_t character, const Clip& clip, live_clip_view* out) {
+  auto [it, inserted] = clip_views_.try_emplace(&clip);
+  if (inserted) {
+    const Skeleton& skeleton = *scene_.characters[character].skeleton;
+    for (const Track& track : clip.tracks) {
+      live_track_view view{};
+      const std::string& name = clip.bone_names[track.bone];
+      const auto bone = skeleton.find_bone(name);
+      view.bone = bone ? *bone : LIVE_NO_BONE;
+      view.bone_name = name.c_str();
+      view.target = static_cast<uint32_t>(track.target);
+      view.interpolation = static_cast<uint32_t>(track.interpolation);
+      view.key_count = static_cast<uint32_t>(track.times.size());
+      view.times = track.times.data();
+      view.values = track.values.data();
+      it->second.push_back(view);
+    }
+  }
+  live_clip_view view{};
+  view.name = clip.name.c_str();
+  view.start_time = clip.start_time();
+  view.end_time = clip.end_time();
+  view.frame_rate = clip.frame_rate;
+  view.track_count = static_cast<uint32_t>(it->second.size());
+  view.tracks = it->second.data();
+  *out = view;
+  return LIVE_OK;
 }
 
 void Session::host_log(const live_host* host, uint32_t level, const char* message) {

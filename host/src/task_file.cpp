@@ -30,7 +30,7 @@ class TaskFileReader {
     const json& root = parsed.value();
     if (!root.is_object()) return reader_.expected("", "a JSON object with \"tasks\"", root);
     if (auto bad =
-            reader_.check_keys(root, "", {"description", "blend_mode", "euler_order", "tasks"})) {
+            reader_.check_keys(root, "", {"description", "blend_mode", "euler_order", "tasks", "record"})) {
       return *bad;
     }
     TaskFile file;
@@ -64,10 +64,68 @@ class TaskFileReader {
       }
       file.tasks.push_back(std::move(task.value()));
     }
+    if (root.contains("record")) {
+      const json& records = root["record"];
+      if (!records.is_array()) return reader_.expected("record", "an array of recordings", records);
+      for (size_t i = 0; i < records.size(); ++i) {
+        auto record = read_record(records[i], index_path("record", i));
+        if (!record) return record.error();
+        file.records.push_back(std::move(record.value()));
+      }
+    }
     return file;
   }
 
  private:
+  Result<TaskFile::Record> read_record(const json& item, const std::string& path) {
+    if (!item.is_object()) return reader_.expected(path, "an object", item);
+    if (auto bad = reader_.check_keys(item, path,
+                                      {"clip", "bones", "start", "end", "character", "save"}))
+      return *bad;
+    TaskFile::Record record;
+    if (!item.contains("clip")) return reader_.fail(path, "a recording needs a \"clip\" name");
+    auto clip = reader_.text(item["clip"], key_path(path, "clip"));
+    if (!clip) return clip.error();
+    if (clip.value().empty())
+      return reader_.expected(key_path(path, "clip"), "a clip name", item["clip"]);
+    record.spec.clip = clip.value();
+    if (item.contains("character")) {
+      auto character = reader_.text(item["character"], key_path(path, "character"));
+      if (!character) return character.error();
+      record.spec.character = character.value();
+    }
+    if (item.contains("bones")) {
+      const json& bones = item["bones"];
+      if (!bones.is_array()) return reader_.expected(key_path(path, "bones"), "an array", bones);
+      for (size_t b = 0; b < bones.size(); ++b) {
+        auto bone = reader_.text(bones[b], index_path(key_path(path, "bones"), b));
+        if (!bone) return bone.error();
+        record.spec.bones.push_back(bone.value());
+      }
+    }
+    auto start = time(item, path, "start", 0.0);
+    if (!start) return start.error();
+    auto end = time(item, path, "end", kOpenEnd);
+    if (!end) return end.error();
+    if (!(end.value() > start.value()))
+      return reader_.fail(key_path(path, "end"), "expected an end after the start");
+    record.spec.start = start.value();
+    record.spec.end = end.value();
+    if (item.contains("save")) {
+      auto save = reader_.text(item["save"], key_path(path, "save"));
+      if (!save) return save.error();
+      const std::string& name = save.value();
+      auto ends_with = [&](std::string_view suffix) {
+        return name.size() > suffix.size() &&
+               name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+      };
+      if (!ends_with(".glb") && !ends_with(".bvh"))
+        return reader_.expected(key_path(path, "save"), "a .glb or .bvh file name", item["save"]);
+      record.save = name;
+    }
+    return record;
+  }
+
   Result<double> time(const json& task, const std::string& path, const char* key, double fallback) {
     if (!task.contains(key)) return fallback;
     return reader_.number(task[key], key_path(path, key), 0.0, kMaxTime);
@@ -358,6 +416,21 @@ Result<std::vector<TaskRef>> add_tasks(Session& session, const TaskFile& file) {
     refs.push_back(added.value());
   }
   return refs;
+}
+
+Result<std::vector<size_t>> add_records(Session& session, const TaskFile& file) {
+  std::vector<size_t> recordings;
+  for (size_t i = 0; i < file.records.size(); ++i) {
+    auto added = session.add_recording(file.records[i].spec);
+    if (!added) {
+      const std::string record_path = index_path("record", i);
+      const std::string where =
+          added.error().where.empty() ? record_path : key_path(record_path, added.error().where);
+      return Error{file.source + ": " + where + ": " + added.error().message, where};
+    }
+    recordings.push_back(added.value());
+  }
+  return recordings;
 }
 
 }  // namespace live

@@ -11,3 +11,14 @@ add_test(NAME bench_host_guards
          COMMAND bench_host --benchmark_min_time=0.01 --benchmark_filter=/1$|/100$|Resolve|Blend|Forward)
 set_tests_properties(bench_host_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
+
+# Import (load time, sampling cost per joint) and the IK solver; each prints its own figures.
+add_executable(bench_io_bvh bench_io_bvh.cpp)
+target_link_libraries(bench_io_bvh PRIVATE live_test_paths live_io_bvh benchmark::benchmark_main)
+add_executable(bench_io_gltf bench_io_gltf.cpp)
+target_link_libraries(bench_io_gltf PRIVATE live_test_paths live_io_gltf_import
+                      benchmark::benchmark_main)
+add_executable(bench_ik bench_ik.cpp)
+target_link_libraries(bench_ik PRIVATE live_test_paths benchmark::benchmark_main)
+add_executable(bench_playback bench_playback.cpp)
+target_link_libraries(bench_playback PRIVATE live_test_paths benchmark::benchmark_main)

@@ -2,6 +2,7 @@
 # real plugins, each case in a fresh temporary folder. Fixtures are in tests/data/.
 live_add_test(live_cli_tests
   test_cli_bad_input.cpp
+  test_cli_clips.cpp
   test_cli_poses.cpp
   test_cli_progress.cpp
   test_cli_run.cpp

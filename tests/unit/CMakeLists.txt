@@ -1,6 +1,10 @@
 # Host unit tests: one file per job or module.
 live_add_test(live_unit_tests
   test_blend.cpp
+  test_character.cpp
+  test_character_extension.cpp
+  test_clip.cpp
+  test_recorder.cpp
   test_euler.cpp
   test_forward_kinematics.cpp
   test_math.cpp

@@ -6,6 +6,7 @@
  *   skeleton.h the character's bones, groups and poses as plugins see them
  *   task.h     tasks, their states, weight functions, the pose view a generator writes into
  *   host.h     the services the host offers (log, skeleton, previous pose, scene, clock)
+ *   character.h the host extension for bone properties (mass, limits) and clips
  *   mcm.h      motion generators: factory and instance
  *   decision.h decision units (script languages): factory and instance
  *   entry.h    the one exported symbol, live_plugin_entry
@@ -15,6 +16,7 @@
 #ifndef LIVE_LIVE_H
 #define LIVE_LIVE_H
 
+#include "character.h"
 #include "common.h"
 #include "decision.h"
 #include "entry.h"

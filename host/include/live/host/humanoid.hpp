@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "live/host/character.hpp"
 #include "live/host/skeleton.hpp"
 
 namespace live {
@@ -14,6 +15,10 @@ SkeletonSettings humanoid_settings();
 
 // Built once; shared by every character that uses it.
 std::shared_ptr<const Skeleton> builtin_humanoid();
+
+// A new character on the built-in humanoid: its skeleton, a shape layer of one rigid capsule or
+// box per bone, muscle defaults and joint limits; its library is empty.
+std::shared_ptr<Character> make_humanoid_character(const std::string& name = "humanoid");
 
 // Where the humanoid's root stands at rest.
 inline constexpr glm::vec3 kHumanoidRootHeight{0.0f, 0.95f, 0.0f};

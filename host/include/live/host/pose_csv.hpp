@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "live/host/result.hpp"
@@ -26,6 +27,10 @@ class PoseCsvWriter {
   Status open(const std::filesystem::path& file);
   // Appends the last computed frame of every character.
   void write_frame(const Session& session);
+  // Appends one character's pose: the rows of `live clip dump`, in the same columns.
+  void write_pose(uint64_t frame, double time, const std::string& character,
+                  const Skeleton& skeleton, std::span<const live_quat> local_rotations,
+                  std::span<const glm::vec3> world_positions);
   Status close();
 
  private:

@@ -6,11 +6,13 @@
 #include <live/host.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "live/host/character.hpp"
 #include "live/host/math.hpp"
 #include "live/host/result.hpp"
 #include "live/host/skeleton.hpp"
@@ -19,8 +21,11 @@ namespace live {
 
 struct SceneCharacter {
   std::string name;
-  std::string model;  // "builtin:humanoid"
-  std::shared_ptr<const Skeleton> skeleton;
+  std::string model;  // "builtin:humanoid", or the model file
+  // Its skeleton, shape layer, bone properties and clip library; shared with nobody else, so a
+  // recording adds to this character's library alone.
+  std::shared_ptr<Character> character;
+  std::shared_ptr<const Skeleton> skeleton;  // character->skeleton
   glm::vec3 position{0.0f};               // where it stands on the ground
   glm::vec3 rest_root_translation{0.0f};  // where its bone 0 stands at rest, in the world
 };
@@ -46,9 +51,23 @@ struct Scene {
 
 Scene default_scene();
 
-// Reads a scene file. Errors name the file and the JSON path.
-Result<Scene> load_scene(const std::filesystem::path& file);
-Result<Scene> parse_scene(std::string_view text, const std::string& source);
+// How a scene file's models and clip files are read: the importers live apart from the runtime
+// (live/io), so the program that reads scenes passes them in. Without them, a scene may use only
+// the built-in humanoid. Paths are already resolved against the scene file's folder.
+struct SceneLoaders {
+  std::function<Result<std::shared_ptr<Character>>(const std::string& model)> character;
+  std::function<Result<std::vector<Clip>>(const std::filesystem::path& file)> clips;
+};
+
+// Reads a scene file:
+//   { "characters": [ { "name": "bob", "model": "models/Fox.glb", "position": [1, 0, 0],
+//                       "clips": ["walk.bvh"] } ],
+//     "objects": [ { "name": "red box", "shape": "box", "size": [0.2, 0.2, 0.2], ... } ] }
+// Errors name the file and the JSON path; a model's own error is prefixed with that path.
+Result<Scene> load_scene(const std::filesystem::path& file, const SceneLoaders& loaders = {});
+Result<Scene> parse_scene(std::string_view text, const std::string& source,
+                          const SceneLoaders& loaders = {},
+                          const std::filesystem::path& base_dir = {});
 
 }  // namespace live
 

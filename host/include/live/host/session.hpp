@@ -3,6 +3,7 @@
 #ifndef LIVE_HOST_SESSION_HPP
 #define LIVE_HOST_SESSION_HPP
 
+#include <live/character.h>
 #include <live/host.h>
 
 #include <functional>
@@ -13,6 +14,7 @@
 
 #include "live/host/blend.hpp"
 #include "live/host/plugins.hpp"
+#include "live/host/recorder.hpp"
 #include "live/host/result.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/scheduler.hpp"
@@ -48,6 +50,15 @@ class Session {
   Result<TaskRef> add_task(const TaskSpec& spec);
 
   void kill(TaskRef task, double time);
+
+  // Records the final pose of bones between two times into the character's library (see
+  // recorder.hpp); the clip is stored when the recording ends or the run finishes. An error's
+  // `where` names the field ("bones[1]", "clip").
+  Result<size_t> add_recording(const RecordSpec& spec);
+  size_t recording_count() const { return recordings_.size(); }
+  // The stored clip of a recording, or null while it runs (or when it kept no frame).
+  const Clip* recorded_clip(size_t recording) const;
+  uint32_t recording_character(size_t recording) const { return recordings_[recording].character; }
 
   // Computes the next frame; the first step() computes frame 0 at time 0.
   void step();
@@ -86,6 +97,19 @@ class Session {
   static live_status host_get_object(const live_host*, uint32_t, live_scene_object*);
   static live_status host_find_object(const live_host*, const char*, live_scene_object*);
   static void host_get_clock(const live_host*, live_clock*);
+  static live_status host_get_bone_properties(const live_host*, uint32_t, uint32_t,
+                                              live_bone_properties*);
+  static uint32_t host_clip_count(const live_host*, uint32_t);
+  static live_status host_get_clip(const live_host*, uint32_t, uint32_t, live_clip_view*);
+  static live_status host_find_clip(const live_host*, uint32_t, const char*, live_clip_view*);
+  live_status clip_view(uint32_t character, const Clip& clip, live_clip_view* out);
+
+  struct Recording {
+    uint32_t character = 0;
+    ClipRecorder recorder;
+    bool stored = false;
+  };
+  void store(Recording& recording);
 
   Scene scene_;
   const PluginRegistry& plugins_;
@@ -97,6 +121,10 @@ class Session {
   std::map<std::pair<uint32_t, std::string>, const live_mcm*> instances_;
   uint64_t next_frame_ = 0;
   uint64_t clock_frame_ = 0;  // the frame being computed, for host_get_clock
+  live_host_character character_extension_{};
+  // The track views handed to plugins, built on first request; clips never move (ClipLibrary).
+  std::map<const Clip*, std::vector<live_track_view>> clip_views_;
+  std::vector<Recording> recordings_;
 };
 
 }  // namespace live

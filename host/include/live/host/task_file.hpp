@@ -4,7 +4,13 @@
 //     "tasks": [ { "id": "t1", "mcm": "pose", "bones": ["RightForeArm"], "start": 2, "end": 30,
 //                  "priority": "low", "weight": { "shape": "constant", "value": 1 },
 //                  "fade_in": 0, "fade_out": 0, "kill_at": 12, "character": "humanoid",
-//                  "params": { "euler_deg": [30, 0, 0], "order": "XYZ" } } ] }
+//                  "params": { "euler_deg": [30, 0, 0], "order": "XYZ" } } ],
+//     "record": [ { "clip": "wave", "bones": ["right_arm"], "start": 1, "end": 3,
+//                   "character": "humanoid", "save": "wave.glb" } ] }
+//
+// A record entry keeps the final pose of its bones (default: all) between start and end as a
+// clip in the character's library; `save` (optional, .glb or .bvh, relative to the current
+// directory) also writes that clip to a file when the run ends.
 //
 // Every error names the file, the JSON path (tasks[2].priority), what was expected and what was
 // found. Parameters are checked against the MCM's declarations here; the bones, the character and
@@ -20,6 +26,7 @@
 
 #include "live/host/blend.hpp"
 #include "live/host/plugins.hpp"
+#include "live/host/recorder.hpp"
 #include "live/host/result.hpp"
 #include "live/host/session.hpp"
 #include "live/host/task.hpp"
@@ -31,6 +38,11 @@ struct TaskFile {
   std::optional<BlendMode> blend_mode;
   std::optional<EulerOrder> euler_order;
   std::vector<TaskSpec> tasks;
+  struct Record {
+    RecordSpec spec;
+    std::string save;  // a file for the clip, or empty
+  };
+  std::vector<Record> records;
 };
 
 Result<TaskFile> parse_task_file(std::string_view text, const std::string& source,
@@ -40,6 +52,8 @@ Result<TaskFile> load_task_file(const std::filesystem::path& file, const PluginR
 // Adds every task of the file to the session, stopping at the first refusal, whose message then
 // names the file and the JSON path of the refused field.
 Result<std::vector<TaskRef>> add_tasks(Session& session, const TaskFile& file);
+// The same for the file's record entries; returns the session's recording indices.
+Result<std::vector<size_t>> add_records(Session& session, const TaskFile& file);
 
 }  // namespace live
 

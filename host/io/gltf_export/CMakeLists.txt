@@ -1,0 +1,5 @@
+find_package(TinyGLTF CONFIG REQUIRED)
+add_library(live_io_gltf_export STATIC gltf_writer.cpp)
+target_include_directories(live_io_gltf_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+target_link_libraries(live_io_gltf_export PUBLIC live_host PRIVATE TinyGLTF::TinyGLTF)
+set_target_properties(live_io_gltf_export PROPERTIES POSITION_INDEPENDENT_CODE ON)

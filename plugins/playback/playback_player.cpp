@@ -1,0 +1,338 @@
+#include "playback_player.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace live::playback {
+namespace {
+
+constexpr float kTinyAngle = 1e-4f;
+
+// sin(x) for x in [0, pi/2] by its Taylor series to x^11: the error is below 6e-8 there, and the
+// slerp weights only need their ratio.
+inline float small_sine(float x) {
+  const float x2 = x * x;
+  return x * (1.0f +
+              x2 * (-1.0f / 6.0f +
+                    x2 * (1.0f / 120.0f +
+                          x2 * (-1.0f / 5040.0f +
+                                x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f))))));
+}
+
+inline glm::quat load_quat(const float* v) {
+  return glm::quat(v[3], v[0], v[1], v[2]);
+}
+inline glm::vec3 load_vec3(const float* v) {
+  return glm::vec3(v[0], v[1], v[2]);
+}
+
+inline glm::quat normalized(const glm::quat& q) {
+  const float length_squared = glm::dot(q, q);
+  if (!(length_squared > 1e-24f)) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return q * (1.0f / std::sqrt(length_squared));
+}
+
+// The half angle between a and b once b is on a's side of the 4-sphere, accurate near 0 (the
+// atan2 of the chord lengths, not the acos of the dot).
+inline float half_angle(const glm::quat& a, const glm::quat& b_aligned) {
+  const glm::quat d = b_aligned - a, s = b_aligned + a;
+  return 2.0f * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
+}
+
+inline glm::quat weighted(const glm::quat& a, const glm::quat& b, float angle, float t) {
+  if (angle < kTinyAngle) return normalized(a * (1.0f - t) + b * t);
+  return normalized(a * small_sine((1.0f - t) * angle) + b * small_sine(t * angle));
+}
+
+// The tuple holding key k's value: the middle one of three for CUBICSPLINE.
+inline uint32_t value_tuple(const live_track_view& track, uint32_t k) {
+  return track.interpolation == LIVE_INTERPOLATION_CUBIC_SPLINE ? 3 * k + 1 : k;
+}
+
+// The key interval [i, i + 1] holding `time`, for times[0] < time < times[n - 1] (n >= 2).
+// Returns true when the cursor moved to another interval.
+inline bool locate(const live_track_view& track, float time, TrackCursor& cursor) {
+  const float* times = track.times;
+  const uint32_t last_interval = track.key_count - 2;
+  uint32_t i = cursor.interval;
+  if (i <= last_interval && times[i] <= time) {
+    // Forward playback moves a few keys per frame at most: walk from where we were.
+    for (int steps = 0; steps < 4 && i < last_interval && times[i + 1] <= time; ++steps)
+      ++i;
+    if (times[i + 1] > time) {
+      const bool moved = i != cursor.interval;
+      cursor.interval = i;
+      return moved;
+    }
+  }
+  const float* upper = std::upper_bound(times, times + track.key_count, time);
+  i = static_cast<uint32_t>(upper - times) - 1;
+  i = std::min(i, last_interval);
+  const bool moved = i != cursor.interval;
+  cursor.interval = i;
+  return moved;
+}
+
+template <int N>
+struct Hermite {
+  // glTF 2.0 appendix C: p(s) = (2s^3 - 3s^2 + 1) v0 + (s^3 - 2s^2 + s) dt b0 + (-2s^3 + 3s^2) v1
+  // + (s^3 - s^2) dt a1, with b0 key i's out-tangent and a1 key i+1's in-tangent.
+  static void run(const float* key0, const float* key1, float s, float dt, float* out) {
+    const float s2 = s * s, s3 = s2 * s;
+    const float h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * dt;
+    const float h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * dt;
+    for (int c = 0; c < N; ++c) {
+      out[c] = h00 * key0[N + c] + h10 * key0[2 * N + c] + h01 * key1[N + c] + h11 * key1[c];
+    }
+  }
+};
+
+}  // namespace
+
+glm::quat slerp(const glm::quat& a, const glm::quat& b, float t) {
+  const glm::quat aligned = glm::dot(a, b) < 0.0f ? -b : b;
+  return weighted(a, aligned, half_angle(a, aligned), t);
+}
+
+float angle_between(const glm::quat& a, const glm::quat& b) {
+  const glm::quat aligned = glm::dot(a, b) < 0.0f ? -b : b;
+  return 2.0f * half_angle(a, aligned);
+}
+
+glm::quat first_rotation(const live_track_view& track) {
+  if (track.key_count == 0) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return normalized(load_quat(track.values + 4 * value_tuple(track, 0)));
+}
+glm::quat last_rotation(const live_track_view& track) {
+  if (track.key_count == 0) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return normalized(load_quat(track.values + 4 * value_tuple(track, track.key_count - 1)));
+}
+glm::vec3 first_translation(const live_track_view& track) {
+  if (track.key_count == 0) return glm::vec3(0.0f);
+  return load_vec3(track.values + 3 * value_tuple(track, 0));
+}
+glm::vec3 last_translation(const live_track_view& track) {
+  if (track.key_count == 0) return glm::vec3(0.0f);
+  return load_vec3(track.values + 3 * value_tuple(track, track.key_count - 1));
+}
+
+glm::quat sample_rotation(const live_track_view& track, float time, TrackCursor& cursor) {
+  const uint32_t n = track.key_count;
+  if (n == 0) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  if (n == 1 || !(time > track.times[0])) return first_rotation(track);
+  if (time >= track.times[n - 1]) return last_rotation(track);
+  const bool moved = locate(track, time, cursor);
+  const uint32_t i = cursor.interval;
+  const float t0 = track.times[i], dt = track.times[i + 1] - t0;
+  const float s = (time - t0) / dt;
+  switch (track.interpolation) {
+    case LIVE_INTERPOLATION_STEP:
+      return normalized(load_quat(track.values + 4 * i));
+    case LIVE_INTERPOLATION_CUBIC_SPLINE: {
+      float q[4];
+      Hermite<4>::run(track.values + 12 * i, track.values + 12 * (i + 1), s, dt, q);
+      return normalized(load_quat(q));
+    }
+    default: {
+      const glm::quat a = load_quat(track.values + 4 * i);
+      if (moved) {
+        const glm::quat b = load_quat(track.values + 4 * (i + 1));
+        cursor.end_aligned = glm::dot(a, b) < 0.0f ? -b : b;
+        cursor.angle = half_angle(a, cursor.end_aligned);
+      }
+      return weighted(a, cursor.end_aligned, cursor.angle, s);
+    }
+  }
+}
+
+glm::vec3 sample_translation(const live_track_view& track, float time, TrackCursor& cursor) {
+  const uint32_t n = track.key_count;
+  if (n == 0) return glm::vec3(0.0f);
+  if (n == 1 || !(time > track.times[0])) return first_translation(track);
+  if (time >= track.times[n - 1]) return last_translation(track);
+  locate(track, time, cursor);
+  const uint32_t i = cursor.interval;
+  const float t0 = track.times[i], dt = track.times[i + 1] - t0;
+  const float s = (time - t0) / dt;
+  switch (track.interpolation) {
+    case LIVE_INTERPOLATION_STEP:
+      return load_vec3(track.values + 3 * i);
+    case LIVE_INTERPOLATION_CUBIC_SPLINE: {
+      float v[3];
+      Hermite<3>::run(track.values + 9 * i, track.values + 9 * (i + 1), s, dt, v);
+      return load_vec3(v);
+    }
+    default: {
+      const glm::vec3 a = load_vec3(track.values + 3 * i), b = load_vec3(track.values + 3 * i + 3);
+      return a + (b - a) * s;
+    }
+  }
+}
+
+float heading_yaw(const glm::vec3& travel, float heading) {
+  const float length = std::sqrt(travel.x * travel.x + travel.z * travel.z);
+  const float travel_angle = length > 1e-6f ? std::atan2(travel.x, travel.z) : 0.0f;
+  return heading - travel_angle;
+}
+
+ClipPlayer::ClipPlayer(const PlayerSettings& settings)
+    : bone_count_(settings.bone_count),
+      cyclic_(settings.cyclic),
+      speed_(settings.speed),
+      base_(settings.offset) {
+  const live_clip_view& clip = *settings.clip;
+  const live_skeleton& skeleton = *settings.skeleton;
+  start_ = clip.start_time;
+  end_ = clip.end_time;
+
+  std::vector<const live_track_view*> rotation_of(skeleton.bone_count, nullptr);
+  std::set<std::string> reported;
+  uint32_t most_keys = 0;
+  const live_track_view* densest = nullptr;
+  for (uint32_t t = 0; t < clip.track_count; ++t) {
+    const live_track_view& track = clip.tracks[t];
+    if (track.bone == LIVE_NO_BONE || track.bone >= skeleton.bone_count) {
+      const std::string name = track.bone_name != nullptr ? track.bone_name : "(unnamed)";
+      if (reported.insert(name).second) unmatched_.push_back(name);
+      continue;
+    }
+    if (track.key_count > most_keys) {
+      most_keys = track.key_count;
+      densest = &track;
+    }
+    // A second track on the same bone and target is ignored: the first one wins.
+    if (track.target == LIVE_TRACK_ROTATION && rotation_of[track.bone] == nullptr)
+      rotation_of[track.bone] = &track;
+    if (track.target == LIVE_TRACK_TRANSLATION && track.bone == 0 && root_track_ == nullptr)
+      root_track_ = &track;
+  }
+
+  bindings_.resize(bone_count_);
+  drives_root_ = bone_count_ > 0 && settings.bones[0] == 0;
+  for (uint32_t i = 0; i < bone_count_; ++i) {
+    const uint32_t bone = settings.bones[i];
+    Binding& binding = bindings_[i];
+    if (bone < skeleton.bone_count) {
+      const live_quat& rest = skeleton.rest_rotations[bone];
+      binding.rest = normalized(glm::quat(rest.w, rest.x, rest.y, rest.z));
+      binding.track = rotation_of[bone];
+    }
+    if (binding.track != nullptr) {
+      binding.first = first_rotation(*binding.track);
+      binding.last = last_rotation(*binding.track);
+    }
+  }
+  scratch_.resize(bone_count_);
+
+  // One frame interval: the clip's rate, else the spacing of its densest track.
+  if (clip.frame_rate > 0.0f) {
+    h_ = 1.0f / clip.frame_rate;
+  } else if (densest != nullptr && most_keys >= 2) {
+    h_ = (densest->times[most_keys - 1] - densest->times[0]) / static_cast<float>(most_keys - 1);
+  }
+  const float span = end_ - start_;
+  if (!(span > 0.0f) || !(h_ > 0.0f)) cyclic_ = false;  // nothing to loop over
+
+  // Whether the last pose repeats the first (see the header): over every bound rotation track.
+  float gap = 0.0f, last_step = 0.0f;
+  for (const live_track_view* track : rotation_of) {
+    if (track == nullptr || track->key_count < 2) continue;
+    gap = std::max(gap, angle_between(first_rotation(*track), last_rotation(*track)));
+    const glm::quat before_last =
+        normalized(load_quat(track->values + 4 * value_tuple(*track, track->key_count - 2)));
+    last_step = std::max(last_step, angle_between(before_last, last_rotation(*track)));
+  }
+  closed_ = gap <= kTinyAngle || gap <= 0.5f * last_step;
+  period_ = closed_ ? span : static_cast<double>(span) + h_;
+
+  if (root_track_ != nullptr) {
+    root_first_ = first_translation(*root_track_);
+    root_last_ = last_translation(*root_track_);
+    displacement_ = root_last_ - root_first_;
+    displacement_.y = 0.0f;
+    // An open cycle also travels during its closing interval, at the clip's mean speed.
+    if (cyclic_ && !closed_) displacement_ *= static_cast<float>(period_ / span);
+  }
+
+  if (h_ > 0.0f && span > 0.0f) {
+    const uint32_t steps = static_cast<uint32_t>(std::lround(span / h_));
+    frame_count_ = cyclic_ && closed_ ? std::max(steps, 1u) : steps + 1;
+  }
+}
+
+Phase ClipPlayer::phase(double clip_time) const {
+  Phase p;
+  if (!cyclic_) {
+    // Clamped so that the cast to float stays meaningful for any task length.
+    p.time = static_cast<float>(std::clamp(clip_time, static_cast<double>(start_) - 1.0,
+                                           static_cast<double>(end_) + 1.0));
+    return p;
+  }
+  const double from_start = clip_time - start_;
+  double cycle = std::floor(from_start / period_);
+  double within = from_start - cycle * period_;
+  if (within >= period_) {  // rounding at a cycle boundary
+    within -= period_;
+    cycle += 1.0;
+  } else if (within < 0.0) {
+    within = 0.0;
+  }
+  p.cycle = cycle;
+  const double span = static_cast<double>(end_) - start_;
+  if (within <= span) {
+    p.time = static_cast<float>(start_ + within);
+  } else {
+    p.time = end_;
+    p.closing = static_cast<float>((within - span) / h_);
+  }
+  return p;
+}
+
+void ClipPlayer::sample(double clip_time, glm::quat* rotations) {
+  const Phase p = phase(clip_time);
+  for (uint32_t i = 0; i < bone_count_; ++i) {
+    Binding& binding = bindings_[i];
+    if (binding.track == nullptr) {
+      rotations[i] = binding.rest;
+    } else if (p.closing >= 0.0f) {
+      rotations[i] = slerp(binding.last, binding.first, p.closing);
+    } else {
+      rotations[i] = sample_rotation(*binding.track, p.time, binding.cursor);
+    }
+  }
+}
+
+glm::vec3 ClipPlayer::root_position(double clip_time) {
+  if (root_track_ == nullptr) return glm::vec3(0.0f);
+  const Phase p = phase(clip_time);
+  if (!cyclic_) return sample_translation(*root_track_, p.time, root_cursor_);
+  const glm::vec3 within =
+      p.closing >= 0.0f ? root_last_ + (root_first_ + displacement_ - root_last_) * p.closing
+                        : sample_translation(*root_track_, p.time, root_cursor_);
+  return within + static_cast<float>(p.cycle) * displacement_;
+}
+
+uint32_t ClipPlayer::closest_frame(const glm::quat* pose, const glm::quat& root_yaw,
+                                   double* time) {
+  uint32_t best = 0;
+  double best_distance = HUGE_VAL;
+  for (uint32_t f = 0; f < frame_count_; ++f) {
+    sample(frame_time(f), scratch_.data());
+    double distance = 0.0;
+    for (uint32_t i = 0; i < bone_count_; ++i) {
+      // Bone 0 comes first when the task drives it (bones ascend).
+      const glm::quat q = i == 0 && drives_root_ ? root_yaw * scratch_[0] : scratch_[i];
+      const double angle = angle_between(pose[i], q);
+      distance += angle * angle;
+    }
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = f;
+    }
+  }
+  if (time != nullptr) *time = frame_time(best);
+  return best;
+}
+
+}  // namespace live::playback

@@ -1,0 +1,1 @@
+// Benchmarks of ik (written with it).

@@ -1,0 +1,1 @@
+// Benchmark of playback (written with it).
