@@ -211,8 +211,15 @@ bool SampleClipJob::validate() const {
   if (!std::isfinite(time)) return false;
   if (cursors.size() < clip->tracks.size()) return false;
   if (rotations.size() < skeleton->bone_count()) return false;
-  return binding->rotation_track.size() == skeleton->bone_count() &&
-         binding->root_translation_track.size() == 1;
+  if (binding->rotation_track.size() != skeleton->bone_count() ||
+      binding->root_translation_track.size() != 1)
+    return false;
+  // A binding made for another clip would index tracks this one does not have.
+  const size_t tracks = clip->tracks.size();
+  for (uint32_t t : binding->rotation_track)
+    if (t != ClipBinding::kNone && t >= tracks) return false;
+  const uint32_t root = binding->root_translation_track[0];
+  return root == ClipBinding::kNone || root < tracks;
 }
 
 bool SampleClipJob::run() const {

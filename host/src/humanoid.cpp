@@ -45,10 +45,10 @@ SkeletonSettings humanoid_settings() {
       {"left_leg", {"LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToe"}},
       {"right_leg", {"RightUpLeg", "RightLeg", "RightFoot", "RightToe"}},
       {"legs", {"left_leg", "right_leg"}},
-      {"spine", {"Chest"}},
-      {"head", {"Head"}},
+      {"spine", {"Spine", "Chest"}},
+      {"head", {"Neck", "Head"}},
       {"upper_body", {"spine", "head", "arms"}},
-      {"lower_body", {"legs"}},
+      {"lower_body", {"Hips", "legs"}},
   };
   return settings;
 }
@@ -88,7 +88,8 @@ Mesh capsule_mesh(const std::string& name, uint32_t bone, glm::vec3 from, glm::v
     const float a = -kPi / 2 + kPi / 2 * static_cast<float>(r) / kHemisphereRings;
     rings.push_back({radius * std::sin(a), radius * std::cos(a)});
   }
-  for (int r = 0; r <= kHemisphereRings; ++r) {
+  // Without a cylinder the two equators coincide: keep one, or its band of triangles is flat.
+  for (int r = length > 1e-6f ? 0 : 1; r <= kHemisphereRings; ++r) {
     const float a = kPi / 2 * static_cast<float>(r) / kHemisphereRings;
     rings.push_back({length + radius * std::sin(a), radius * std::cos(a)});
   }
@@ -263,16 +264,20 @@ std::shared_ptr<Character> make_humanoid_character(const std::string& name) {
     if (ends_with("ForeArm")) radius = 0.04f;
     if (ends_with("Hand") || ends_with("Foot") || ends_with("Toe")) radius = 0.035f;
     if (ends_with("Shoulder")) radius = 0.04f;
-    // The capsule spans the bone but leaves its ends free for the next one's round cap.
-    const float inset = std::min(radius, 0.45f * length);
+    // The capsule spans the bone but leaves its ends free for the next one's round cap; a bone
+    // too short for its radius gets a thinner capsule (a sphere at the limit), so that the
+    // solid physics uses and the mesh drawn are the same shape.
     const glm::vec3 axis = child / length;
-    const glm::vec3 from = axis * inset * (bone_name == "Head" ? 1.0f : 0.5f);
-    const glm::vec3 to = child - axis * inset * 0.5f;
+    const float inset = std::min(radius, 0.45f * length) * 0.5f;
+    const glm::vec3 first = axis * (bone_name == "Head" ? 0.005f : inset);
+    const glm::vec3 last = child - axis * inset;
+    const float span = glm::length(last - first);
+    radius = std::min(radius, 0.5f * span);
+    const glm::vec3 from = first + axis * radius, to = last - axis * radius;
     properties.shape = LIVE_SHAPE_CAPSULE;
-    properties.shape_size = {radius, std::max(0.0f, glm::length(to - from) - 2 * radius), 0.0f};
+    properties.shape_size = {radius, glm::length(to - from), 0.0f};
     properties.shape_center = (from + to) * 0.5f;
-    character->shape.meshes.push_back(
-        capsule_mesh(bone_name, bone, from + axis * radius, to - axis * radius, radius, color));
+    character->shape.meshes.push_back(capsule_mesh(bone_name, bone, from, to, radius, color));
   }
   return character;
 }

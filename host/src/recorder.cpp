@@ -27,7 +27,10 @@ bool ClipRecorder::capture(double time, const live_pose_snapshot& pose) {
   // Half a frame of slack: frame times are exact multiples of 1/fps but the bounds may not be.
   const double slack = 0.5 / fps_;
   if (time < start_ - slack || time > end_ + slack) return false;
-  times_.push_back(static_cast<float>(time - start_ < 0.0 ? 0.0 : time - start_));
+  // Keys count from the first frame kept, so that they stay one frame apart even when the
+  // recording's bounds fall between frames.
+  if (times_.empty()) first_time_ = time;
+  times_.push_back(static_cast<float>(time - first_time_));
   for (size_t b = 0; b < bones_.size(); ++b) {
     live_quat q = pose.local_rotations[bones_[b]];
     std::vector<float>& track = rotations_[b];

@@ -8,12 +8,10 @@
 // other bone of the task keeps the pose it was given.
 #include <live/cpp/plugin.hpp>
 
-#include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -160,8 +158,8 @@ struct TaskSetup {
   std::vector<uint32_t> chain;       // skeleton bones, root first
   std::vector<uint32_t> view_slots;  // where each chain bone is in the task's pose view
   uint32_t view_bone_count = 0;
-  int32_t base_parent = -1;          // the chain root's parent bone
-  live::ik::ChainBase rest_base;     // where the chain hangs at rest, if the host has no pose
+  int32_t base_parent = -1;       // the chain root's parent bone
+  live::ik::ChainBase rest_base;  // where the chain hangs at rest, if the host has no pose
   live::ik::ChainSettings chain_settings;
   live::ik::SolveSettings solve;
   GoalKind goal_kind = GoalKind::point;
@@ -287,8 +285,7 @@ class IkMcm final : public live::sdk::Mcm {
  public:
   static const live_mcm_descriptor& descriptor() {
     static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
-        "ik", "Inverse kinematics",
-        "LIVE", "1.0.0",
+        "ik", "Inverse kinematics", "LIVE", "1.0.0",
         "Moves a chain of bones so that its end effector reaches a point, a scene object or a "
         "path (CCD or two-bone IK, within the joint limits).",
         kParams);
@@ -313,8 +310,8 @@ class IkMcm final : public live::sdk::Mcm {
     }
     const double threshold = params.number("threshold");
     if (!(threshold > 0)) {
-      return error.invalid_parameter(
-          "threshold", "expected a distance above 0 m, found " + live::sdk::format_number(threshold));
+      return error.invalid_parameter("threshold", "expected a distance above 0 m, found " +
+                                                      live::sdk::format_number(threshold));
     }
     const bool has_point = params.value("goal").number_count > 0;
     const bool has_object = params.value("goal_object").text[0] != '\0';
@@ -346,13 +343,16 @@ class IkMcm final : public live::sdk::Mcm {
     const bool has_rotation = params.value("goal_rotation").number_count > 0;
     if (two_bone && (chain.size() < 2 || chain.size() > 3)) {
       return error.invalid_parameter(
-          "chain", "the two_bone solver takes 2 or 3 bones (upper, lower, and an optional end), "
-                   "found " + std::to_string(chain.size()));
+          "chain",
+          "the two_bone solver takes 2 or 3 bones (upper, lower, and an optional end), "
+          "found " +
+              std::to_string(chain.size()));
     }
     if (two_bone && has_rotation && chain.size() != 3) {
       return error.invalid_parameter(
-          "goal_rotation", "with the two_bone solver, a goal rotation needs a third, end bone "
-                           "in the chain (upper, lower, end)");
+          "goal_rotation",
+          "with the two_bone solver, a goal rotation needs a third, end bone "
+          "in the chain (upper, lower, end)");
     }
     const live_param_value& pole = params.value("pole");
     if (pole.number_count > 0 && !(glm::length(vec3_of(pole.numbers)) > 0)) {

@@ -74,7 +74,8 @@ JointLimit limit_from(const live_bone_properties& p) {
     const glm::dvec3 axis(p.twist_axis.x, p.twist_axis.y, p.twist_axis.z);
     const double length = glm::length(axis);
     limit.kind = JointLimit::Kind::swing_twist;
-    limit.twist_axis = length > kTiny && std::isfinite(length) ? axis / length : glm::dvec3(0, 1, 0);
+    limit.twist_axis =
+        length > kTiny && std::isfinite(length) ? axis / length : glm::dvec3(0, 1, 0);
     limit.swing_max = p.swing_max;
     limit.twist_min = p.twist_min;
     limit.twist_max = p.twist_max;
@@ -177,7 +178,8 @@ bool within_limit(const JointLimit& limit, const glm::dquat& delta, double toler
     case JointLimit::Kind::euler: {
       const glm::dvec3 angles = to_euler(delta, limit.order);
       for (int a = 0; a < 3; ++a) {
-        if (angles[a] < limit.euler_min[a] - tolerance || angles[a] > limit.euler_max[a] + tolerance)
+        if (angles[a] < limit.euler_min[a] - tolerance ||
+            angles[a] > limit.euler_max[a] + tolerance)
           return false;
       }
       return true;

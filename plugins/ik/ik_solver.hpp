@@ -89,7 +89,7 @@ struct ChainJoint {
 };
 
 struct ChainSettings {
-  std::vector<ChainJoint> joints;  // root first; at least one
+  std::vector<ChainJoint> joints;   // root first; at least one
   glm::dvec3 effector_offset{0.0};  // in the end bone's frame
 };
 
@@ -178,8 +178,8 @@ class Solver {
   ChainBase base_;
   SolveGoal goal_;
   SolveSettings settings_;
-  glm::dvec3 target_{0.0};     // where tip() should go
-  uint32_t positional_ = 0;    // joints that move the tip: all, or all but the end bone
+  glm::dvec3 target_{0.0};   // where tip() should go
+  uint32_t positional_ = 0;  // joints that move the tip: all, or all but the end bone
   uint32_t iteration_ = 0;
   const StepObserver* observer_ = nullptr;
 };

@@ -24,9 +24,9 @@ constexpr live_param_info kParams[] = {
     live::sdk::param::boolean("cyclic", "Cyclic",
                               "Play the clip in a loop over its keys, closing the cycle smoothly.",
                               false),
-    live::sdk::param::number("speed", "Speed",
-                             "Clip seconds per task second; negative plays backwards, 0 is refused.",
-                             -10, 10, 1, ""),
+    live::sdk::param::number(
+        "speed", "Speed", "Clip seconds per task second; negative plays backwards, 0 is refused.",
+        -10, 10, 1, ""),
     live::sdk::param::number("offset", "Offset", "The clip time at the task's start.", -3600, 3600,
                              0, "s"),
     live::sdk::param::number("init_time", "Initialisation time",
@@ -129,8 +129,7 @@ class PlaybackMcm final : public live::sdk::Mcm {
  public:
   static const live_mcm_descriptor& descriptor() {
     static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
-        "playback", "Playback",
-        "LIVE", "1.0.0",
+        "playback", "Playback", "LIVE", "1.0.0",
         "Plays a clip of the character's library on the task's bones: slerp between keys, "
         "cycles, smooth entry, root motion.",
         kParams);
@@ -151,15 +150,16 @@ class PlaybackMcm final : public live::sdk::Mcm {
     live_clip_view clip{};
     if (live_status refused = find_clip(params, clip, error)) return refused;
     if (params.number("speed") == 0.0) {
-      return error.invalid_parameter("speed", "expected a speed other than 0 (negative plays "
-                                              "backwards), found 0");
+      return error.invalid_parameter("speed",
+                                     "expected a speed other than 0 (negative plays "
+                                     "backwards), found 0");
     }
     const std::string object = params.text("heading_object");
     live_scene_object found{};
     if (!object.empty() && !host_.find_object(object.c_str(), found)) {
-      return error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                           object_names() + "), found " +
-                                                           quoted(object));
+      return error.invalid_parameter(
+          "heading_object",
+          "expected an object of the scene (" + object_names() + "), found " + quoted(object));
     }
     return LIVE_OK;
   }
@@ -208,17 +208,17 @@ class PlaybackMcm final : public live::sdk::Mcm {
     settings.init_time = static_cast<float>(params.number("init_time"));
     settings.root_motion = params.boolean("root_motion");
     settings.drives_root = task.bone_count > 0 && task.bones[0] == 0;
-    settings.root_start = to_glm(have_previous ? previous.root_translation
-                                               : character_.rest_root_translation);
+    settings.root_start =
+        to_glm(have_previous ? previous.root_translation : character_.rest_root_translation);
     if (settings.root_motion) {
       float heading = static_cast<float>(params.number("heading_deg") * kDegreesToRadians);
       const std::string object = params.text("heading_object");
       live_scene_object target{};
       if (!object.empty()) {
         if (!host_.find_object(object.c_str(), target)) {
-          error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                        object_names() + "), found " +
-                                                        quoted(object));
+          error.invalid_parameter(
+              "heading_object",
+              "expected an object of the scene (" + object_names() + "), found " + quoted(object));
           return nullptr;
         }
         const glm::vec3 to = to_glm(target.position) - settings.root_start;
@@ -245,8 +245,8 @@ class PlaybackMcm final : public live::sdk::Mcm {
                         live::sdk::Error& error) const {
     const std::string name = params.text("clip");
     if (library_ == nullptr || library_->find_clip == nullptr) {
-      return error.invalid_parameter("clip", "this host offers no clip library (" +
-                                                 std::string(LIVE_HOST_CHARACTER_ID) + ")");
+      return error.invalid_parameter(
+          "clip", "this host offers no clip library (" + std::string(LIVE_HOST_CHARACTER_ID) + ")");
     }
     if (name.empty()) {
       return error.invalid_parameter("clip", "expected a clip of character " +

@@ -13,11 +13,10 @@ constexpr float kTinyAngle = 1e-4f;
 // slerp weights only need their ratio.
 inline float small_sine(float x) {
   const float x2 = x * x;
-  return x * (1.0f +
-              x2 * (-1.0f / 6.0f +
-                    x2 * (1.0f / 120.0f +
-                          x2 * (-1.0f / 5040.0f +
-                                x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f))))));
+  return x * (1.0f + x2 * (-1.0f / 6.0f +
+                           x2 * (1.0f / 120.0f +
+                                 x2 * (-1.0f / 5040.0f +
+                                       x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f))))));
 }
 
 inline glm::quat load_quat(const float* v) {
@@ -265,8 +264,8 @@ Phase ClipPlayer::phase(double clip_time) const {
   Phase p;
   if (!cyclic_) {
     // Clamped so that the cast to float stays meaningful for any task length.
-    p.time = static_cast<float>(std::clamp(clip_time, static_cast<double>(start_) - 1.0,
-                                           static_cast<double>(end_) + 1.0));
+    p.time = static_cast<float>(
+        std::clamp(clip_time, static_cast<double>(start_) - 1.0, static_cast<double>(end_) + 1.0));
     return p;
   }
   const double from_start = clip_time - start_;
@@ -307,14 +306,13 @@ glm::vec3 ClipPlayer::root_position(double clip_time) {
   if (root_track_ == nullptr) return glm::vec3(0.0f);
   const Phase p = phase(clip_time);
   if (!cyclic_) return sample_translation(*root_track_, p.time, root_cursor_);
-  const glm::vec3 within =
-      p.closing >= 0.0f ? root_last_ + (root_first_ + displacement_ - root_last_) * p.closing
-                        : sample_translation(*root_track_, p.time, root_cursor_);
+  const glm::vec3 within = p.closing >= 0.0f
+                               ? root_last_ + (root_first_ + displacement_ - root_last_) * p.closing
+                               : sample_translation(*root_track_, p.time, root_cursor_);
   return within + static_cast<float>(p.cycle) * displacement_;
 }
 
-uint32_t ClipPlayer::closest_frame(const glm::quat* pose, const glm::quat& root_yaw,
-                                   double* time) {
+uint32_t ClipPlayer::closest_frame(const glm::quat* pose, const glm::quat& root_yaw, double* time) {
   uint32_t best = 0;
   double best_distance = HUGE_VAL;
   for (uint32_t f = 0; f < frame_count_; ++f) {

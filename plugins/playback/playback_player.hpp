@@ -69,14 +69,14 @@ struct PlayerSettings {
   const uint32_t* bones = nullptr;  // the task's bones, skeleton indices ascending
   uint32_t bone_count = 0;
   bool cyclic = false;
-  double speed = 1.0;  // not 0; negative plays backwards
+  double speed = 1.0;   // not 0; negative plays backwards
   double offset = 0.0;  // seconds of clip time at task time 0
 };
 
 // Where a cyclic clip time falls: its cycle, and the time within the cycle's key span.
 struct Phase {
-  double cycle = 0.0;  // floor((u - start) / period), 0 for a one-shot clip
-  float time = 0.0f;   // in [start, end] while on keys
+  double cycle = 0.0;     // floor((u - start) / period), 0 for a one-shot clip
+  float time = 0.0f;      // in [start, end] while on keys
   float closing = -1.0f;  // in [0, 1) inside the closing interval of an open cycle, else < 0
 };
 
@@ -91,7 +91,7 @@ class ClipPlayer {
   float start() const { return start_; }
   float end() const { return end_; }
   double period() const { return period_; }
-  bool closed() const { return closed_; }     // the last pose repeats the first
+  bool closed() const { return closed_; }      // the last pose repeats the first
   float frame_interval() const { return h_; }  // h above
   // Names of the clip's bones that match none of the character's, each once, in clip order.
   const std::vector<std::string>& unmatched_bones() const { return unmatched_; }

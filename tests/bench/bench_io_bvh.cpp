@@ -80,9 +80,9 @@ void BM_SampleWalkPerJoint(benchmark::State& state) {
   state.counters["joints"] = joints;
   state.counters["joints_per_second"] =
       benchmark::Counter(double(state.iterations()) * joints, benchmark::Counter::kIsRate);
-  state.counters["time_per_joint"] = benchmark::Counter(
-      double(state.iterations()) * joints,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_joint"] =
+      benchmark::Counter(double(state.iterations()) * joints,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SampleWalkPerJoint);
 

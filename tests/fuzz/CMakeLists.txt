@@ -19,4 +19,6 @@ function(live_add_fuzzer name library)
 endfunction()
 
 live_add_fuzzer(fuzz_bvh live_io_bvh ${_data}/bvh)
-live_add_fuzzer(fuzz_gltf live_io_gltf_import ${_data}/gltf ${_data}/bad-gltf)
+# Big seeds (CesiumMan is 0.5 MB) slow it fourfold; mutations past 64 KiB find little more.
+live_add_fuzzer(fuzz_gltf live_io_gltf_import -max_len=65536 ${_data}/gltf-made ${_data}/gltf
+                ${_data}/bad-gltf)

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "cli_test.hpp"
+#include "ik_solver.hpp"
+#include "live/host/humanoid.hpp"
 
 namespace live::test::cli {
 namespace {
@@ -82,8 +84,8 @@ TEST_F(CliTest, IkOutOfReachStretchesSettlesAndSaysHowFarItStays) {
   const std::string& last = lines.back();
   const std::string prefix = "warning: ik task 'far' ended ";
   ASSERT_EQ(last.rfind(prefix, 0), 0u) << last;
-  const double said = parse_double(last.substr(prefix.size(), last.find(' ', prefix.size()) -
-                                                                  prefix.size()));
+  const double said =
+      parse_double(last.substr(prefix.size(), last.find(' ', prefix.size()) - prefix.size()));
   // What it says is what the poses show, to its 3 decimals.
   const glm::dvec3 hand = poses.at(90, "RightHand").p;
   EXPECT_NEAR(said, glm::length(hand - goal), 0.0005 + 1e-5);
@@ -111,8 +113,8 @@ glm::dvec3 catmull_rom(const std::vector<glm::dvec3>& p, double u) {
     return 0.5 * (p[i + 1] - p[i - 1]);
   };
   const double t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * p[k] + (t3 - 2 * t2 + t) * tangent(k) + (-2 * t3 + 3 * t2) * p[k + 1] +
-         (t3 - t2) * tangent(k + 1);
+  return (2 * t3 - 3 * t2 + 1) * p[k] + (t3 - 2 * t2 + t) * tangent(k) +
+         (-2 * t3 + 3 * t2) * p[k + 1] + (t3 - t2) * tangent(k + 1);
 }
 
 TEST_F(CliTest, IkRightHandFollowsAPathThroughItsPoints) {
@@ -150,6 +152,52 @@ TEST_F(CliTest, IkTwoBoneReachesAboveASceneObjectWithTheElbowDown) {
   }
 }
 
+// The humanoid's joint limits as the host serves them (live.host.character/1), in the solver's
+// terms; the check itself is the solver library's within_limit().
+live::ik::JointLimit solver_limit(const JointLimit& limit) {
+  live::ik::JointLimit out;
+  out.kind = limit.kind == JointLimit::Kind::swing_twist ? live::ik::JointLimit::Kind::swing_twist
+             : limit.kind == JointLimit::Kind::euler     ? live::ik::JointLimit::Kind::euler
+                                                         : live::ik::JointLimit::Kind::none;
+  out.twist_axis = glm::normalize(glm::dvec3(limit.twist_axis));
+  out.swing_max = limit.swing_max;
+  out.twist_min = limit.twist_min;
+  out.twist_max = limit.twist_max;
+  out.order = limit.order;
+  out.euler_min = glm::dvec3(limit.euler_min);
+  out.euler_max = glm::dvec3(limit.euler_max);
+  return out;
+}
+
+TEST_F(CliTest, IkKeepsEveryChainBoneWithinTheHumanoidsJointLimitsAtEveryFrame) {
+  const std::shared_ptr<Character> humanoid = make_humanoid_character();
+  const Skeleton& skeleton = *humanoid->skeleton;
+  size_t checked = 0, limited = 0;
+  for (const char* fixture :
+       {"reach_right_hand.json", "out_of_reach.json", "path_right_hand.json"}) {
+    SCOPED_TRACE(fixture);
+    live_ok({"run", "-q", "--tasks", ik_fixture(fixture), "--duration", "3", "--fps", "30",
+             "--dump-poses", "poses.csv", "-o", "out"});
+    const PoseTable poses = read_poses(work() / "poses.csv");
+    for (const PoseRow& row : poses.rows) {
+      if (!in_right_arm(row.bone)) continue;
+      const std::optional<uint32_t> found = skeleton.find_bone(row.bone);
+      ASSERT_TRUE(found.has_value()) << row.bone;
+      const uint32_t bone = *found;
+      const live_quat& rest = skeleton.rest_rotations()[bone];
+      const glm::dquat delta =
+          glm::conjugate(glm::dquat(rest.w, rest.x, rest.y, rest.z)) * glm::normalize(row.q);
+      const live::ik::JointLimit limit = solver_limit(humanoid->bone_properties[bone].limit);
+      // The CSV's floats hold an angle to about 1e-6 rad.
+      EXPECT_TRUE(live::ik::within_limit(limit, delta, 1e-5)) << row.bone << " frame " << row.frame;
+      ++checked;
+      limited += limit.kind != live::ik::JointLimit::Kind::none ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(checked, 3u * 91u * 4u);
+  EXPECT_EQ(limited, checked) << "every bone of the humanoid's right arm has a limit";
+}
+
 struct BadIkFile {
   std::string fixture;
   std::string where;  // after "tasks[1]."
@@ -174,7 +222,8 @@ TEST_P(BadIkParameters, AreRefusedWithOneMessageNamingTheParameter) {
   EXPECT_EQ(lines.front().rfind(expected, 0), 0u)
       << "expected the message to start with\n  " << expected << "\nfound\n  " << lines.front();
   for (const std::string& part : bad.says)
-    EXPECT_TRUE(contains(lines.front(), part)) << "expected \"" << part << "\" in\n  " << lines.front();
+    EXPECT_TRUE(contains(lines.front(), part))
+        << "expected \"" << part << "\" in\n  " << lines.front();
   EXPECT_EQ(tree(work()), std::vector<std::string>{}) << "nothing may be written";
 }
 

@@ -241,7 +241,8 @@ TEST(IkSolver, ZeroLengthBonesAreHandled) {
   EXPECT_TRUE(result.reached) << result.distance;
   // Out of reach, and at the root.
   for (const glm::dvec3& goal : {glm::dvec3(2, 0, 0), glm::dvec3(0, 0, 0)}) {
-    const SolveResult r = solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings, rotations);
+    const SolveResult r =
+        solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings, rotations);
     EXPECT_TRUE(all_finite(rotations));
     EXPECT_TRUE(std::isfinite(r.distance));
   }
@@ -310,9 +311,9 @@ TEST(IkSolverLimits, NoStepOfAnySolveLeavesTheLimits) {
     q = glm::angleAxis(2.0, glm::normalize(glm::dvec3(1, 2, 3)));
   for (int round = 0; round < 200; ++round) {
     // Goals in reach, out of reach, on the root; solves starting where the last one ended.
-    const SolveGoal goal = round == 7 ? point(0, 0, 0)
-                                      : point(coordinate(random), coordinate(random),
-                                              coordinate(random));
+    const SolveGoal goal = round == 7
+                               ? point(0, 0, 0)
+                               : point(coordinate(random), coordinate(random), coordinate(random));
     SolveSettings settings;
     settings.max_iterations = 1 + round % 40;
     settings.solver = round % 5 == 4 ? SolverKind::two_bone : SolverKind::ccd;
@@ -336,8 +337,8 @@ TEST(IkSolverLimits, AReachableGoalWithinTheLimitsIsStillReached) {
   rotations[2] = chain.joints[2].rest_rotation;
   SolveSettings settings;
   settings.max_iterations = 400;
-  const SolveResult result = solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings,
-                                          rotations);
+  const SolveResult result =
+      solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings, rotations);
   EXPECT_TRUE(result.reached) << result.distance;
 }
 
@@ -489,9 +490,8 @@ TEST(IkSolver, AMovingGoalIsTrackedFrameByFrame) {
 }
 
 TEST(IkSolver, APathIsFollowedAtSampledTimes) {
-  const live::ik::HermitePath path(
-      {glm::dvec3(0.5, 0.2, 0), glm::dvec3(0.3, 0.5, 0.2), glm::dvec3(-0.1, 0.5, 0.3),
-       glm::dvec3(-0.3, 0.3, -0.2)});
+  const live::ik::HermitePath path({glm::dvec3(0.5, 0.2, 0), glm::dvec3(0.3, 0.5, 0.2),
+                                    glm::dvec3(-0.1, 0.5, 0.3), glm::dvec3(-0.3, 0.3, -0.2)});
   Solver solver(straight_chain(5, 0.2));
   std::vector<glm::dquat> rotations = identity_rotations(5);
   const int frames = 90;
@@ -500,8 +500,8 @@ TEST(IkSolver, APathIsFollowedAtSampledTimes) {
     const glm::dvec3 at = path.at(u);
     SolveSettings settings;
     settings.max_iterations = frame == 0 ? 200 : 20;
-    const SolveResult result = solver.solve(ChainBase{}, point(at.x, at.y, at.z), settings,
-                                            rotations);
+    const SolveResult result =
+        solver.solve(ChainBase{}, point(at.x, at.y, at.z), settings, rotations);
     EXPECT_LE(glm::length(solver.effector_position(ChainBase{}, rotations) - at), 0.001)
         << "u = " << u << " (" << result.iterations << " sweeps)";
   }
@@ -521,8 +521,8 @@ TEST(IkSolverTwoBone, AReachableGoalIsMetExactlyWithTheElbowOnThePoleSide) {
     settings.has_pole = true;
     settings.pole = pole;
     const glm::dvec3 goal(0.2, 0.1, 0.3);
-    const SolveResult result = solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings,
-                                            rotations);
+    const SolveResult result =
+        solver.solve(ChainBase{}, point(goal.x, goal.y, goal.z), settings, rotations);
     EXPECT_EQ(result.iterations, 1u);
     EXPECT_LT(result.distance, 1e-9);
     EXPECT_LT(glm::length(solver.effector_position(ChainBase{}, rotations) - goal), 1e-9);

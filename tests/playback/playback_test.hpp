@@ -27,7 +27,10 @@ class Fixture {
     for (const std::string& file : clip_files) {
       auto clips = io::load_clips(data_dir() / file);
       if (!clips) throw std::runtime_error(clips.error().message);
-      for (Clip& clip : clips.value()) character.value()->library.add(std::move(clip));
+      for (Clip& clip : clips.value()) {
+        if (Status added = character.value()->library.add(std::move(clip)); !added)
+          throw std::runtime_error(added.error().message);
+      }
     }
     Scene scene;
     scene.source = "test";
@@ -40,8 +43,8 @@ class Fixture {
     scene.characters.push_back(std::move(c));
     session_ = std::make_unique<Session>(std::move(scene), plugins_, SessionSettings{});
     const live_host* host = session_->host();
-    library_ = static_cast<const live_host_character*>(
-        host->get_extension(host, LIVE_HOST_CHARACTER_ID));
+    library_ =
+        static_cast<const live_host_character*>(host->get_extension(host, LIVE_HOST_CHARACTER_ID));
     skeleton_ = host->get_skeleton(host, 0);
   }
 
@@ -62,7 +65,8 @@ class Fixture {
 
   std::vector<uint32_t> all_bones() const {
     std::vector<uint32_t> bones(skeleton_->bone_count);
-    for (uint32_t b = 0; b < bones.size(); ++b) bones[b] = b;
+    for (uint32_t b = 0; b < bones.size(); ++b)
+      bones[b] = b;
     return bones;
   }
 

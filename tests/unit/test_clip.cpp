@@ -16,8 +16,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Track vector_track(Interpolation interpolation, std::vector<float> times,
-                   std::vector<float> values, uint32_t bone = 0) {
+Track vector_track(Interpolation interpolation, std::vector<float> times, std::vector<float> values,
+                   uint32_t bone = 0) {
   Track track;
   track.bone = bone;
   track.target = TrackTarget::translation;
@@ -50,7 +50,8 @@ live_quat as_quat(const std::vector<float>& v) {
 
 std::vector<float> concat(std::initializer_list<std::vector<float>> parts) {
   std::vector<float> out;
-  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+  for (const auto& part : parts)
+    out.insert(out.end(), part.begin(), part.end());
   return out;
 }
 
@@ -120,7 +121,8 @@ TEST(SampleTrack, LinearRotationsTakeTheShortestArcWhenTheKeysDotIsNegative) {
   // way (190 degrees the other way round) would give 95 degrees about -Y.
   const auto a = axis_angle(0, 1, 0, 0);
   auto b = axis_angle(0, 1, 0, 170);
-  for (float& c : b) c = -c;
+  for (float& c : b)
+    c = -c;
   ASSERT_LT(a[3] * b[3] + a[1] * b[1], 0.0f);
   const Track track = rotation_track(Interpolation::linear, {0.0f, 2.0f}, concat({a, b}));
   const live_quat mid = as_quat(sample_track(track, 1.0f));
@@ -198,7 +200,8 @@ TEST(SampleTrack, CubicSplineRotationsAreNormalised) {
   const glm::vec4 blend = 0.84375f * glm::vec4(v0[0], v0[1], v0[2], v0[3]) +
                           0.15625f * glm::vec4(v1[0], v1[1], v1[2], v1[3]);
   const glm::vec4 quarter = sample_track(track, 0.25f);
-  for (int c = 0; c < 4; ++c) EXPECT_NEAR(quarter[c], blend[c] / glm::length(blend), 1e-6);
+  for (int c = 0; c < 4; ++c)
+    EXPECT_NEAR(quarter[c], blend[c] / glm::length(blend), 1e-6);
   expect_vec3(sample_track(track, 2.0f), v1[0], v1[1], v1[2]);
 }
 
@@ -210,7 +213,8 @@ TEST(SampleTrack, AnEmptyTrackGivesIdentityOrZero) {
 
 TEST(SampleTrack, AOneKeyTrackHoldsThatKey) {
   const Track track = vector_track(Interpolation::linear, {0.5f}, {1, 2, 3});
-  for (float t : {0.0f, 0.5f, 3.0f}) expect_vec3(sample_track(track, t), 1, 2, 3);
+  for (float t : {0.0f, 0.5f, 3.0f})
+    expect_vec3(sample_track(track, t), 1, 2, 3);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -252,14 +256,17 @@ TEST(SampleTrackCursor, GivesTheSameValuesAsNoCursorForwardBackwardAndJumping) {
     const Track track = irregular_track(interpolation);
     const float end = track.times.back();
     std::vector<float> forward, backward, jumps, fast;
-    for (float t = 0.0f; t < end + 0.5f; t += 1.0f / 60.0f) forward.push_back(t);
-    for (float t = end + 0.5f; t > -0.5f; t -= 1.0f / 30.0f) backward.push_back(t);
+    for (float t = 0.0f; t < end + 0.5f; t += 1.0f / 60.0f)
+      forward.push_back(t);
+    for (float t = end + 0.5f; t > -0.5f; t -= 1.0f / 30.0f)
+      backward.push_back(t);
     uint32_t state = 12345;  // a fixed linear congruential sequence of times
     for (int i = 0; i < 400; ++i) {
       state = state * 1664525u + 1013904223u;
       jumps.push_back((static_cast<float>(state >> 8) / 16777216.0f) * (end + 1.0f) - 0.5f);
     }
-    for (float t = 0.0f; t < end + 0.5f; t += 0.9f) fast.push_back(t);  // several keys a step
+    for (float t = 0.0f; t < end + 0.5f; t += 0.9f)
+      fast.push_back(t);  // several keys a step
     // Exactly on every key too.
     std::vector<float> on_keys(track.times.begin(), track.times.end());
     expect_cursor_matches(track, forward);
@@ -285,11 +292,13 @@ TEST(SampleTrackCursor, AStaleOrOutOfRangeCursorIsHarmless) {
 
 TEST(RegularFrameRate, RegularKeysGiveTheirRate) {
   std::vector<float> times;
-  for (int k = 0; k < 49; ++k) times.push_back(static_cast<float>(k) / 24.0f);
+  for (int k = 0; k < 49; ++k)
+    times.push_back(static_cast<float>(k) / 24.0f);
   EXPECT_FLOAT_EQ(regular_frame_rate(times), 24.0f);
   times.clear();
   // Starting after 0, and a BVH-style Frame Time of .0083333 s (120 Hz to 1e-3 Hz).
-  for (int k = 0; k < 300; ++k) times.push_back(1.5f + static_cast<float>(k) * 0.0083333f);
+  for (int k = 0; k < 300; ++k)
+    times.push_back(1.5f + static_cast<float>(k) * 0.0083333f);
   EXPECT_FLOAT_EQ(regular_frame_rate(times), 120.0f);
   EXPECT_FLOAT_EQ(regular_frame_rate(std::vector<float>{0.0f, 0.5f}), 2.0f);
 }
@@ -317,10 +326,9 @@ Clip two_track_clip() {
   clip.name = "wave";
   clip.bone_names = {"Hips", "LeftArm"};
   clip.tracks.push_back(vector_track(Interpolation::linear, {0.0f, 1.0f}, {0, 1, 0, 0, 1, 1}, 0));
-  clip.tracks.push_back(rotation_track(Interpolation::linear, {0.0f, 0.5f, 1.0f},
-                                       concat({axis_angle(0, 0, 1, 0), axis_angle(0, 0, 1, 20),
-                                               axis_angle(0, 0, 1, 40)}),
-                                       1));
+  clip.tracks.push_back(rotation_track(
+      Interpolation::linear, {0.0f, 0.5f, 1.0f},
+      concat({axis_angle(0, 0, 1, 0), axis_angle(0, 0, 1, 20), axis_angle(0, 0, 1, 40)}), 1));
   return clip;
 }
 
@@ -328,8 +336,7 @@ void expect_refused(const Clip& clip, const std::string& part) {
   const Status status = clip.validate();
   ASSERT_FALSE(status) << "accepted, expected: " << part;
   EXPECT_EQ(status.error().where, "tracks[1]");
-  EXPECT_NE(status.error().message.find("tracks[1]"), std::string::npos)
-      << status.error().message;
+  EXPECT_NE(status.error().message.find("tracks[1]"), std::string::npos) << status.error().message;
   EXPECT_NE(status.error().message.find("wave"), std::string::npos) << status.error().message;
   EXPECT_NE(status.error().message.find(part), std::string::npos) << status.error().message;
 }
@@ -388,15 +395,22 @@ TEST(ClipValidate, RefusesANonFiniteValue) {
 
 TEST(ClipValidate, RefusesANonUnitQuaternion) {
   Clip clip = two_track_clip();
-  for (int c = 4; c < 8; ++c) clip.tracks[1].values[c] *= 1.1f;  // key 1
+  for (int c = 4; c < 8; ++c)
+    clip.tracks[1].values[c] *= 1.1f;  // key 1
   expect_refused(clip, "key 1 is not a unit quaternion");
   // CUBICSPLINE: the values must be unit, the tangents need not.
   clip = two_track_clip();
   Track& track = clip.tracks[1];
   track.interpolation = Interpolation::cubic_spline;
-  track.values = concat({{3, 3, 3, 3}, axis_angle(1, 0, 0, 10), {2, 0, 0, 0},
-                         {0, 0, 0, 0}, axis_angle(1, 0, 0, 20), {0, 5, 0, 0},
-                         {1, 1, 1, 1}, axis_angle(1, 0, 0, 30), {0, 0, 0, 0}});
+  track.values = concat({{3, 3, 3, 3},
+                         axis_angle(1, 0, 0, 10),
+                         {2, 0, 0, 0},
+                         {0, 0, 0, 0},
+                         axis_angle(1, 0, 0, 20),
+                         {0, 5, 0, 0},
+                         {1, 1, 1, 1},
+                         axis_angle(1, 0, 0, 30),
+                         {0, 0, 0, 0}});
   EXPECT_TRUE(clip.validate());
   track.values[4 + 12] = 0.5f;  // key 1's value
   expect_refused(clip, "key 1 is not a unit quaternion");
@@ -568,14 +582,12 @@ TEST(SampleClipJob, ValidateRefusesABindingMadeForAnotherClip) {
   big.name = "big";
   big.bone_names = {"Hips", "Spine", "LeftArm"};
   for (uint32_t b = 0; b < 3; ++b)
-    big.tracks.push_back(
-        rotation_track(Interpolation::linear, {0.0f}, axis_angle(1, 0, 0, 5), b));
+    big.tracks.push_back(rotation_track(Interpolation::linear, {0.0f}, axis_angle(1, 0, 0, 5), b));
   const ClipBinding binding = bind_clip(big, *skeleton);
   Clip small;
   small.name = "small";
   small.bone_names = {"Hips"};
-  small.tracks.push_back(
-      rotation_track(Interpolation::linear, {0.0f}, axis_angle(1, 0, 0, 5), 0));
+  small.tracks.push_back(rotation_track(Interpolation::linear, {0.0f}, axis_angle(1, 0, 0, 5), 0));
   std::vector<uint32_t> cursors(3, 0);  // long enough for either clip
   std::vector<live_quat> rotations(3);
   SampleClipJob job;

@@ -99,13 +99,13 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             "tasks.json: tasks[0].weight.shape: the shape \"bell\" is placed on the task's "
             "normalised time, so the task needs an \"end\"");
   EXPECT_EQ(refusal(R"({"tasks": [{"mcm": "dance", "bones": ["Head"]}]})"),
-            R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (pose), found "dance")");
+            R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (ik, playback, pose), found "dance")");
   EXPECT_EQ(refusal(R"({"tasks": [{"id": "a", "mcm": "pose", "bones": "Head"},
                                    {"id": "a", "mcm": "pose", "bones": "Head"}]})"),
             R"(tasks.json: tasks[1].id: expected an id no other task has, found "a")");
   EXPECT_EQ(refusal(R"({"task": []})"),
             "tasks.json: task: unknown key; expected one of description, blend_mode, euler_order, "
-            "tasks");
+            "tasks, record");
 }
 
 TEST_F(TaskFileTest, ANumberTooLargeForADoubleIsMalformedJsonAtItsPlace) {

@@ -101,9 +101,9 @@ class Scanner {
   size_t remaining_bytes() const { return text_.size() - pos_; }
 
   Error error(const Word& at, const std::string& what) const {
-    return Error{source_ + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " +
-                     what,
-                 std::to_string(at.line) + ":" + std::to_string(at.column)};
+    return Error{
+        source_ + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + what,
+        std::to_string(at.line) + ":" + std::to_string(at.column)};
   }
   // "expected X, found Y", Y being the word (or the end of the file or line).
   Error expected(const Word& found, const std::string& what, bool on_line = false) const {
@@ -239,9 +239,9 @@ class Parser {
       if (!w) return w.error();
       const Word word = w.value();
       Block& block = stack.back();
-      const std::string owner =
-          block.end_site ? "the End Site of \"" + file_.joints[block.joint].name + "\""
-                         : "joint \"" + file_.joints[block.joint].name + "\"";
+      const std::string owner = block.end_site
+                                    ? "the End Site of \"" + file_.joints[block.joint].name + "\""
+                                    : "joint \"" + file_.joints[block.joint].name + "\"";
       if (equals_ignoring_case(word.text, "OFFSET")) {
         if (block.has_offset) return scan_.error(word, "a second OFFSET in " + owner);
         block.has_offset = true;
@@ -267,8 +267,8 @@ class Parser {
                                        std::to_string(kBvhMaxDepth) + " deep, found deeper");
         const int32_t parent = block.joint;
         if (auto status = joint(word, parent); !status) return status;
-        stack.push_back({static_cast<int32_t>(file_.joints.size() - 1), false, false, false,
-                         word.line});
+        stack.push_back(
+            {static_cast<int32_t>(file_.joints.size() - 1), false, false, false, word.line});
       } else if (!block.end_site && equals_ignoring_case(word.text, "End")) {
         auto site = next();
         if (!site) return site.error();
@@ -281,7 +281,8 @@ class Parser {
         if (!block.has_offset) return scan_.expected(word, "OFFSET in " + owner + " before }");
         stack.pop_back();
       } else {
-        std::string what = block.end_site ? "OFFSET or }" : "OFFSET, CHANNELS, JOINT, End Site or }";
+        std::string what =
+            block.end_site ? "OFFSET or }" : "OFFSET, CHANNELS, JOINT, End Site or }";
         what += " (in " + owner + ", opened at line " + std::to_string(block.line) + ")";
         return scan_.expected(word, what);
       }
@@ -290,10 +291,11 @@ class Parser {
     w = next();
     if (!w) return w.error();
     if (equals_ignoring_case(w.value().text, "ROOT"))
-      return scan_.error(w.value(), "expected MOTION, found a second ROOT: LIVE reads one "
-                                    "skeleton per BVH file (the first ROOT is \"" +
-                                        file_.joints[0].name + "\" at line " +
-                                        std::to_string(file_.joints[0].line) + ")");
+      return scan_.error(w.value(),
+                         "expected MOTION, found a second ROOT: LIVE reads one "
+                         "skeleton per BVH file (the first ROOT is \"" +
+                             file_.joints[0].name + "\" at line " +
+                             std::to_string(file_.joints[0].line) + ")");
     if (!equals_ignoring_case(w.value().text, "MOTION"))
       return scan_.expected(w.value(), "MOTION after the hierarchy");
     return success();
@@ -314,14 +316,13 @@ class Parser {
     if (n.empty() || n.text == "{" || n.text == "}")
       return scan_.expected(n, "a joint name after " + std::string(keyword.text));
     if (file_.joints.size() >= kBvhMaxJoints)
-      return scan_.error(n, "expected at most " + std::to_string(kBvhMaxJoints) +
-                                " joints, found more");
+      return scan_.error(
+          n, "expected at most " + std::to_string(kBvhMaxJoints) + " joints, found more");
     const std::string joint_name(n.text);
     const auto [it, inserted] = names_.emplace(joint_name, n.line);
     if (!inserted)
-      return scan_.error(n, "a second joint named \"" + joint_name +
-                                "\" (the first is at line " + std::to_string(it->second) +
-                                "): joint names must be unique");
+      return scan_.error(n, "a second joint named \"" + joint_name + "\" (the first is at line " +
+                                std::to_string(it->second) + "): joint names must be unique");
     BvhJoint joint;
     joint.name = joint_name;
     joint.parent = parent;
@@ -335,8 +336,7 @@ class Parser {
     if (!w) return w.error();
     auto n = count(w.value(), "the number of channels");
     if (!n) return n.error();
-    if (n.value() > 6)
-      return scan_.expected(w.value(), "a channel count from 0 to 6");
+    if (n.value() > 6) return scan_.expected(w.value(), "a channel count from 0 to 6");
     joint.first_value = file_.channel_count;
     for (uint64_t i = 0; i < n.value(); ++i) {
       w = next();
@@ -355,9 +355,10 @@ class Parser {
         break;
       }
       if (!known)
-        return scan_.expected(word, "a channel name (Xposition, Yposition, Zposition, "
-                                    "Xrotation, Yrotation or Zrotation; " +
-                                        std::to_string(n.value()) + " announced)");
+        return scan_.expected(word,
+                              "a channel name (Xposition, Yposition, Zposition, "
+                              "Xrotation, Yrotation or Zrotation; " +
+                                  std::to_string(n.value()) + " announced)");
     }
     file_.channel_count += static_cast<uint32_t>(n.value());
     return success();
@@ -369,7 +370,8 @@ class Parser {
     if (!w) return w.error();
     Word frames_word = w.value();
     std::string_view rest;
-    if (frames_word.text.size() >= 7 && equals_ignoring_case(frames_word.text.substr(0, 7), "Frames:"))
+    if (frames_word.text.size() >= 7 &&
+        equals_ignoring_case(frames_word.text.substr(0, 7), "Frames:"))
       rest = frames_word.text.substr(7);
     else
       return scan_.expected(frames_word, "Frames:");
@@ -383,16 +385,17 @@ class Parser {
     if (!frames) return frames.error();
     if (frames.value() > kBvhMaxFrames ||
         frames.value() * std::max<uint64_t>(file_.channel_count, 1) > kBvhMaxValues)
-      return scan_.expected(count_word,
-                            "at most " + std::to_string(kBvhMaxFrames) + " frames and " +
-                                std::to_string(kBvhMaxValues) + " values (" +
-                                std::to_string(file_.channel_count) + " channels per frame)");
+      return scan_.expected(count_word, "at most " + std::to_string(kBvhMaxFrames) +
+                                            " frames and " + std::to_string(kBvhMaxValues) +
+                                            " values (" + std::to_string(file_.channel_count) +
+                                            " channels per frame)");
     file_.frame_count = static_cast<uint32_t>(frames.value());
     const uint32_t frames_line = frames_word.line;
 
     w = next();
     if (!w) return w.error();
-    if (!equals_ignoring_case(w.value().text, "Frame")) return scan_.expected(w.value(), "Frame Time:");
+    if (!equals_ignoring_case(w.value().text, "Frame"))
+      return scan_.expected(w.value(), "Frame Time:");
     w = next();
     if (!w) return w.error();
     Word time_word = w.value();
@@ -408,8 +411,7 @@ class Parser {
     if (!frame_time) return frame_time.error();
     // Above a microsecond and below an hour: anything else is no frame time but a broken file.
     if (!(frame_time.value() >= 1e-6 && frame_time.value() <= 3600.0))
-      return scan_.expected(value_word,
-                            "a Frame Time above 0 (from 1e-6 to 3600 seconds)");
+      return scan_.expected(value_word, "a Frame Time above 0 (from 1e-6 to 3600 seconds)");
     file_.frame_time = frame_time.value();
 
     const uint32_t channels = file_.channel_count;
@@ -424,8 +426,7 @@ class Parser {
           return scan_.error(scan_.here(), "expected " + std::to_string(file_.frame_count) +
                                                " frame lines (Frames: at line " +
                                                std::to_string(frames_line) + "), found " +
-                                               std::to_string(frame) +
-                                               ": the motion is truncated");
+                                               std::to_string(frame) + ": the motion is truncated");
         if (auto status = frame_line(frame); !status) return status;
       }
     }
@@ -433,10 +434,9 @@ class Parser {
       auto extra = next();
       if (!extra) return extra.error();
       return scan_.error(extra.value(),
-                         "expected the end of the file after " +
-                             std::to_string(file_.frame_count) + " frames (Frames: at line " +
-                             std::to_string(frames_line) + "), found more: " +
-                             quote(extra.value().text));
+                         "expected the end of the file after " + std::to_string(file_.frame_count) +
+                             " frames (Frames: at line " + std::to_string(frames_line) +
+                             "), found more: " + quote(extra.value().text));
     }
     return success();
   }
@@ -501,7 +501,8 @@ std::string format_number(double value, int precision) {
   return buffer;
 }
 
-Result<ImportedModel> convert(BvhFile file, const std::string& source, const BvhReadOptions& options) {
+Result<ImportedModel> convert(BvhFile file, const std::string& source,
+                              const BvhReadOptions& options) {
   ImportedModel model;
   model.source = source;
   double scale = 0.0;
@@ -545,7 +546,8 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source, const Bvh
   clip.name = std::filesystem::path(source).stem().string();
   clip.source = source;
   clip.frame_rate = static_cast<float>(1.0 / file.frame_time);
-  for (const BvhJoint& joint : file.joints) clip.bone_names.push_back(joint.name);
+  for (const BvhJoint& joint : file.joints)
+    clip.bone_names.push_back(joint.name);
   const uint32_t frames = file.frame_count;
   if (frames == 0) {
     model.warnings.push_back(source + ": Frames: 0, the clip \"" + clip.name + "\" has no keys");
@@ -553,7 +555,8 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source, const Bvh
     return model;
   }
   std::vector<float> times(frames);
-  for (uint32_t f = 0; f < frames; ++f) times[f] = static_cast<float>(f * file.frame_time);
+  for (uint32_t f = 0; f < frames; ++f)
+    times[f] = static_cast<float>(f * file.frame_time);
 
   bool add_positions = options.joint_positions == BvhJointPositions::add_to_offset;
   if (options.joint_positions == BvhJointPositions::automatic) {
@@ -575,9 +578,10 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source, const Bvh
     add_positions = as_change < as_translation;
     if (add_positions)
       model.warnings.push_back(
-          source + ": position channels read as changes added to the joints' OFFSETs (their "
-                   "values lie nearer zero than the offsets, as MakeHuman writes them); give "
-                   "BvhJointPositions::replace_offset to read them as whole translations");
+          source +
+          ": position channels read as changes added to the joints' OFFSETs (their "
+          "values lie nearer zero than the offsets, as MakeHuman writes them); give "
+          "BvhJointPositions::replace_offset to read them as whole translations");
   }
 
   for (size_t j = 0; j < joint_count; ++j) {
@@ -602,7 +606,8 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source, const Bvh
     if (rotations > 0) {
       int order_axes[3];
       int listed = 0;
-      for (int r = 0; r < rotations; ++r) order_axes[listed++] = rotation_axes[r];
+      for (int r = 0; r < rotations; ++r)
+        order_axes[listed++] = rotation_axes[r];
       for (int axis = 0; axis < 3; ++axis)
         if (std::find(order_axes, order_axes + listed, axis) == order_axes + listed)
           order_axes[listed++] = axis;

@@ -1,8 +1,8 @@
 // The BVH writer: the skeleton as a HIERARCHY (depth first, as BVH nests it) and the clip
 // sampled at a fixed rate as MOTION.
 #include <algorithm>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -205,7 +205,8 @@ Result<std::string> format_bvh(const Character& character, const Clip& clip,
         stack.push_back({child, 0});
         continue;
       }
-      for (const EndSite* site : end_sites[top.bone]) end_site(site->offset, depth);
+      for (const EndSite* site : end_sites[top.bone])
+        end_site(site->offset, depth);
       if (children[top.bone].empty() && end_sites[top.bone].empty())
         end_site(glm::vec3(0.0f), depth);
       indent(out, depth - 1);
@@ -244,7 +245,8 @@ Result<std::string> format_bvh(const Character& character, const Clip& clip,
     for (uint64_t f = 0; f < frames; ++f) {
       double time = std::min(f / rate, end);
       if (reference != nullptr) {
-        while (key + 1 < reference->key_count() && reference->times[key + 1] <= time) ++key;
+        while (key + 1 < reference->key_count() && reference->times[key + 1] <= time)
+          ++key;
         for (size_t k = key; k < std::min(key + 2, reference->key_count()); ++k)
           if (std::fabs(reference->times[k] - time) < 1e-4 / rate) time = reference->times[k];
       }

@@ -18,7 +18,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <tuple>
 #include <utility>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -532,18 +531,6 @@ void add_shape(ModelBuilder& builder, const Character& character,
   model.nodes.push_back(std::move(node));
 }
 
-const char* interpolation_keyword(Interpolation interpolation) {
-  switch (interpolation) {
-    case Interpolation::step:
-      return "STEP";
-    case Interpolation::cubic_spline:
-      return "CUBICSPLINE";
-    case Interpolation::linear:
-      break;
-  }
-  return "LINEAR";
-}
-
 void add_animation(ModelBuilder& builder, const Character& character, const Clip& clip) {
   tinygltf::Animation animation;
   animation.name = clip.name;
@@ -591,7 +578,7 @@ void add_animation(ModelBuilder& builder, const Character& character, const Clip
     sampler.output = builder.add_float_accessor(
         values.data(), values.size() / components,
         components == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, 0, false);
-    sampler.interpolation = interpolation_keyword(interpolation);
+    sampler.interpolation = std::string(interpolation_name(interpolation));
     animation.samplers.push_back(std::move(sampler));
 
     tinygltf::AnimationChannel channel;
@@ -617,33 +604,34 @@ Result<std::vector<uint8_t>> format_glb(const Character& character,
         "the character and its clips need more than 4 GiB of binary data, more than a "
         "GLB can hold"};
 
-  ModelBuilder builder;
-  add_skeleton(builder, character);
-  const std::vector<glm::mat4> bind_matrices = add_skin(builder, character);
-  add_shape(builder, character, bind_matrices);
-  for (const Clip* clip : clips)
-    add_animation(builder, character, *clip);
-  builder.finish();
-
-  tinygltf::Model& model = builder.model();
-  tinygltf::Scene scene;
-  scene.name = character.name;
-  scene.nodes.push_back(0);
-  if (!model.meshes.empty()) scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
-  model.scenes.push_back(std::move(scene));
-  model.defaultScene = 0;
-
-  std::ostringstream stream(std::ios::out | std::ios::binary);
+  // Nothing below throws but for memory (bounded above) and what nlohmann::json may still refuse
+  // inside tinygltf's writer; neither may cross the API.
   try {
+    ModelBuilder builder;
+    add_skeleton(builder, character);
+    const std::vector<glm::mat4> bind_matrices = add_skin(builder, character);
+    add_shape(builder, character, bind_matrices);
+    for (const Clip* clip : clips)
+      add_animation(builder, character, *clip);
+    builder.finish();
+
+    tinygltf::Model& model = builder.model();
+    tinygltf::Scene scene;
+    scene.name = character.name;
+    scene.nodes.push_back(0);
+    if (!model.meshes.empty()) scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+    model.scenes.push_back(std::move(scene));
+    model.defaultScene = 0;
+
+    std::ostringstream stream(std::ios::out | std::ios::binary);
     tinygltf::TinyGLTF writer;
     if (!writer.WriteGltfSceneToStream(&model, stream, false, true))
       return Error{"tinygltf could not write the model"};
+    const std::string bytes = std::move(stream).str();
+    return std::vector<uint8_t>(bytes.begin(), bytes.end());
   } catch (const std::exception& error) {
-    // The names were checked; this is for what nlohmann::json may still refuse.
-    return Error{std::string("tinygltf could not write the model: ") + error.what()};
+    return Error{std::string("the GLB could not be written: ") + error.what()};
   }
-  const std::string bytes = std::move(stream).str();
-  return std::vector<uint8_t>(bytes.begin(), bytes.end());
 }
 
 Status save_glb(const std::filesystem::path& file, const Character& character,

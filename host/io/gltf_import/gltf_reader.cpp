@@ -944,52 +944,57 @@ void GltfReader::build_skinned() {
                       " skin(s) after the first ignored: the first skin makes the skeleton");
   const tinygltf::Skin& skin = model_.skins[0];
   const size_t n = model_.nodes.size();
-  std::vector<int> depth(n, 0);
+  // Nodes parents first, and per node how many joints its subtree holds: linear in the node
+  // count, however deep the trees are.
+  std::vector<int> order;
   for (size_t i = 0; i < n; ++i)
-    for (int p = parent_[i]; p >= 0; p = parent_[p])
-      ++depth[i];
-  auto is_under = [&](int node, int ancestor) {
-    for (; node >= 0; node = parent_[node])
-      if (node == ancestor) return true;
-    return false;
-  };
+    if (parent_[i] < 0) order.push_back(static_cast<int>(i));
+  for (size_t k = 0; k < order.size(); ++k)
+    for (int child : model_.nodes[order[k]].children)
+      order.push_back(child);
+  std::vector<char> is_joint(n, 0);
+  for (int joint : skin.joints)
+    is_joint[joint] = 1;
+  std::vector<size_t> joints_below(n, 0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    joints_below[*it] += is_joint[*it];
+    if (parent_[*it] >= 0) joints_below[parent_[*it]] += joints_below[*it];
+  }
   std::vector<int> tops;
   if (skin.skeleton >= 0) {
+    std::vector<char> under(n, 0);
+    std::vector<int> stack{skin.skeleton};
+    while (!stack.empty()) {
+      const int node = stack.back();
+      stack.pop_back();
+      under[node] = 1;
+      for (int child : model_.nodes[node].children)
+        stack.push_back(child);
+    }
     for (size_t k = 0; k < skin.joints.size(); ++k)
-      if (!is_under(skin.joints[k], skin.skeleton))
+      if (!under[skin.joints[k]])
         fail(indexed("skins[0].joints", k),
              "node " + std::to_string(skin.joints[k]) + " (" + bone_name(skin.joints[k]) +
                  ") is not under the skeleton root, node " + std::to_string(skin.skeleton) +
                  " (skins[0].skeleton)");
     tops.push_back(skin.skeleton);
   } else {
-    // The nearest common ancestor of the joints of each tree; several trees get an added root.
-    auto top_of = [&](int node) {
-      while (parent_[node] >= 0)
-        node = parent_[node];
-      return node;
-    };
-    std::map<int, int> common;  // tree's top node -> nearest common ancestor so far
-    std::vector<int> order;
-    for (int joint : skin.joints) {
-      const int tree = top_of(joint);
-      auto it = common.find(tree);
-      if (it == common.end()) {
-        common.emplace(tree, joint);
-        order.push_back(tree);
-        continue;
+    // Per tree holding joints, their nearest common ancestor: the deepest node whose subtree
+    // holds all of the tree's joints. Several trees get an added root.
+    for (size_t i = 0; i < n; ++i) {
+      if (parent_[i] >= 0 || joints_below[i] == 0) continue;
+      int node = static_cast<int>(i);
+      for (bool deeper = true; deeper && !is_joint[node];) {
+        deeper = false;
+        for (int child : model_.nodes[node].children)
+          if (joints_below[child] == joints_below[node]) {
+            node = child;
+            deeper = true;
+            break;
+          }
       }
-      int a = it->second, b = joint;
-      while (depth[a] > depth[b])
-        a = parent_[a];
-      while (depth[b] > depth[a])
-        b = parent_[b];
-      while (a != b)
-        a = parent_[a], b = parent_[b];
-      it->second = a;
+      tops.push_back(node);
     }
-    for (int tree : order)
-      tops.push_back(common[tree]);
   }
   std::vector<char> included(n, 0);
   for (int top : tops)

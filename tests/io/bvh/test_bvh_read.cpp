@@ -99,9 +99,9 @@ void check_chain(const ImportedModel& model, std::span<const HandJoint> chain, u
     EXPECT_LT(test::angle_between(to_live(key_rotation(*rotation_track, frame)), to_live(hand)),
               1e-6);
     const glm::vec4 sampled = sample_track(*rotation_track, rotation_track->times[frame]);
-    EXPECT_LT(test::angle_between(live_quat{sampled.x, sampled.y, sampled.z, sampled.w},
-                                  to_live(hand)),
-              1e-6);
+    EXPECT_LT(
+        test::angle_between(live_quat{sampled.x, sampled.y, sampled.z, sampled.w}, to_live(hand)),
+        1e-6);
 
     glm::dvec3 translation = glm::dvec3(model.skeleton.bones[bone].offset);
     if (i == 0) translation = glm::dvec3(model.rest_root_translation);
@@ -160,7 +160,8 @@ Result<ImportedModel> load(const std::string& name, const BvhReadOptions& option
 
 std::string channel_list(const BvhJoint& joint) {
   std::string out;
-  for (BvhChannel c : joint.channels) out += std::string(bvh_channel_name(c)) + " ";
+  for (BvhChannel c : joint.channels)
+    out += std::string(bvh_channel_name(c)) + " ";
   return out;
 }
 
@@ -202,8 +203,9 @@ TEST(BvhRead, CmuWalkStructure) {
   EXPECT_TRUE(has_warning(m, "0.1 m per unit guessed")) << m.warnings[0];
   EXPECT_TRUE(has_warning(m, "24.267 units, along Y"));
   // LeftHip: OFFSET 1.24777 -1.64261 0.71711.
-  EXPECT_NEAR(glm::distance(m.skeleton.bones[2].offset, glm::vec3(0.124777f, -0.164261f, 0.071711f)),
-              0.0f, 1e-7);
+  EXPECT_NEAR(
+      glm::distance(m.skeleton.bones[2].offset, glm::vec3(0.124777f, -0.164261f, 0.071711f)), 0.0f,
+      1e-7);
   ASSERT_EQ(m.clips.size(), 1u);
   const Clip& clip = m.clips[0];
   EXPECT_EQ(clip.name, "cmu_131_01_walk");
@@ -378,8 +380,7 @@ TEST(BvhRead, WaveHelloRightArm) {
       {"RightHand", {-6.63013, 0.0, 0.0}, "XYZ", {26.5688, 31.6209, -2.4348}},
       {"RightHandThumb1", {-0.66129, -1.10214, -0.44086}, "YXZ", {0.0, -0.0, -0.0}},
   };
-  check_chain(m, chain, 400, 0.1, {13.143336939551054, 6.402578067765731, 31.23691122878997},
-              true);
+  check_chain(m, chain, 400, 0.1, {13.143336939551054, 6.402578067765731, 31.23691122878997}, true);
 }
 
 TEST(BvhRead, WsprEveryJointWithSixChannels) {
@@ -402,7 +403,8 @@ TEST(BvhRead, WsprEveryJointWithSixChannels) {
   const Clip& clip = m.clips[0];
   EXPECT_NEAR(clip.frame_rate, 125.0f, 1e-4);
   EXPECT_EQ(clip.tracks.size(), 118u);  // a rotation and a translation track per joint
-  for (const Track& track : clip.tracks) EXPECT_EQ(track.key_count(), 422u);
+  for (const Track& track : clip.tracks)
+    EXPECT_EQ(track.key_count(), 422u);
   // The values are whole translations (near the offsets), so they replace the OFFSETs.
   EXPECT_FALSE(has_warning(m, "changes added"));
   const BvhFile file = parse_file("wspr_milad.bvh");
@@ -467,7 +469,8 @@ TEST(BvhRead, MakehumanTposePositionChannelsOnJoints) {
   EXPECT_EQ(m.clips[0].end_time(), 0.0f);
   const BvhFile file = parse_file("makehuman_tpose.bvh");
   int six = 0;
-  for (size_t j = 1; j < file.joints.size(); ++j) six += file.joints[j].channels.size() == 6;
+  for (size_t j = 1; j < file.joints.size(); ++j)
+    six += file.joints[j].channels.size() == 6;
   EXPECT_EQ(six, 143);
   EXPECT_EQ(file.channel_count, 951u);
   // The joints' position channels are (near) zero: changes added to the OFFSETs.

@@ -329,7 +329,8 @@ class BvhSave : public ::testing::Test {
   void TearDown() override { fs::remove_all(directory_); }
   std::vector<fs::path> files() const {
     std::vector<fs::path> out;
-    for (const auto& entry : fs::recursive_directory_iterator(directory_)) out.push_back(entry.path());
+    for (const auto& entry : fs::recursive_directory_iterator(directory_))
+      out.push_back(entry.path());
     return out;
   }
   fs::path directory_;
@@ -359,9 +360,8 @@ TEST_F(BvhSave, MissingDirectoryIsAnErrorAndLeavesNothing) {
   const fs::path file = directory_ / "missing" / "out.bvh";
   const Status saved = save_bvh(file, *character_, character_->library.at(0));
   ASSERT_FALSE(saved);
-  EXPECT_EQ(saved.error().message,
-            file.string() + ": cannot be written: " + (directory_ / "missing").string() +
-                " is not a directory");
+  EXPECT_EQ(saved.error().message, file.string() + ": cannot be written: " +
+                                       (directory_ / "missing").string() + " is not a directory");
   EXPECT_TRUE(files().empty());
 }
 

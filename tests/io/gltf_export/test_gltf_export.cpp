@@ -304,12 +304,12 @@ ValidatorRun run_validator(const fs::path& file) {
   const fs::path node = LIVE_NODE;
   const fs::path script = LIVE_GLTF_VALIDATOR_SCRIPT;
   if (node.empty() || !fs::exists(node)) {
-    ADD_FAILURE() << "node (Node.js) was not found when CMake ran (LIVE_NODE=" << node
+    ADD_FAILURE() << "node (Node.js) was not found when CMake ran (LIVE_NODE=" << node.string()
                   << "); run scripts/install-deps, then configure again";
     return run;
   }
   if (!fs::exists(script.parent_path() / "node_modules" / "gltf-validator" / "package.json")) {
-    ADD_FAILURE() << "the glTF Validator is not installed in " << script.parent_path()
+    ADD_FAILURE() << "the glTF Validator is not installed in " << script.parent_path().string()
                   << "/node_modules; run scripts/install-deps (it runs `npm ci` there)";
     return run;
   }
@@ -615,6 +615,58 @@ TEST_F(GltfExport, HumanoidWithABakedClip) {
   EXPECT_NEAR(matrices[16 * left_hand + 12], -0.71f, 1e-5f);
   EXPECT_NEAR(matrices[16 * left_hand + 13], -1.37f, 1e-5f);
   EXPECT_NEAR(matrices[16 * left_hand + 14], 0.0f, 1e-6f);
+}
+
+TEST_F(GltfExport, CharacterWithoutMeshesHasNoMeshNode) {
+  auto rig = make_rig();
+  rig->shape.meshes.clear();
+  // A clip of bones the rig lacks gives no animation: glTF wants a channel in each.
+  Clip strangers;
+  strangers.name = "strangers";
+  strangers.bone_names = {"tail"};
+  strangers.tracks.push_back(
+      make_track(0, TrackTarget::rotation, Interpolation::linear, {0}, {0, 0, 0, 1}));
+  const std::vector<uint8_t> bytes = format_or_fail(*rig, {&strangers});
+  const tinygltf::Model model = parse_glb(bytes).model;
+  EXPECT_EQ(model.nodes.size(), 4u);
+  EXPECT_TRUE(model.meshes.empty());
+  EXPECT_TRUE(model.animations.empty());
+  EXPECT_EQ(model.skins.size(), 1u);
+  EXPECT_EQ(model.scenes.at(0).nodes, std::vector<int>{0});
+  expect_valid(write("bones-only.glb", bytes));
+}
+
+TEST_F(GltfExport, UnindexedEmptyAndLargeMeshes) {
+  auto rig = make_rig();
+  Mesh unindexed = rigid_palm();
+  unindexed.indices.clear();  // three positions, one triangle
+  Mesh empty;
+  empty.name = "empty";
+  empty.rigid_bone = 0;
+  // A strip of 70000 vertices: more than 16-bit indices can address below the restart value.
+  Mesh large;
+  large.name = "large";
+  large.rigid_bone = 1;
+  constexpr uint32_t kColumns = 35000;
+  for (uint32_t i = 0; i < kColumns; ++i) {
+    large.positions.push_back({0.001f * static_cast<float>(i), 0.0f, 0.0f});
+    large.positions.push_back({0.001f * static_cast<float>(i), 0.1f, 0.0f});
+  }
+  for (uint32_t i = 0; i + 1 < kColumns; ++i)
+    large.indices.insert(large.indices.end(),
+                         {2 * i, 2 * i + 2, 2 * i + 1, 2 * i + 1, 2 * i + 2, 2 * i + 3});
+  rig->shape.meshes = {unindexed, empty, large};
+  const std::vector<uint8_t> bytes = format_or_fail(*rig, {});
+  const tinygltf::Model model = parse_glb(bytes).model;
+  const auto& primitives = model.meshes.at(0).primitives;
+  ASSERT_EQ(primitives.size(), 2u);  // the empty mesh has nothing to draw
+  EXPECT_EQ(primitives[0].indices, -1);
+  EXPECT_EQ(model.accessors.at(primitives[0].attributes.at("POSITION")).count, 3u);
+  const tinygltf::Accessor& indices = model.accessors.at(primitives[1].indices);
+  EXPECT_EQ(indices.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+  EXPECT_EQ(indices.count, 6u * (kColumns - 1));
+  EXPECT_EQ(model.accessors.at(primitives[1].attributes.at("POSITION")).count, 2u * kColumns);
+  expect_valid(write("meshes.glb", bytes));
 }
 
 // --- Round trips through LIVE's glTF importer ---------------------------------------------------

@@ -49,6 +49,7 @@ class ClipRecorder {
   std::string clip_name_;
   double start_, end_, fps_;
   glm::vec3 character_position_;
+  double first_time_ = 0.0;  // the first frame kept: the clip's time 0
   std::vector<float> times_;
   std::vector<std::vector<float>> rotations_;  // per bone, 4 per frame
   std::vector<float> root_translation_;        // 3 per frame, when bone 0 is recorded

@@ -28,11 +28,11 @@ std::string_view bvh_channel_name(BvhChannel channel);  // "Xposition", ...
 
 struct BvhJoint {
   std::string name;
-  int32_t parent = -1;        // index in BvhFile::joints, parents first; -1 for the ROOT
-  glm::dvec3 offset{0.0};     // file units
+  int32_t parent = -1;               // index in BvhFile::joints, parents first; -1 for the ROOT
+  glm::dvec3 offset{0.0};            // file units
   std::vector<BvhChannel> channels;  // as listed, 0 to 6, each at most once
-  uint32_t first_value = 0;   // where this joint's values start in a frame line
-  uint32_t line = 0;          // where the ROOT or JOINT keyword is
+  uint32_t first_value = 0;          // where this joint's values start in a frame line
+  uint32_t line = 0;                 // where the ROOT or JOINT keyword is
 };
 
 struct BvhEndSite {
@@ -45,8 +45,8 @@ struct BvhFile {
   std::vector<BvhEndSite> end_sites;
   uint32_t channel_count = 0;  // values per frame line
   uint32_t frame_count = 0;
-  double frame_time = 0.0;     // seconds
-  std::vector<float> values;   // frame_count * channel_count, frame after frame
+  double frame_time = 0.0;    // seconds
+  std::vector<float> values;  // frame_count * channel_count, frame after frame
 };
 
 // Limits past which a file is refused before anything is allocated for it.
@@ -54,7 +54,7 @@ inline constexpr uint32_t kBvhMaxJoints = 10000;
 inline constexpr uint32_t kBvhMaxDepth = 1000;
 inline constexpr uint64_t kBvhMaxValues = 50'000'000;  // frames * channels
 inline constexpr uint32_t kBvhMaxFrames = 10'000'000;
-inline constexpr size_t kBvhMaxWordLength = 4096;      // a name or a number
+inline constexpr size_t kBvhMaxWordLength = 4096;  // a name or a number
 inline constexpr uint64_t kBvhMaxFileBytes = uint64_t{2} << 30;
 
 // The syntax alone: the hierarchy, the channels and the frame values. Errors as read_bvh's.
@@ -87,11 +87,13 @@ struct BvhReadOptions {
 // whose tracks are LINEAR keys, one per frame at i * Frame Time: a rotation track per joint with
 // rotation channels (R = R_first * R_second * R_third in the channels' own order, axes without a
 // channel at zero), a translation track per joint with position channels (see BvhJointPositions;
-// axes without a channel keep the OFFSET's). A file with several ROOTs is refused. Errors name the source, the
-// line and the column, and what was expected: `walk.bvh:12:5: expected a number, found "abc"`.
+// axes without a channel keep the OFFSET's). A file with several ROOTs is refused. Errors name the
+// source, the line and the column, and what was expected: `walk.bvh:12:5: expected a number, found
+// "abc"`.
 Result<ImportedModel> read_bvh(std::string_view text, const std::string& source,
                                const BvhReadOptions& options = {});
-Result<ImportedModel> load_bvh(const std::filesystem::path& file, const BvhReadOptions& options = {});
+Result<ImportedModel> load_bvh(const std::filesystem::path& file,
+                               const BvhReadOptions& options = {});
 
 struct BvhWriteOptions {
   float frame_rate = 0.0f;         // 0: the clip's own rate, or 30 Hz when it has none

@@ -18,8 +18,10 @@ namespace live::io {
 // the root), its skinned meshes the shape layer (with the inverse bind matrices). A file without
 // a skin gives a skeleton of its scene's nodes (several roots under one added root), each mesh
 // rigid on its node. Every animation becomes a clip (unnamed ones: "animation_<index>"), its
-// samplers' interpolation kept. Errors name the file and the place: `Fox.glb:
-// animations[0].samplers[1]: output has 3 values, expected 2 (one per input key)`.
+// samplers' interpolation kept. Errors name the file and the place (the Khronos validator's JSON
+// pointer, dotted), and `where` holds the place alone: `Fox.glb: animations[0].channels[1].sampler:
+// samplers[1] (LINEAR) has 2 input keys, so its output accessors[7] must have 2 values (one per
+// key), found 3`. GLB container errors name a byte offset, JSON syntax errors `line:column`.
 Result<ImportedModel> load_gltf(const std::filesystem::path& file);
 // The same from bytes in memory (a .glb when they start with "glTF", JSON otherwise); external
 // URIs are resolved against `base_dir`.

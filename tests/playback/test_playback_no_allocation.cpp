@@ -1,0 +1,168 @@
+// Nothing allocates per frame in the playback plugin: Session::step over frames where playback
+// tasks run cyclic clips across their wraps (closed and open cycles), with root motion, an init
+// time, the closest entry, STANDBY and RUN again, and their end.
+//
+// The global allocation functions are replaced and exported (ENABLE_EXPORTS) as in
+// tests/unit/test_no_allocation.cpp, so the plugin loaded at run time allocates through them.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+#include "live/host/session.hpp"
+#include "live/io/load.hpp"
+#include "live_test.hpp"
+
+namespace {
+
+std::atomic<long> g_allocations{0};
+
+void* counted(std::size_t size, std::size_t alignment) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  size = size == 0 ? 1 : size;
+  if (alignment <= alignof(std::max_align_t)) return std::malloc(size);
+  return std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+}
+
+void* counted_or_throw(std::size_t size, std::size_t alignment) {
+  if (void* p = counted(size, alignment)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+// Every form of the global allocation functions, so that every allocation is counted and every
+// block is freed by the function that matches its allocation (AddressSanitizer checks that).
+// GCC cannot see that these replacements are a matched pair and warns about free() in them.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+constexpr std::size_t kDefault = alignof(std::max_align_t);
+void* operator new(std::size_t n) {
+  return counted_or_throw(n, kDefault);
+}
+void* operator new[](std::size_t n) {
+  return counted_or_throw(n, kDefault);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n, kDefault);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n, kDefault);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  return counted_or_throw(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return counted_or_throw(n, static_cast<std::size_t>(a));
+}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted(n, static_cast<std::size_t>(a));
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+#pragma GCC diagnostic pop
+
+namespace live {
+namespace {
+
+TaskSpec playback(const PluginRegistry& plugins, const std::string& id, const std::string& clip,
+                  double start, double end, live_priority priority) {
+  TaskSpec spec;
+  spec.id = id;
+  spec.mcm = "playback";
+  spec.bones = {"all"};
+  spec.start = start;
+  spec.end = end;
+  spec.priority = priority;
+  spec.params = ParamSet::defaults(*plugins.find_mcm("playback").descriptor);
+  spec.params.find("clip")->text = clip;
+  spec.params.find("cyclic")->number = 1;
+  return spec;
+}
+
+TEST(PlaybackNoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  ASSERT_NE(plugins.find_mcm("playback").descriptor, nullptr);
+  // The Fox (Walk, Run) and the makehuman walk's clips on the Fox: most of its bones unmatched.
+  auto fox = io::load_character((test::data_dir() / "gltf/Fox.glb").string());
+  ASSERT_TRUE(fox) << fox.error().message;
+  Scene scene;
+  scene.source = "test";
+  SceneCharacter c;
+  c.name = "fox";
+  c.model = "Fox.glb";
+  c.character = fox.value();
+  c.skeleton = c.character->skeleton;
+  c.rest_root_translation = c.character->rest_root_translation;
+  scene.characters.push_back(c);
+  scene.objects.push_back(SceneObject{"red box", LIVE_SHAPE_BOX, glm::vec3(0.2f), glm::vec4(1.0f),
+                                      glm::vec3(3, 0, 1), glm::quat(1, 0, 0, 0)});
+  Session session(std::move(scene), plugins, SessionSettings{},
+                  [](live_log_level, const std::string&) {});
+  TaskSpec walk = playback(plugins, "walk", "Walk", 0, 9, LIVE_PRIORITY_LOW);
+  walk.params.find("root_motion")->number = 1;
+  walk.params.find("heading_object")->text = "red box";
+  walk.params.find("init_time")->number = 0.5;
+  TaskSpec run = playback(plugins, "run", "Run", 0, 9, LIVE_PRIORITY_LOW);
+  run.params.find("entry")->text = "closest";
+  run.params.find("speed")->number = -1.5;
+  TaskSpec cover = playback(plugins, "cover", "Survey", 0, 4, LIVE_PRIORITY_HIGH);
+  cover.params.find("cyclic")->number = 0;
+  cover.fade_out = 1.0;
+  for (const TaskSpec* spec : {&walk, &run, &cover}) {
+    auto added = session.add_task(*spec);
+    ASSERT_TRUE(added) << added.error().message;
+  }
+  session.step();  // frame 0: every task starts (and allocates its state)
+  const long before = g_allocations.load();
+  int changes = 0;
+  for (int frame = 1; frame < 300; ++frame) {  // 10 s: many wraps, STANDBY -> RUN, the end
+    session.step();
+    changes += static_cast<int>(session.scheduler(0).events().size());
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GE(changes, 4) << "the frames covered RUN, STANDBY and KILL transitions";
+}
+
+}  // namespace
+}  // namespace live
