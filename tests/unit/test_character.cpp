@@ -644,8 +644,11 @@ TEST(ClipLibrary, AddFindReplaceRemove) {
   EXPECT_FLOAT_EQ(walk->tracks[0].values[2], std::sin(0.5f));
 
   // Adding more keeps earlier clips where they were.
-  for (int i = 0; i < 50; ++i)
-    ASSERT_TRUE(library.add(one_key_clip("c" + std::to_string(i))));
+  for (int i = 0; i < 50; ++i) {
+    std::string name = "c";  // appended, not "c" + ...: GCC 12 warns falsely on that at -O3
+    name += std::to_string(i);
+    ASSERT_TRUE(library.add(one_key_clip(name)));
+  }
   EXPECT_EQ(library.find("walk"), walk);
 
   EXPECT_TRUE(library.remove("walk"));
