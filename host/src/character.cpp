@@ -69,7 +69,7 @@ glm::vec3 bone_extent(const ImportedModel& model, const Skeleton& skeleton, uint
   for (const EndSite& end : model.end_sites)
     if (end.bone == bone) return end.offset;
   if (parents[bone] >= 0) {
-    // A leaf without an end: a short stub the way its parent went, in this bone's frame.
+    // A leaf without an end: a short piece the way its parent went, in this bone's frame.
     const glm::vec3 incoming = to_glm(offsets[bone]);
     const glm::quat rest = to_glm(skeleton.rest_rotations()[bone]);
     return glm::conjugate(rest) * incoming * 0.35f;

@@ -69,8 +69,8 @@ class RecorderTest : public ::testing::Test {
   }
 
   PluginRegistry plugins_;
+  std::vector<LogLine> log_;  // before the session, which logs while it is destroyed
   std::unique_ptr<Session> session_;
-  std::vector<LogLine> log_;
 };
 
 TEST_F(RecorderTest, RecordsTheFinalPoseOfSomeBonesIntoTheLibraryWhenItEnds) {
