@@ -1,5 +1,6 @@
 #include "live/host/recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace live {
@@ -16,7 +17,10 @@ ClipRecorder::ClipRecorder(const Skeleton& skeleton, std::vector<uint32_t> bones
       character_position_(character_position) {
   rotations_.resize(bones_.size());
   if (std::isfinite(end_)) {
-    const size_t frames = static_cast<size_t>(std::ceil((end_ - start_) * fps_)) + 2;
+    // Reserved up to ten minutes of frames: a far end (a task file may say 1e6 s) must not
+    // claim gigabytes up front; beyond that the storage grows as frames come.
+    const double span = std::min(end_ - start_, 600.0);
+    const size_t frames = static_cast<size_t>(std::ceil(span * fps_)) + 2;
     times_.reserve(frames);
     for (auto& track : rotations_) track.reserve(4 * frames);
     if (!bones_.empty() && bones_.front() == 0) root_translation_.reserve(3 * frames);
