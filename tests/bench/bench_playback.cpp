@@ -18,45 +18,17 @@
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
 #include "live_test.hpp"
+#include "skeleton64.hpp"
 
 namespace live {
 namespace {
 
-constexpr uint32_t kBones = 64;
+using bench::kBones;
 constexpr int kKeys = 30;
 constexpr float kClipSeconds = 2.0f;
 
-std::string numbered(const char* prefix, int64_t n) {
-  std::string name = prefix;
-  name += std::to_string(n);
-  return name;
-}
-
-// 64 bones: a root, a spine of 7, and four limbs of 14 (as bench_host).
-std::shared_ptr<const Skeleton> skeleton64() {
-  static const std::shared_ptr<const Skeleton> skeleton = [] {
-    SkeletonSettings settings;
-    settings.bones.push_back({"b0", "", {0, 0, 0}, {1, 0, 0, 0}});
-    std::string parent = "b0";
-    for (int i = 1; i <= 7; ++i) {
-      const std::string name = numbered("b", i);
-      settings.bones.push_back({name, parent, {0, 0.1f, 0}, {1, 0, 0, 0}});
-      parent = name;
-    }
-    int next = 8;
-    for (int limb = 0; limb < 4; ++limb) {
-      parent = limb < 2 ? "b7" : "b0";
-      for (int k = 0; k < 14; ++k, ++next) {
-        const std::string name = numbered("b", next);
-        settings.bones.push_back(
-            {name, parent, {limb % 2 ? -0.05f : 0.05f, -0.05f, 0}, {1, 0, 0, 0}});
-        parent = name;
-      }
-    }
-    return settings.create().value();
-  }();
-  return skeleton;
-}
+using bench::numbered;
+using bench::skeleton64;
 
 // 30 keys over 2 s per bone: a rotation swinging about an axis of its own, and a translation.
 Clip bench_clip() {
