@@ -22,12 +22,16 @@ add_library(live_host STATIC
   src/files.cpp
   src/forward_kinematics.cpp
   src/humanoid.cpp
+  src/humanoid_clips.cpp
   src/math.cpp
   src/params.cpp
   src/plugins.cpp
   src/pose_csv.cpp
+  src/orders.cpp
   src/recorder.cpp
+  src/recording_extension.cpp
   src/scene.cpp
+  src/scene_extension.cpp
   src/scheduler.cpp
   src/session.cpp
   src/skeleton.cpp
@@ -51,7 +55,9 @@ add_subdirectory(io)
 add_executable(live
   cli/clip_command.cpp
   cli/common.cpp
+  cli/devices_command.cpp
   cli/main.cpp
+  cli/orders_command.cpp
   cli/plugins_command.cpp
   cli/run_command.cpp
   cli/validate_command.cpp)

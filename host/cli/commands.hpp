@@ -21,9 +21,11 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
                   bool report_skipped);
 
 int run_command(const std::vector<std::string>& args);
+int orders_command(const std::vector<std::string>& args);
 int plugins_command(const std::vector<std::string>& args);
 int plugin_validate_command(const std::vector<std::string>& args);
 int clip_command(const std::vector<std::string>& args);
+int devices_command(const std::vector<std::string>& args);
 
 }  // namespace live::cli
 

@@ -1,4 +1,4 @@
-// `live`: run tasks on a scene, list and check plugins, read clips.
+// `live`: run orders or tasks on a scene, list and check plugins, read clips.
 #include <iostream>
 #include <string>
 #include <vector>
@@ -16,11 +16,14 @@ LIVE animates articulated characters by running several motion generators (MCMs)
 blending them per bone by priority and weight.
 
 Commands:
-  run                 run tasks on a scene; write the poses, the timeline and a summary
+  run                 run orders or tasks on a scene; write the poses, the timeline and a summary
+  orders              list the orders the decision unit understands
   plugins             list the plugins found, and those skipped and why
   plugin validate F   check the plugin library F (in a child process)
   clip info F         the skeleton, groups and clips of a glTF or BVH file
   clip dump F         sample a clip of F into CSV (the columns of run --dump-poses)
+  devices             list the input devices the plugins see, and which LIVE can drive
+  devices record D F  save the raw reports of device D into F, for a capture task to replay
 
 Options:
   -h, --help          this help; `live <command> --help` for a command's options
@@ -48,7 +51,9 @@ int run(int argc, char** argv) {
   }
   if (command == "run") return live::cli::run_command(rest);
   if (command == "plugins") return live::cli::plugins_command(rest);
+  if (command == "orders") return live::cli::orders_command(rest);
   if (command == "clip") return live::cli::clip_command(rest);
+  if (command == "devices") return live::cli::devices_command(rest);
   if (command == "plugin") {
     if (!rest.empty() && rest.front() == "validate") {
       return live::cli::plugin_validate_command(
@@ -61,7 +66,8 @@ int run(int argc, char** argv) {
     std::cerr << "live: unknown option '" << command << "'\nTry `live --help`.\n";
   } else {
     std::cerr << "live: unknown command '" << command
-              << "'; expected run, plugins, plugin validate or clip\nTry `live --help`.\n";
+              << "'; expected run, orders, plugins, plugin validate, clip or devices\nTry `live "
+                 "--help`.\n";
   }
   return live::cli::kExitUsage;
 }

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "live/host/demo.hpp"
 #include "live/host/files.hpp"
+#include "live/host/orders.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/session.hpp"
@@ -41,11 +42,22 @@ struct RunOptions {
   std::string dump_poses;
   std::string timeline;
   std::vector<std::string> plugin_paths;
-  std::string glb;        // --out: the run as binary glTF
-  std::string bvh;        // --bvh: the run as BVH
-  std::string character;  // which character --out and --bvh write; default: the first
+  std::string glb;                  // --out: the run as binary glTF
+  std::string bvh;                  // --bvh: the run as BVH
+  std::string character;            // which character --out and --bvh write; default: the first
+  std::vector<std::string> orders;  // for the decision unit, run one after the other
+  std::string decision = "livescript";
+  std::vector<std::string> scripts;  // order libraries loaded after the unit's own
   bool quiet = false;
 };
+
+// With neither tasks nor orders, `live run` runs the demo orders on the scene (docs/orders.md).
+const std::vector<std::string> kDefaultOrders = {"walk to the red box", "grasp the red box"};
+
+// How long a run with orders may go on by itself when no --duration bounds it.
+constexpr double kMaxOrderRun = 600.0;
+
+constexpr const char* kBuiltinDemo = "builtin:demo";
 
 bool has_extension(const std::string& name, std::string_view extension) {
   return name.size() > extension.size() &&
@@ -68,7 +80,8 @@ Result<std::vector<uint8_t>> clip_file(const fs::path& file, const Character& ch
 
 Status write_bytes(const fs::path& file, const std::vector<uint8_t>& bytes) {
   std::ofstream out(file, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) return Error{file.string() + ": writing failed"};
   return success();
@@ -129,10 +142,19 @@ int run_command(const std::vector<std::string>& args) {
   described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
                                                  "scene file (JSON); default: the embedded scene "
                                                  "(built-in humanoid, red box, chair)")(
-      "tasks", po::value(&options.tasks), "task file (JSON); default: the embedded demo")(
+      "tasks", po::value(&options.tasks),
+      "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
+      "the orders \"walk to the red box\" then \"grasp the red box\" run")(
+      "order", po::value(&options.orders)->composing(),
+      "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
+      "the tasks of the one before have ended")(
+      "decision", po::value(&options.decision)->default_value("livescript"),
+      "the decision unit (script language) that runs the orders: livescript or lua")(
+      "script", po::value(&options.scripts)->composing(),
+      "an order library of the decision unit's language, loaded after its own; repeatable")(
       "duration", po::value(&options.duration),
-      "seconds to run; default: the last task's end + 2 s")(
-      "fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
+      "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
+      "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
       "blend-mode", po::value(&options.blend_mode),
       "quaternion or euler; default: the task file's, else quaternion")(
       "output,o", po::value(&options.output)->default_value("live-output"),
@@ -208,14 +230,25 @@ int run_command(const std::vector<std::string>& args) {
   SceneLoaders loaders;
   loaders.character = [](const std::string& model) { return io::load_character(model); };
   loaders.clips = [](const fs::path& file) { return io::load_clips(file); };
-  Result<Scene> scene = options.scene.empty() ? Result<Scene>(default_scene())
-                                              : load_scene(options.scene, loaders);
+  Result<Scene> scene =
+      options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene, loaders);
   if (!scene) return fail(scene.error().message);
 
+  if (options.tasks.empty() && options.orders.empty()) options.orders = kDefaultOrders;
+  // builtin:demo is the paper's Figure 5 demo embedded in the program (assets/demo/tasks.json).
   Result<TaskFile> tasks = options.tasks.empty()
+                               ? Result<TaskFile>(TaskFile{"<no task file>", {}, {}, {}, {}})
+                           : options.tasks == kBuiltinDemo
                                ? parse_task_file(embedded_demo_tasks(), kEmbeddedDemoName, plugins)
                                : load_task_file(options.tasks, plugins);
   if (!tasks) return fail(tasks.error().message);
+  // A clip parameter may name a file ("walk.bvh", "Fox.glb#Run"): its clips join the library.
+  if (!options.tasks.empty() && options.tasks != kBuiltinDemo) {
+    if (Status resolved = io::resolve_clip_files(tasks.value(), scene.value(), plugins,
+                                                 fs::path(options.tasks).parent_path());
+        !resolved)
+      return fail(resolved.error().message);
+  }
 
   SessionSettings settings;
   settings.fps = options.fps;
@@ -229,19 +262,38 @@ int run_command(const std::vector<std::string>& args) {
   auto records = add_records(session, tasks.value());
   if (!records) return fail(records.error().message);
 
+  // The decision unit and its scripts are checked before the run, the orders as they come.
+  std::unique_ptr<DecisionUnit> decision;
+  std::optional<OrderQueue> orders;
+  if (!options.orders.empty()) {
+    auto created = DecisionUnit::create(session, plugins, options.decision);
+    if (!created) return fail("--decision: " + created.error().message);
+    decision = std::move(created.value());
+    for (const std::string& script : options.scripts)
+      if (Status loaded = decision->load_script_file(script); !loaded)
+        return fail(loaded.error().message);
+    orders.emplace(*decision);
+    for (const std::string& order : options.orders)
+      orders->push(order);
+    // The first order comes before the first frame, so its tasks can start at 0.
+    auto first = orders->update(0.0);
+    if (!first) return fail(first.error().message);
+  }
+
   // --out and --bvh bake the whole run, every bone at every frame, into one clip.
   std::optional<size_t> run_recording;
   uint32_t exported_character = 0;
   if (!options.glb.empty() || !options.bvh.empty()) {
     if (!options.character.empty()) {
       const int index = session.scene().character_index(options.character);
-      if (index < 0) return fail("--character: the scene has no character named '" +
-                                 options.character + "'");
+      if (index < 0)
+        return fail("--character: the scene has no character named '" + options.character + "'");
       exported_character = static_cast<uint32_t>(index);
     }
     const Character& model = *session.scene().characters[exported_character].character;
     std::string name = "run";
-    for (int n = 2; model.library.find(name) != nullptr; ++n) name = "run_" + std::to_string(n);
+    for (int n = 2; model.library.find(name) != nullptr; ++n)
+      name = "run_" + std::to_string(n);
     RecordSpec spec;
     spec.character = session.scene().characters[exported_character].name;
     spec.clip = name;
@@ -250,9 +302,12 @@ int run_command(const std::vector<std::string>& args) {
     run_recording = recording.value();
   }
 
-  const double duration =
-      values.count("duration") ? options.duration : default_duration(tasks.value());
-  const uint64_t frames = static_cast<uint64_t>(std::floor(duration * options.fps + 1e-9)) + 1;
+  // With orders and no --duration, the run goes on until the orders are done, then 2 s more.
+  const bool open_run = orders.has_value() && !values.count("duration");
+  const double duration = values.count("duration") ? options.duration
+                          : open_run               ? kMaxOrderRun
+                                                   : default_duration(tasks.value());
+  uint64_t frames = static_cast<uint64_t>(std::floor(duration * options.fps + 1e-9)) + 1;
 
   const fs::path output_dir = options.output;
   const fs::path poses_path =
@@ -291,22 +346,62 @@ int run_command(const std::vector<std::string>& args) {
 
   TimelineRecorder timeline(session);
   ProgressBar progress(frames, ::isatty(STDERR_FILENO) && frames > 300);
+  std::string order_error;
+  double orders_done_at = -1.0;
   for (uint64_t frame = 0; frame < frames; ++frame) {
     session.step();
     timeline.record();
     poses.write_frame(session);
     progress.update(frame + 1);
+    if (!orders || !order_error.empty()) continue;
+    // The next order starts at the next frame's time, once the one before is over.
+    auto started = orders->update(static_cast<double>(frame + 1) / options.fps);
+    if (!started) {
+      // The run goes on with what it has, so nothing computed so far is lost.
+      order_error = started.error().message;
+      std::cerr << "error: " << order_error << "\n";
+      continue;
+    }
+    if (open_run && orders_done_at < 0.0 && orders->done()) {
+      orders_done_at = session.time();
+      frames = std::min(frames, frame + 1 + static_cast<uint64_t>(std::llround(2.0 * options.fps)));
+    }
   }
   progress.done();
+  if (open_run && orders_done_at < 0.0 && order_error.empty())
+    std::cerr << "warning: the orders were still running after " << kMaxOrderRun
+              << " s; the run stopped there (give --duration to run longer)\n";
   session.finish();
+  // Files a plugin asked its recordings to be saved to (live.host.recording/1), known only now.
+  for (size_t r = 0; r < session.recording_count(); ++r) {
+    const std::string& save = session.recording_save_path(r);
+    if (save.empty() || session.recorded_clip(r) == nullptr) continue;
+    auto added_output = outputs.add(save);
+    if (!added_output) return fail(added_output.error().message);
+    clip_outputs.push_back({r, save, added_output.value()});
+  }
   timeline.finish(session.time());
   if (Status closed = poses.close(); !closed) return fail(closed.error().message);
 
-  std::string summary = "LIVE run: scene " + scene_name + ", tasks " + tasks.value().source + "\n" +
-                        std::to_string(frames) + " frames at " + sdk::format_number(options.fps) +
-                        " fps (" + sdk::format_number(session.time()) + " s), " +
-                        blend_mode_name(settings.blend_mode) + " blending\n" +
-                        run_summary(timeline, settings.euler_order);
+  std::string order_summary;
+  if (orders) {
+    order_summary = "Orders (" + options.decision + "):\n";
+    for (const OrderOutcome& outcome : orders->history()) {
+      order_summary += "  \"" + outcome.order + "\":";
+      for (const TaskSpec& task : outcome.tasks)
+        order_summary += " " + task.id;
+      if (outcome.tasks.empty()) order_summary += " no task";
+      order_summary += "\n";
+    }
+    if (!order_error.empty()) order_summary += "  failed: " + order_error + "\n";
+  }
+  std::string summary =
+      "LIVE run: scene " + scene_name + ", " +
+      (options.tasks.empty() ? std::string("orders") : "tasks " + tasks.value().source) + "\n" +
+      order_summary + std::to_string(frames) + " frames at " + sdk::format_number(options.fps) +
+      " fps (" + sdk::format_number(session.time()) + " s), " +
+      blend_mode_name(settings.blend_mode) + " blending\n" +
+      run_summary(timeline, settings.euler_order);
   for (auto [path, text] :
        {std::pair{temporary[1], timeline.to_json()}, std::pair{temporary[2], timeline.to_svg()},
         std::pair{temporary[3], summary}}) {
@@ -328,7 +423,8 @@ int run_command(const std::vector<std::string>& args) {
   if (!options.quiet) std::cout << summary;
   std::cout << "Outputs: " << poses_path.string() << ", " << timeline_path.string() << ", "
             << svg_path.string() << ", " << summary_path.string();
-  for (const ClipOutput& output : clip_outputs) std::cout << ", " << output.final_path.string();
+  for (const ClipOutput& output : clip_outputs)
+    std::cout << ", " << output.final_path.string();
   std::cout << "\n";
 
   int failed = 0;
@@ -338,7 +434,7 @@ int run_command(const std::vector<std::string>& args) {
       ++failed;
     }
   }
-  return failed == 0 ? kExitOk : kExitFailure;
+  return failed == 0 && order_error.empty() ? kExitOk : kExitFailure;
 }
 
 }  // namespace live::cli

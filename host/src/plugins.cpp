@@ -199,14 +199,22 @@ bool PluginRegistry::load_file(const fs::path& file) {
       static_cast<const live_mcm_factory*>(entry->get_factory(LIVE_MCM_FACTORY_ID));
   plugin.decision_factory =
       static_cast<const live_decision_factory*>(entry->get_factory(LIVE_DECISION_FACTORY_ID));
+  plugin.device_factory =
+      static_cast<const live_device_factory*>(entry->get_factory(LIVE_DEVICE_FACTORY_ID));
 
   auto refuse = [&](std::string reason) {
     entry->deinit();
     library->initialised = false;
     return skip(std::move(reason));
   };
-  if (plugin.mcm_factory == nullptr && plugin.decision_factory == nullptr) {
-    return refuse("it offers neither an MCM nor a decision unit");
+  if (plugin.mcm_factory == nullptr && plugin.decision_factory == nullptr &&
+      plugin.device_factory == nullptr) {
+    return refuse("it offers neither an MCM, a decision unit nor a device factory");
+  }
+  if (const live_device_factory* factory = plugin.device_factory) {
+    if (factory->enumerate == nullptr || factory->record == nullptr) {
+      return refuse("its device factory lacks enumerate or record");
+    }
   }
   if (const live_mcm_factory* factory = plugin.mcm_factory) {
     if (factory->count == nullptr || factory->get_descriptor == nullptr ||

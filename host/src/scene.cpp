@@ -1,5 +1,7 @@
 #include "live/host/scene.hpp"
 
+#include <stdexcept>
+
 #include "json_reader.hpp"
 #include "live/host/euler.hpp"
 #include "live/host/files.hpp"
@@ -25,8 +27,15 @@ SceneCharacter scene_character(std::string name, std::string model,
   return placed;
 }
 
+// The built-in humanoid of a scene comes with its own clips, so that the orders of the default
+// order library (walk, sit, reach, wave) work on any scene that uses it.
 SceneCharacter humanoid_character(std::string name, glm::vec3 position) {
-  return scene_character(std::move(name), kBuiltinHumanoid, make_humanoid_character(), position);
+  std::shared_ptr<Character> character = make_humanoid_character();
+  for (Clip& clip : make_humanoid_clips()) {
+    if (Status added = character->library.add(std::move(clip)); !added)
+      throw std::logic_error("built-in humanoid clip: " + added.error().message);
+  }
+  return scene_character(std::move(name), kBuiltinHumanoid, std::move(character), position);
 }
 
 SceneObject object(std::string name, live_shape shape, glm::vec3 size, glm::vec4 color,
@@ -89,10 +98,12 @@ Scene default_scene() {
   scene.source = "<embedded default>";
   scene.characters.push_back(humanoid_character("humanoid", glm::vec3(0.0f)));
   // In front of the character (+Z): a table-high stand with the red box on it, and a chair.
-  scene.objects.push_back(object("stand", LIVE_SHAPE_BOX, {0.5f, 0.75f, 0.5f},
-                                 {0.55f, 0.45f, 0.35f, 1.0f}, {0.3f, 0.375f, 1.6f}));
+  // The stand is counter-high, so that the box on it is in reach of the humanoid's hand from
+  // where a walk stops (docs/orders.md's REACH, 0.4 m from the box, clear of the stand).
+  scene.objects.push_back(object("stand", LIVE_SHAPE_BOX, {0.5f, 0.9f, 0.5f},
+                                 {0.55f, 0.45f, 0.35f, 1.0f}, {0.3f, 0.45f, 1.6f}));
   scene.objects.push_back(object("red box", LIVE_SHAPE_BOX, {0.2f, 0.2f, 0.2f},
-                                 {0.8f, 0.1f, 0.1f, 1.0f}, {0.3f, 0.85f, 1.6f}));
+                                 {0.8f, 0.1f, 0.1f, 1.0f}, {0.3f, 1.0f, 1.6f}));
   scene.objects.push_back(object("chair", LIVE_SHAPE_BOX, {0.45f, 0.45f, 0.45f},
                                  {0.3f, 0.3f, 0.6f, 1.0f}, {-1.2f, 0.225f, 1.5f}));
   return scene;
@@ -137,8 +148,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source,
       character = make_humanoid_character();
     } else {
       if (!loaders.character)
-        return reader.expected(model_path, "\"builtin:humanoid\" (this program reads no model files)",
-                               model);
+        return reader.expected(model_path,
+                               "\"builtin:humanoid\" (this program reads no model files)", model);
       model_name = (base_dir / model_name).lexically_normal().string();
       auto loaded = loaders.character(model_name);
       if (!loaded) return reader.fail(model_path, loaded.error().message);
@@ -152,8 +163,7 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source,
         const std::string clip_path = jsonio::index_path(clips_path, c);
         auto file = reader.text(clips[c], clip_path);
         if (!file) return file.error();
-        if (!loaders.clips)
-          return reader.fail(clip_path, "this program reads no clip files");
+        if (!loaders.clips) return reader.fail(clip_path, "this program reads no clip files");
         auto loaded = loaders.clips(base_dir / file.value());
         if (!loaded) return reader.fail(clip_path, loaded.error().message);
         for (Clip& clip : loaded.value()) {

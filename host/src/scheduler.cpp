@@ -53,6 +53,7 @@ Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
   const uint32_t bones = skeleton.bone_count();
   floor_levels_.assign(bones, -1);
   blend_scratch_.resize(bones);
+  fallback_rotations_.assign(skeleton.rest_rotations().begin(), skeleton.rest_rotations().end());
   map_ = BoneTaskMap::build(bones, {}, {});
   for (Pose& pose : poses_) {
     pose.resize(bones);
@@ -300,8 +301,10 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   blend.map = &map_;
   blend.tasks = frames_;
   blend.floor_levels = floor_levels_;
-  blend.rest_rotations = settings_.skeleton->rest_rotations();
-  blend.rest_root_translation = settings_.rest_root_translation;
+  const Pose& previous = poses_[current_];
+  if (!fallback_rotations_.empty()) fallback_rotations_[0] = previous.local_rotations[0];
+  blend.rest_rotations = fallback_rotations_;
+  blend.rest_root_translation = previous.root_translation;
   blend.rotations = out.local_rotations;
   blend.root_translation = &out.root_translation;
   blend.scratch = &blend_scratch_;

@@ -231,8 +231,10 @@ void Session::step() {
     scheduler->step(next_frame_, time, dt());
   for (Recording& recording : recordings_) {
     if (recording.stored) continue;
-    recording.recorder.capture(time, schedulers_[recording.character]->pose().snapshot());
-    if (recording.recorder.finished(time)) store(recording);
+    // Half a frame of slack, as the recorder has for its own bounds.
+    if (time <= recording.stop + 0.5 / settings_.fps)
+      recording.recorder.capture(time, schedulers_[recording.character]->pose().snapshot());
+    if (recording.recorder.finished(time) || time >= recording.stop) store(recording);
   }
   ++next_frame_;
 }
@@ -254,7 +256,8 @@ Result<size_t> Session::add_recording(const RecordSpec& spec) {
   const Skeleton& skeleton = *scene_.characters[character].skeleton;
   std::vector<uint32_t> bones;
   if (spec.bones.empty()) {
-    for (uint32_t b = 0; b < skeleton.bone_count(); ++b) bones.push_back(b);
+    for (uint32_t b = 0; b < skeleton.bone_count(); ++b)
+      bones.push_back(b);
   } else {
     size_t unknown = 0;
     auto resolved = skeleton.resolve(spec.bones, &unknown);
@@ -276,11 +279,11 @@ Result<size_t> Session::add_recording(const RecordSpec& spec) {
       return Error{"another recording already makes clip \"" + spec.clip + "\"", "clip"};
   if (!(spec.start >= 0.0) || !(spec.end > spec.start))
     return Error{"a recording needs 0 <= start < end", "end"};
-  recordings_.push_back(Recording{
-      static_cast<uint32_t>(character),
-      ClipRecorder(skeleton, std::move(bones), spec.clip, spec.start, spec.end, settings_.fps,
-                   scene_.characters[character].position),
-      false});
+  recordings_.push_back(
+      Recording{static_cast<uint32_t>(character),
+                ClipRecorder(skeleton, std::move(bones), spec.clip, spec.start, spec.end,
+                             settings_.fps, scene_.characters[character].position),
+                false, kOpenEnd, std::string()});
   return recordings_.size() - 1;
 }
 
@@ -316,6 +319,9 @@ const void* Session::host_get_extension(const live_host* host, const char* exten
   if (host == nullptr || extension_id == nullptr) return nullptr;
   if (std::strcmp(extension_id, LIVE_HOST_CHARACTER_ID) == 0)
     return &self(host).character_extension_;
+  if (std::strcmp(extension_id, LIVE_HOST_RECORDING_ID) == 0) return recording_extension();
+  if (std::strcmp(extension_id, LIVE_HOST_SCENE_ID) == 0) return scene_extension();
+  if (std::strcmp(extension_id, LIVE_HOST_TASK_STATUS_ID) == 0) return task_status_extension();
   return nullptr;
 }
 

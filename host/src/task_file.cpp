@@ -24,13 +24,20 @@ class TaskFileReader {
   TaskFileReader(const std::string& source, const PluginRegistry& plugins)
       : reader_(source), plugins_(plugins) {}
 
+  // One task object on its own, with the path its errors name.
+  Result<TaskSpec> read_one_task(std::string_view text, const std::string& path) {
+    auto parsed = reader_.parse(text);
+    if (!parsed) return parsed.error();
+    return read_task(parsed.value(), path, 0);
+  }
+
   Result<TaskFile> read(std::string_view text) {
     auto parsed = reader_.parse(text);
     if (!parsed) return parsed.error();
     const json& root = parsed.value();
     if (!root.is_object()) return reader_.expected("", "a JSON object with \"tasks\"", root);
-    if (auto bad =
-            reader_.check_keys(root, "", {"description", "blend_mode", "euler_order", "tasks", "record"})) {
+    if (auto bad = reader_.check_keys(
+            root, "", {"description", "blend_mode", "euler_order", "tasks", "record"})) {
       return *bad;
     }
     TaskFile file;
@@ -79,8 +86,8 @@ class TaskFileReader {
  private:
   Result<TaskFile::Record> read_record(const json& item, const std::string& path) {
     if (!item.is_object()) return reader_.expected(path, "an object", item);
-    if (auto bad = reader_.check_keys(item, path,
-                                      {"clip", "bones", "start", "end", "character", "save"}))
+    if (auto bad =
+            reader_.check_keys(item, path, {"clip", "bones", "start", "end", "character", "save"}))
       return *bad;
     TaskFile::Record record;
     if (!item.contains("clip")) return reader_.fail(path, "a recording needs a \"clip\" name");
@@ -395,6 +402,11 @@ class TaskFileReader {
 Result<TaskFile> parse_task_file(std::string_view text, const std::string& source,
                                  const PluginRegistry& plugins) {
   return TaskFileReader(source, plugins).read(text);
+}
+
+Result<TaskSpec> parse_task(std::string_view task_json, const std::string& source,
+                            const std::string& path, const PluginRegistry& plugins) {
+  return TaskFileReader(source, plugins).read_one_task(task_json, path);
 }
 
 Result<TaskFile> load_task_file(const std::filesystem::path& file, const PluginRegistry& plugins) {

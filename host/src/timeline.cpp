@@ -123,8 +123,18 @@ void TimelineRecorder::close(size_t row, double to) {
   open.tasks.clear();
 }
 
+void TimelineRecorder::copy_statuses() {
+  if (session_.task_status_version() == status_version_) return;
+  status_version_ = session_.task_status_version();
+  for (TaskTimeline& task : tasks_) {
+    const std::string* status = session_.task_status(task.id);
+    task.status = status != nullptr ? *status : std::string();
+  }
+}
+
 void TimelineRecorder::record() {
   add_new_tasks();
+  copy_statuses();
   const double time = session_.time();
   for (uint32_t c = 0; c < session_.character_count(); ++c) {
     const Scheduler& scheduler = session_.scheduler(c);
@@ -171,6 +181,7 @@ void TimelineRecorder::record() {
 
 void TimelineRecorder::finish(double end_time) {
   end_time_ = end_time;
+  copy_statuses();  // what the generators said as their tasks ended at shutdown
   // The tasks ended at shutdown (Session::finish) change state after the last frame.
   for (uint32_t c = 0; c < session_.character_count(); ++c) {
     const std::span<const TaskEvent> events = session_.scheduler(c).events();
@@ -219,6 +230,7 @@ std::string TimelineRecorder::to_json() const {
                              {"to", time_value(s.to)}});
     }
     if (!task.error.empty()) t["error"] = task.error;
+    if (!task.status.empty()) t["status"] = task.status;
     root["tasks"].push_back(std::move(t));
   }
   root["bones"] = nlohmann::json::array();
@@ -327,7 +339,8 @@ std::string TimelineRecorder::to_svg() const {
     }
     svg << "\"/>\n";
     svg << "<text x=\"" << format("%.2f", x_of(task.start) + 4) << "\" y=\"" << bar_y + 13 << "\">"
-        << escape_xml(task.id) << " (" << escape_xml(task.mcm) << ")</text>\n";
+        << escape_xml(task.id) << " (" << escape_xml(task.mcm) << ")"
+        << (task.status.empty() ? std::string() : ": " + escape_xml(task.status)) << "</text>\n";
   }
   // Time axis with a tick every "nice" step.
   svg << "<line x1=\"" << left << "\" y1=\"" << axis_y << "\" x2=\"" << left + plot << "\" y2=\""
@@ -377,6 +390,7 @@ std::string run_summary(const TimelineRecorder& timeline, EulerOrder order) {
         out << format(" at %.2f", s.from);
     }
     if (!task.error.empty()) out << "\n    failed: " << task.error;
+    if (!task.status.empty()) out << "\n    status: " << task.status;
     out << "\n";
   }
   out << "Bones (who won them, and the rotation at the start, middle and end, Euler "

@@ -87,11 +87,12 @@ class PluginChecker {
     decision_factory_ =
         static_cast<const live_decision_factory*>(entry_->get_factory(LIVE_DECISION_FACTORY_ID));
     check("offers-a-factory", [&] {
-      return mcm_factory_ != nullptr || decision_factory_ != nullptr
+      return mcm_factory_ != nullptr || decision_factory_ != nullptr ||
+                     entry_->get_factory(LIVE_DEVICE_FACTORY_ID) != nullptr
                  ? Failure()
                  : Failure(
-                       "get_factory() returns NULL for both live.mcm-factory/1 and "
-                       "live.decision-factory/1");
+                       "get_factory() returns NULL for live.mcm-factory/1, "
+                       "live.decision-factory/1 and live.device-factory/1");
     });
     if (mcm_factory_ != nullptr && check("mcm-descriptors", [&] { return mcm_descriptors(); })) {
       check("create-unknown-mcm", [&] { return create_unknown_mcm(); });
@@ -144,7 +145,8 @@ class PluginChecker {
         return "init() returned false on round " + std::to_string(round);
       }
       if (entry_->get_factory(LIVE_MCM_FACTORY_ID) == nullptr &&
-          entry_->get_factory(LIVE_DECISION_FACTORY_ID) == nullptr) {
+          entry_->get_factory(LIVE_DECISION_FACTORY_ID) == nullptr &&
+          entry_->get_factory(LIVE_DEVICE_FACTORY_ID) == nullptr) {
         return "after init() on round " + std::to_string(round) + " no factory is offered";
       }
       entry_->deinit();

@@ -204,6 +204,8 @@ class IkTask final : public live::sdk::Task {
       log(LIVE_LOG_WARNING,
           "ik task '%s' ended %.3f m from its goal (the goal is out of reach), at %.3f s",
           context.time);
+      std::snprintf(message_, sizeof message_, "ended %.3f m from its goal", last_.distance);
+      set_status(message_);
     }
   }
 
@@ -253,13 +255,34 @@ class IkTask final : public live::sdk::Task {
 
   // Says when the goal goes out of reach, and again only when the distance left has doubled
   // since it last said so: a few lines per task at most, never one per frame.
+  // The timeline shows the same (live.host.task-status/1), and "reached" once it is.
   void report(const live_eval_context& context) {
     evaluated_ = true;
-    if (last_.reached || last_.distance <= 2.0 * reported_distance_) return;
+    if (last_.reached) {
+      if (reported_distance_ > 0.0 || !said_reached_) set_status("goal reached");
+      reported_distance_ = 0.0;
+      said_reached_ = true;
+      return;
+    }
+    if (last_.distance <= 2.0 * reported_distance_) return;
     reported_distance_ = last_.distance;
+    said_reached_ = false;
     log(LIVE_LOG_WARNING,
         "ik task '%s': the goal is out of reach, %.3f m from the effector, at %.3f s",
         context.time);
+    std::snprintf(message_, sizeof message_, "goal out of reach: %.3f m left", last_.distance);
+    set_status(message_);
+  }
+
+  void set_status(const char* text) {
+    const live_host* host = host_.c_host();
+    if (host == nullptr || host->get_extension == nullptr) return;
+    if (status_ == nullptr) {
+      status_ = static_cast<const live_host_task_status*>(
+          host->get_extension(host, LIVE_HOST_TASK_STATUS_ID));
+    }
+    if (status_ != nullptr && status_->set_task_status != nullptr)
+      status_->set_task_status(host, setup_.id.c_str(), text);
   }
 
   // Writes into a fixed buffer: evaluate() allocates nothing.
@@ -278,6 +301,8 @@ class IkTask final : public live::sdk::Task {
   live::ik::SolveResult last_;
   bool evaluated_ = false;
   double reported_distance_ = 0;  // the distance last logged as out of reach
+  bool said_reached_ = false;
+  const live_host_task_status* status_ = nullptr;
   char message_[LIVE_ERROR_MESSAGE_CAPACITY] = {};
 };
 

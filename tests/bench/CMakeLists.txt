@@ -23,3 +23,10 @@ target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver benchmark:
 add_executable(bench_playback bench_playback.cpp)
 target_link_libraries(bench_playback PRIVATE live_test_paths benchmark::benchmark_main)
 add_dependencies(bench_playback live_plugin_playback)
+
+# The dynamics core's real-time factor; its guard stops on a blow-up or a non-finite rotation.
+add_executable(bench_dynamics bench_dynamics.cpp)
+target_link_libraries(bench_dynamics PRIVATE live_test_paths live_dynamics_core benchmark::benchmark)
+add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=0.01)
+set_tests_properties(bench_dynamics_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)

@@ -46,8 +46,8 @@ TEST_F(CliTest, ClipInfoOfAGlbListsEveryAnimation) {
 }
 
 TEST_F(CliTest, ClipDumpWritesThePoseColumnsAtTheClipsOwnRate) {
-  const ProcessResult result = live_ok(
-      {"clip", "dump", bvh_fixture("makehuman_walk1.bvh"), "--out", "walk/poses.csv"});
+  const ProcessResult result =
+      live_ok({"clip", "dump", bvh_fixture("makehuman_walk1.bvh"), "--out", "walk/poses.csv"});
   EXPECT_TRUE(contains(result.stdout_text, "14 frames")) << result.stdout_text;
   const PoseTable poses = read_poses(work() / "walk/poses.csv");
   EXPECT_EQ(poses.header, kPoseHeader);
@@ -86,12 +86,14 @@ TEST_F(CliTest, ClipCommandRefusesBadRequestsWithAReason) {
       {{"clip", "info"}, 2, "expected a FILE"},
       {{"clip", "dump", fox}, 2, "expected --out"},
       {{"clip", "dump", fox, "--fps", "0", "--out", "x.csv"}, 2, "--fps"},
-      {{"clip", "dump", fox, "--clip", "Dance", "--out", "x.csv"}, 1,
+      {{"clip", "dump", fox, "--clip", "Dance", "--out", "x.csv"},
+       1,
        "no clip named 'Dance'; it has: 'Survey' 'Walk' 'Run'"},
       {{"clip", "info", "missing.glb"}, 1, "missing.glb"},
       {{"clip", "info", "notes.txt"}, 1, "unknown model format"},
       {{"clip", "info", (data_dir() / "bad-gltf" / "unresolved_joint.gltf").string()},
-       1, "skins[0].joints[0]"},
+       1,
+       "skins[0].joints[0]"},
   };
   for (const Case& c : cases) {
     const ProcessResult result = live(c.args);
@@ -115,8 +117,8 @@ TEST_F(CliTest, ClipInfoOfAMalformedBvhNamesTheLineAndColumn) {
 
 TEST_F(CliTest, RunWritesTheWholeRunAsGlbAndBvh) {
   const ProcessResult result =
-      live_ok({"run", "-q", "--duration", "2", "--fps", "10", "--out", "export/run.glb", "--bvh",
-               "export/run.bvh", "-o", "out"});
+      live_ok({"run", "--tasks", "builtin:demo", "-q", "--duration", "2", "--fps", "10", "--out",
+               "export/run.glb", "--bvh", "export/run.bvh", "-o", "out"});
   EXPECT_TRUE(contains(result.stdout_text, "export/run.glb")) << result.stdout_text;
   const std::string glb = read_file(work() / "export/run.glb");
   ASSERT_GE(glb.size(), 12u);
@@ -154,8 +156,8 @@ TEST_F(CliTest, RunRefusesExportNamesOfTheWrongKindBeforeRunning) {
 TEST_F(CliTest, AFailedExportLeavesNoFileBehind) {
   // A file where the export's folder should be: nothing can be written there.
   write_file(work() / "blocked", "a file, not a folder");
-  const ProcessResult result =
-      live({"run", "-q", "--duration", "1", "--out", "blocked/run.glb", "-o", "out"});
+  const ProcessResult result = live({"run", "--tasks", "builtin:demo", "-q", "--duration", "1",
+                                     "--out", "blocked/run.glb", "-o", "out"});
   EXPECT_EQ(result.exit_code, 1) << result.describe();
   EXPECT_TRUE(contains(result.stderr_text, "blocked")) << result.describe();
   EXPECT_EQ(tree(work()), std::vector<std::string>{"blocked"});
@@ -215,8 +217,8 @@ TEST_F(CliTest, ScenesLoadGltfModelsAndClipFiles) {
   write_file(work() / "tasks.json", R"({ "tasks": [
       { "id": "head", "mcm": "pose", "character": "fox", "bones": ["b_Head_05"], "start": 0,
         "end": 1, "params": { "euler_deg": [0, 30, 0] } } ] })");
-  live_ok({"run", "-q", "--scene", "scene.json", "--tasks", "tasks.json", "--fps", "10", "-o",
-           "out"});
+  live_ok(
+      {"run", "-q", "--scene", "scene.json", "--tasks", "tasks.json", "--fps", "10", "-o", "out"});
   const PoseTable poses = read_poses(work() / "out/poses.csv");
   const glm::dquat head = poses.at(5, "b_Head_05", "fox").q;
   EXPECT_NEAR(glm::degrees(2.0 * std::acos(std::min(1.0, std::fabs(head.w)))), 30.0, 1e-3);
@@ -229,7 +231,8 @@ TEST_F(CliTest, ASceneWithABrokenModelNamesTheSceneTheFieldAndTheModel) {
                  R"(" } ] })");
   const ProcessResult result = live({"run", "--scene", "scene.json", "-o", "out"});
   EXPECT_EQ(result.exit_code, 1) << result.describe();
-  EXPECT_TRUE(contains(result.stderr_text, "scene.json: characters[0].model: ")) << result.describe();
+  EXPECT_TRUE(contains(result.stderr_text, "scene.json: characters[0].model: "))
+      << result.describe();
   EXPECT_TRUE(contains(result.stderr_text, "unresolved_channel_target.gltf")) << result.describe();
   EXPECT_TRUE(contains(result.stderr_text, "animations[0].channels[0]")) << result.describe();
 }

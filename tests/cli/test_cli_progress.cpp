@@ -34,7 +34,8 @@ std::vector<int> bar_percentages(const std::string& text) {
 
 TEST_F(CliTest, LongRunOnATerminalShowsAProgressBarUpTo100Percent) {
   const ProcessResult result =
-      run_in_terminal({live_binary().string(), "run", "-q", "--duration", "60", "-o", "out"},
+      run_in_terminal({live_binary().string(), "run", "--tasks", "builtin:demo", "-q", "--duration",
+                       "60", "-o", "out"},
                       kTimeoutSeconds, work());
   ASSERT_FALSE(result.timed_out);
   EXPECT_EQ(result.exit_code, 0) << result.stdout_text;
@@ -54,7 +55,8 @@ TEST_F(CliTest, LongRunOnATerminalShowsAProgressBarUpTo100Percent) {
 
 TEST_F(CliTest, ShortRunOnATerminalShowsNoProgressBar) {
   const ProcessResult result =
-      run_in_terminal({live_binary().string(), "run", "-q", "--duration", "5", "-o", "out"},
+      run_in_terminal({live_binary().string(), "run", "--tasks", "builtin:demo", "-q", "--duration",
+                       "5", "-o", "out"},
                       kTimeoutSeconds, work());
   ASSERT_FALSE(result.timed_out);
   EXPECT_EQ(result.exit_code, 0) << result.stdout_text;
@@ -63,7 +65,8 @@ TEST_F(CliTest, ShortRunOnATerminalShowsNoProgressBar) {
 }
 
 TEST_F(CliTest, LongRunWithStandardErrorInAPipeShowsNoProgressBar) {
-  const ProcessResult result = live_ok({"run", "-q", "--duration", "60", "-o", "out"});
+  const ProcessResult result =
+      live_ok({"run", "--tasks", "builtin:demo", "-q", "--duration", "60", "-o", "out"});
   EXPECT_EQ(result.stderr_text, "");
   EXPECT_EQ(result.stdout_text.find('%'), std::string::npos);
   EXPECT_EQ(result.stdout_text.find('\r'), std::string::npos);

@@ -43,8 +43,8 @@ std::string summary_task(const std::string& summary, const std::string& id) {
   return "";
 }
 
-TEST_F(CliTest, DefaultRunWritesItsOutputsUnderOneFolderAndSaysWhere) {
-  const ProcessResult result = live_ok({"run"});
+TEST_F(CliTest, BuiltinDemoWritesItsOutputsUnderOneFolderAndSaysWhere) {
+  const ProcessResult result = live_ok({"run", "--tasks", "builtin:demo"});
   EXPECT_EQ(result.stderr_text, "");
   const std::vector<std::string> expected = {"live-output/poses.csv", "live-output/timeline.json",
                                              "live-output/timeline.svg", "live-output/summary.txt"};
@@ -68,8 +68,8 @@ TEST_F(CliTest, DefaultRunWritesItsOutputsUnderOneFolderAndSaysWhere) {
   EXPECT_EQ(read_json(work() / "live-output/timeline.json")["blend_mode"], "euler");
 }
 
-TEST_F(CliTest, DefaultRunShowsFigure5OnTheRightForearm) {
-  live_ok({"run", "-q"});
+TEST_F(CliTest, BuiltinDemoShowsFigure5OnTheRightForearm) {
+  live_ok({"run", "--tasks", "builtin:demo", "-q"});
   const std::string summary = read_file(work() / "live-output/summary.txt");
   EXPECT_TRUE(contains(summary, "961 frames at 30 fps (32 s), euler blending")) << summary;
 
@@ -113,8 +113,8 @@ TEST_F(CliTest, QuietPrintsOnlyWhereTheOutputsAre) {
 }
 
 TEST_F(CliTest, TwoIdenticalRunsWriteIdenticalBytes) {
-  live_ok({"run", "-q", "-o", "first"});
-  live_ok({"run", "-q", "-o", "second"});
+  live_ok({"run", "--tasks", "builtin:demo", "-q", "-o", "first"});
+  live_ok({"run", "--tasks", "builtin:demo", "-q", "-o", "second"});
   for (const char* file : {"poses.csv", "timeline.json", "timeline.svg", "summary.txt"}) {
     const std::string a = read_file(work() / "first" / file);
     EXPECT_FALSE(a.empty()) << file;

@@ -151,7 +151,7 @@ TEST_F(CliTest, TimelineOfFigure5HasItsStatesAndWinnersExactly) {
 }
 
 TEST_F(CliTest, TimelineOfTheDemoHasTheDocumentedShape) {
-  live_ok({"run", "-q", "--timeline", "demo.json"});
+  live_ok({"run", "--tasks", "builtin:demo", "-q", "--timeline", "demo.json"});
   const json timeline = read_json(work() / "demo.json");
   expect_shape(timeline);
   ASSERT_EQ(timeline["tasks"].size(), 8u);

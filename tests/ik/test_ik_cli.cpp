@@ -101,6 +101,36 @@ TEST_F(CliTest, IkOutOfReachStretchesSettlesAndSaysHowFarItStays) {
   }
 }
 
+// The timeline carries the same word (live.host.task-status/1): beside the task in the summary,
+// timeline.json and the SVG's bar, the distance it ended at.
+TEST_F(CliTest, IkOutOfReachShowsTheDistanceLeftOnTheTimeline) {
+  const ProcessResult result = live(
+      {"run", "-q", "--tasks", ik_fixture("out_of_reach.json"), "--duration", "3", "-o", "out"});
+  ASSERT_EQ(result.exit_code, 0) << result.describe();
+  const std::string last = lines_of(result.stderr_text).back();
+  const std::string prefix = "warning: ik task 'far' ended ";
+  ASSERT_EQ(last.rfind(prefix, 0), 0u) << last;
+  const std::string metres =
+      last.substr(prefix.size(), last.find(' ', prefix.size()) - prefix.size());
+  const std::string status = "ended " + metres + " m from its goal";
+  const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
+  ASSERT_EQ(timeline["tasks"].size(), 1u);
+  EXPECT_EQ(timeline["tasks"][0]["status"], status);
+  EXPECT_TRUE(contains(read_file(work() / "out" / "summary.txt"), "    status: " + status));
+  EXPECT_TRUE(contains(read_file(work() / "out" / "timeline.svg"), "far (ik): " + status));
+}
+
+// A reachable goal says so once it is reached, and nothing about a distance.
+TEST_F(CliTest, IkReachedGoalSaysSoOnTheTimeline) {
+  live_ok({"run", "-q", "--tasks", ik_fixture("reach_right_hand.json"), "--duration", "2", "-o",
+           "out"});
+  const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
+  ASSERT_EQ(timeline["tasks"].size(), 3u);
+  EXPECT_EQ(timeline["tasks"][2]["id"], "reach");
+  EXPECT_EQ(timeline["tasks"][2]["status"], "goal reached");
+  EXPECT_FALSE(timeline["tasks"][0].contains("status"));  // a pose task says nothing
+}
+
 // A Catmull-Rom curve through the points, spread evenly over u, written out here from its
 // definition rather than taken from the plugin.
 glm::dvec3 catmull_rom(const std::vector<glm::dvec3>& p, double u) {

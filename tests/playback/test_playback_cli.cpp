@@ -182,5 +182,47 @@ TEST_F(PlaybackCli, ClipBonesTheCharacterLacksAreReportedOnceAtStart) {
   EXPECT_EQ(reports, 1) << result.describe();
 }
 
+// `clip` may name a file and a clip in it, instead of a library clip: the file's clips join the
+// library, and the run is the one the library clip gives.
+TEST_F(PlaybackCli, AClipGivenAsAFileAndANamePlaysLikeTheLibrarysOwn) {
+  // The fox's own Walk (its model's animation) and the same one named by file: one library clip.
+  const PoseTable own = run("fox.scene.json", "fox_walk.json", 3.0);
+  const PoseTable named = run("fox.scene.json", "fox_walk_from_file.json", 3.0);
+  ASSERT_EQ(own.rows.size(), named.rows.size());
+  for (size_t i = 0; i < own.rows.size(); ++i) {
+    EXPECT_TRUE(same_rotation(own.rows[i].q, named.rows[i].q)) << own.rows[i].bone;
+    EXPECT_TRUE(same_position(own.rows[i].p, named.rows[i].p)) << own.rows[i].bone;
+  }
+  // A file the scene never loaded: its first clip, on the built-in humanoid of the default scene.
+  const fs::path csv = work() / "file.csv";
+  live_ok({"run", "--tasks", playback_data("humanoid_makehuman_from_file.json").string(),
+           "--duration", "1", "--dump-poses", csv.string(), "-o", (work() / "out").string()});
+  const PoseTable from_file = read_poses(csv);
+  const PoseTable from_scene = run("humanoid_makehuman.scene.json", "humanoid_makehuman.json", 1.0);
+  ASSERT_EQ(from_file.rows.size(), from_scene.rows.size());
+  for (size_t i = 0; i < from_file.rows.size(); ++i)
+    EXPECT_TRUE(same_rotation(from_file.rows[i].q, from_scene.rows[i].q)) << from_file.rows[i].bone;
+}
+
+TEST_F(PlaybackCli, AClipFileThatLacksTheClipOrIsMissingIsRefusedNamingIt) {
+  const ProcessResult unknown =
+      live({"run", "--scene", playback_data("fox.scene.json").string(), "--tasks",
+            playback_data("bad_clip_file_no_such_clip.json").string(), "-o", "out"});
+  EXPECT_EQ(unknown.exit_code, 1) << unknown.describe();
+  EXPECT_NE(unknown.stderr_text.find(
+                "bad_clip_file_no_such_clip.json: tasks[0].params.clip: ../gltf/Fox.glb has no "
+                "clip named \"Jump\"; it has: Survey, Walk, Run"),
+            std::string::npos)
+      << unknown.stderr_text;
+  const ProcessResult missing =
+      live({"run", "--tasks", playback_data("bad_clip_file_missing.json").string(), "-o", "out"});
+  EXPECT_EQ(missing.exit_code, 1) << missing.describe();
+  EXPECT_NE(missing.stderr_text.find("bad_clip_file_missing.json: tasks[0].params.clip: "),
+            std::string::npos)
+      << missing.stderr_text;
+  EXPECT_NE(missing.stderr_text.find("no_such_walk.bvh"), std::string::npos) << missing.stderr_text;
+  EXPECT_FALSE(fs::exists(work() / "out"));
+}
+
 }  // namespace
 }  // namespace live::test::cli

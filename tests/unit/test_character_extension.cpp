@@ -14,6 +14,15 @@
 namespace live {
 namespace {
 
+// The default scene with a humanoid whose library starts empty, so that the clips these tests
+// add or record are the library's only ones (the built-in humanoid ships with five).
+Scene scene_without_clips() {
+  Scene scene = default_scene();
+  for (SceneCharacter& character : scene.characters)
+    character.character->library = ClipLibrary();
+  return scene;
+}
+
 // A clip on two bones, one of which the humanoid lacks, with one track of each target and each
 // interpolation.
 Clip wave_clip() {
@@ -51,7 +60,7 @@ class CharacterExtensionTest : public ::testing::Test {
     ASSERT_NE(plugins_.find_mcm("pose").descriptor, nullptr) << "the pose plugin was not loaded";
   }
 
-  void start(Scene scene = default_scene()) {
+  void start(Scene scene = scene_without_clips()) {
     SessionSettings settings;
     settings.fps = 10.0;
     session_ = std::make_unique<Session>(std::move(scene), plugins_, settings,
@@ -154,7 +163,7 @@ TEST_F(CharacterExtensionTest, BadBonePropertiesQueriesAreRefused) {
 }
 
 TEST_F(CharacterExtensionTest, ClipViewsShowTheLibrarysClips) {
-  Scene scene = default_scene();
+  Scene scene = scene_without_clips();
   ASSERT_TRUE(scene.characters[0].character->library.add(wave_clip()));
   start(std::move(scene));
   EXPECT_EQ(extension_->clip_count(host_, 0), 1u);
@@ -212,7 +221,7 @@ TEST_F(CharacterExtensionTest, ClipViewsShowTheLibrarysClips) {
 }
 
 TEST_F(CharacterExtensionTest, BadClipQueriesAreRefused) {
-  Scene scene = default_scene();
+  Scene scene = scene_without_clips();
   ASSERT_TRUE(scene.characters[0].character->library.add(wave_clip()));
   start(std::move(scene));
   live_clip_view view{};
@@ -232,7 +241,7 @@ TEST_F(CharacterExtensionTest, BadClipQueriesAreRefused) {
 }
 
 TEST_F(CharacterExtensionTest, ARecordedClipAppearsAndEarlierViewsStayValid) {
-  Scene scene = default_scene();
+  Scene scene = scene_without_clips();
   ASSERT_TRUE(scene.characters[0].character->library.add(wave_clip()));
   start(std::move(scene));
   live_clip_view before{};

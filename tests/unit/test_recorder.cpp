@@ -13,6 +13,15 @@
 namespace live {
 namespace {
 
+// The default scene with a humanoid whose library starts empty, so that the clips these tests
+// add or record are the library's only ones (the built-in humanoid ships with five).
+Scene scene_without_clips() {
+  Scene scene = default_scene();
+  for (SceneCharacter& character : scene.characters)
+    character.character->library = ClipLibrary();
+  return scene;
+}
+
 struct LogLine {
   live_log_level level;
   std::string text;
@@ -25,7 +34,7 @@ class RecorderTest : public ::testing::Test {
     ASSERT_NE(plugins_.find_mcm("pose").descriptor, nullptr) << "the pose plugin was not loaded";
   }
 
-  Session& start(Scene scene = default_scene(), double fps = 30.0) {
+  Session& start(Scene scene = scene_without_clips(), double fps = 30.0) {
     SessionSettings settings;
     settings.fps = fps;
     session_ = std::make_unique<Session>(std::move(scene), plugins_, settings,
@@ -152,7 +161,7 @@ TEST_F(RecorderTest, RecordsTheFinalPoseOfSomeBonesIntoTheLibraryWhenItEnds) {
 TEST_F(RecorderTest, KeysStayRegularWhenTheBoundsFallBetweenFrames) {
   // 10 Hz frames at 0.5, 0.6, ...; the recording asks for 0.52 to 1.02. Whatever frames it keeps,
   // a clip that says it was made at 10 Hz must have keys 0.1 s apart.
-  start(default_scene(), 10.0);
+  start(scene_without_clips(), 10.0);
   add_moving_tasks();
   RecordSpec spec;
   spec.bones = {"LeftArm"};
@@ -171,7 +180,7 @@ TEST_F(RecorderTest, KeysStayRegularWhenTheBoundsFallBetweenFrames) {
 }
 
 TEST_F(RecorderTest, ARecordingOfTheRootStoresItsTranslationRelativeToTheCharacter) {
-  Scene scene = default_scene();
+  Scene scene = scene_without_clips();
   SceneCharacter& placed = scene.characters[0];
   placed.position = glm::vec3(1.0f, 0.0f, 2.0f);
   placed.rest_root_translation = placed.position + placed.character->rest_root_translation;
@@ -210,7 +219,7 @@ TEST_F(RecorderTest, ARecordingOfTheRootStoresItsTranslationRelativeToTheCharact
 }
 
 TEST_F(RecorderTest, WithoutBonesEveryBoneIsRecorded) {
-  start(default_scene(), 10.0);
+  start(scene_without_clips(), 10.0);
   RecordSpec spec;
   spec.start = 0.0;
   spec.end = 0.5;
@@ -231,7 +240,7 @@ TEST_F(RecorderTest, WithoutBonesEveryBoneIsRecorded) {
 }
 
 TEST_F(RecorderTest, RefusesBadRecordings) {
-  Scene scene = default_scene();
+  Scene scene = scene_without_clips();
   Clip walk;
   walk.name = "walk";
   walk.bone_names = {"Head"};
@@ -298,7 +307,7 @@ TEST_F(RecorderTest, ARecordingTheRunEndsBeforeLogsAWarningAndStoresNothing) {
 }
 
 TEST_F(RecorderTest, AnOpenEndedRecordingIsStoredWhenTheRunFinishes) {
-  start(default_scene(), 10.0);
+  start(scene_without_clips(), 10.0);
   add_moving_tasks();
   RecordSpec spec;
   spec.bones = {"LeftForeArm"};
@@ -384,7 +393,7 @@ TEST_F(RecordEntryTest, RefusesEachBadField) {
 }
 
 TEST_F(RecordEntryTest, AddRecordsNamesTheEntryOfARefusalAndRecordsTheRest) {
-  start(default_scene(), 10.0);
+  start(scene_without_clips(), 10.0);
   auto file = parse(R"([{"clip": "ok", "bones": ["Head"], "end": 1},
                         {"clip": "bad", "bones": ["Head", "Nek"]}])");
   ASSERT_TRUE(file) << file.error().message;
@@ -398,7 +407,7 @@ TEST_F(RecordEntryTest, AddRecordsNamesTheEntryOfARefusalAndRecordsTheRest) {
   auto good = parse(R"([{"clip": "first", "bones": ["legs"], "end": 0.5},
                         {"clip": "second", "start": 0.3}])");
   ASSERT_TRUE(good) << good.error().message;
-  start(default_scene(), 10.0);
+  start(scene_without_clips(), 10.0);
   auto recordings = add_records(*session_, good.value());
   ASSERT_TRUE(recordings) << recordings.error().message;
   EXPECT_EQ(recordings.value(), (std::vector<size_t>{0, 1}));

@@ -98,8 +98,9 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
   EXPECT_EQ(refusal(one_task(R"("weight": {"shape": "bell"})")),
             "tasks.json: tasks[0].weight.shape: the shape \"bell\" is placed on the task's "
             "normalised time, so the task needs an \"end\"");
-  EXPECT_EQ(refusal(R"({"tasks": [{"mcm": "dance", "bones": ["Head"]}]})"),
-            R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (ik, playback, pose), found "dance")");
+  EXPECT_EQ(
+      refusal(R"({"tasks": [{"mcm": "dance", "bones": ["Head"]}]})"),
+      R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (capture, dynamics, ik, playback, pose), found "dance")");
   EXPECT_EQ(refusal(R"({"tasks": [{"id": "a", "mcm": "pose", "bones": "Head"},
                                    {"id": "a", "mcm": "pose", "bones": "Head"}]})"),
             R"(tasks.json: tasks[1].id: expected an id no other task has, found "a")");

@@ -22,15 +22,19 @@ extern "C" {
 
 /* A task a script asks for. Owned by the unit, valid during the add_task() call. */
 typedef struct live_task_request {
-  const char* id;           /* unique among the host's tasks; NULL lets the host choose one */
+  /* The task's name within the order ("walk"), or NULL. The host makes it unique among its
+   * tasks: the name itself when free, else name-2, name-3, ... (the order's summary lists the
+   * ids given). `after` and kill_task() accept the names of this order's tasks. */
+  const char* id;
   const char* mcm;          /* an MCM id */
   const char* character;    /* a character name; NULL for the first character */
   const char* const* bones; /* bone or group names */
   uint32_t bone_count;
   double start;      /* seconds, relative to the order's `now` */
   double end;        /* seconds, relative; HUGE_VAL when open */
-  const char* after; /* the id of a task this one starts after (its start is then
-                        relative to that task's end), or NULL */
+  const char* after; /* the name of a task of this order (or the id of any task) this one
+                        starts after, or NULL. `start` and `end` are then relative to that
+                        task's end; a negative `start` overlaps it (for a cross-fade). */
   uint32_t priority; /* a live_priority */
   live_weight_function weight;
   double fade_in;
@@ -102,6 +106,12 @@ struct live_decision_unit {
    * work one order may do and fails with a diagnostic instead of running on. */
   live_status (*handle_order)(const live_decision_unit* unit, const char* order, double now,
                               const live_task_sink* tasks, const live_diagnostic_sink* diagnostics);
+
+  /* The orders the loaded scripts understand, as patterns with their placeholders
+   * ("walk to <object>"), for `live orders` and the GUI. The string is owned by the unit and valid
+   * until the next load_script() or destroy(). */
+  uint32_t (*order_count)(const live_decision_unit* unit);
+  const char* (*get_order)(const live_decision_unit* unit, uint32_t index);
 };
 
 typedef struct live_decision_factory live_decision_factory;

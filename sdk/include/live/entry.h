@@ -6,6 +6,7 @@
  *
  *   LIVE_MCM_FACTORY_ID      "live.mcm-factory/1"       (mcm.h)
  *   LIVE_DECISION_FACTORY_ID "live.decision-factory/1"  (decision.h)
+ *   LIVE_DEVICE_FACTORY_ID   "live.device-factory/1"    (device.h)
  *
  * A factory id carries a revision: a later, incompatible factory gets a new id ("/2") and the
  * old one may still be offered beside it.

@@ -9,6 +9,8 @@
  *   character.h the host extension for bone properties (mass, limits) and clips
  *   mcm.h      motion generators: factory and instance
  *   decision.h decision units (script languages): factory and instance
+ *   device.h   input devices a plugin reads (listing, raw recording): the device factory
+ *   recording.h the host extension that records bones into a clip of the library
  *   entry.h    the one exported symbol, live_plugin_entry
  *
  * Nothing here allocates, throws or depends on C++: a plugin may be written in C.
@@ -19,11 +21,15 @@
 #include "character.h"
 #include "common.h"
 #include "decision.h"
+#include "device.h"
 #include "entry.h"
 #include "host.h"
 #include "mcm.h"
 #include "params.h"
+#include "recording.h"
+#include "scene.h"
 #include "skeleton.h"
+#include "status.h"
 #include "task.h"
 #include "version.h"
 

@@ -5,8 +5,10 @@
 #define LIVE_HOST_HUMANOID_HPP
 
 #include <memory>
+#include <vector>
 
 #include "live/host/character.hpp"
+#include "live/host/clip.hpp"
 #include "live/host/skeleton.hpp"
 
 namespace live {
@@ -19,6 +21,12 @@ std::shared_ptr<const Skeleton> builtin_humanoid();
 // A new character on the built-in humanoid: its skeleton, a shape layer of one rigid capsule or
 // box per bone, muscle defaults and joint limits; its library is empty.
 std::shared_ptr<Character> make_humanoid_character(const std::string& name = "humanoid");
+
+// The clips the built-in humanoid ships with, keyed by hand (humanoid_clips.cpp) so that the
+// default scene's orders (docs/orders.md) need no file: "walk" (a closed cycle of two steps that
+// moves the root 1.4 m along +Z), "stand" (arms down), "sit" (turns nothing, steps back 0.4 m
+// onto a seat 0.45 m high), "reach" (the right arm forward) and "wave" (a closed cycle).
+std::vector<Clip> make_humanoid_clips();
 
 // Where the humanoid's root stands at rest.
 inline constexpr glm::vec3 kHumanoidRootHeight{0.0f, 0.95f, 0.0f};

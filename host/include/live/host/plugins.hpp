@@ -7,6 +7,7 @@
 #define LIVE_HOST_PLUGINS_HPP
 
 #include <live/decision.h>
+#include <live/device.h>
 #include <live/entry.h>
 #include <live/mcm.h>
 
@@ -35,6 +36,7 @@ struct LoadedPlugin {
   const live_plugin_descriptor* descriptor = nullptr;
   const live_mcm_factory* mcm_factory = nullptr;            // NULL when it offers no MCM
   const live_decision_factory* decision_factory = nullptr;  // NULL when it offers no decision unit
+  const live_device_factory* device_factory = nullptr;      // NULL when it reads no device
   std::vector<const live_mcm_descriptor*> mcms;
   std::vector<const live_decision_descriptor*> decision_units;
 };

@@ -55,8 +55,10 @@ class Scheduler {
  public:
   struct Settings {
     std::shared_ptr<const Skeleton> skeleton;
-    uint32_t character_index = 0;           // what the host services call this character
-    glm::vec3 rest_root_translation{0.0f};  // where bone 0 stands when no task moves it
+    uint32_t character_index = 0;  // what the host services call this character
+    // Where bone 0 stands before any task moves it; afterwards a root no task drives keeps its
+    // last pose.
+    glm::vec3 rest_root_translation{0.0f};
     BlendMode blend_mode = BlendMode::quaternion;
     EulerOrder euler_order = EulerOrder::XYZ;
   };
@@ -134,6 +136,9 @@ class Scheduler {
   std::vector<int8_t> floor_levels_;
   BoneTaskMap map_;
   BlendScratch blend_scratch_;
+  // What a bone no task drives takes: its rest rotation, except the root, which keeps its last
+  // pose (rotation and translation) so a character stays where a walk left it.
+  std::vector<live_quat> fallback_rotations_;
   std::vector<TaskEvent> events_;
   Pose poses_[2];
   int current_ = 0;

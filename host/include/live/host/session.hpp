@@ -5,6 +5,9 @@
 
 #include <live/character.h>
 #include <live/host.h>
+#include <live/recording.h>
+#include <live/scene.h>
+#include <live/status.h>
 
 #include <functional>
 #include <map>
@@ -59,6 +62,10 @@ class Session {
   // The stored clip of a recording, or null while it runs (or when it kept no frame).
   const Clip* recorded_clip(size_t recording) const;
   uint32_t recording_character(size_t recording) const { return recordings_[recording].character; }
+  // The file a plugin asked the clip to be saved to (live.host.recording/1), or empty.
+  const std::string& recording_save_path(size_t recording) const {
+    return recordings_[recording].save;
+  }
 
   // Computes the next frame; the first step() computes frame 0 at time 0.
   void step();
@@ -77,6 +84,11 @@ class Session {
   const Scheduler& scheduler(uint32_t character) const { return *schedulers_[character]; }
 
   const live_host* host() const { return &host_; }
+
+  // What a task's generator last said of it through live.host.task-status/1, or null; the
+  // version grows at every change, so a reader need not look every frame.
+  const std::string* task_status(const std::string& task_id) const;
+  uint64_t task_status_version() const { return task_status_version_; }
   void log(live_log_level level, const std::string& message) const;
 
  private:
@@ -104,10 +116,33 @@ class Session {
   static live_status host_find_clip(const live_host*, uint32_t, const char*, live_clip_view*);
   live_status clip_view(uint32_t character, const Clip& clip, live_clip_view* out);
 
+  // The host extension live.host.task-status/1 (scene_extension.cpp).
+  static const live_host_task_status* task_status_extension();
+  static live_status host_set_task_status(const live_host*, const char*, const char*);
+  std::map<std::string, std::string> task_status_;
+  uint64_t task_status_version_ = 0;
+
+  // The host extension live.host.scene/1 (scene_extension.cpp).
+  static const live_host_scene* scene_extension();
+  static uint32_t host_character_count(const live_host*);
+  static live_status host_get_character(const live_host*, uint32_t, live_scene_character*);
+  static live_status host_find_character(const live_host*, const char*, uint32_t*);
+  static live_status host_get_clip_summary(const live_host*, uint32_t, const char*,
+                                           live_clip_summary*);
+
+  // The host extension live.host.recording/1 (recording_extension.cpp).
+  static const live_host_recording* recording_extension();
+  static live_status host_begin_recording(const live_host*, const live_recording_request*,
+                                          uint32_t*, live_error*);
+  static live_status host_end_recording(const live_host*, uint32_t, double, live_error*);
+  static live_status host_recording_stored(const live_host*, uint32_t, bool*);
+
   struct Recording {
     uint32_t character = 0;
     ClipRecorder recorder;
     bool stored = false;
+    double stop = kOpenEnd;  // moved earlier by live.host.recording/1's end()
+    std::string save;        // a plugin's save file, written by the program after the run
   };
   void store(Recording& recording);
 

@@ -47,6 +47,10 @@ struct TaskFile {
 
 Result<TaskFile> parse_task_file(std::string_view text, const std::string& source,
                                  const PluginRegistry& plugins);
+// One task object, as in a task file's "tasks" array, given as JSON text (the decision unit
+// builds one per script request); errors name `source` and start at `path`.
+Result<TaskSpec> parse_task(std::string_view task_json, const std::string& source,
+                            const std::string& path, const PluginRegistry& plugins);
 Result<TaskFile> load_task_file(const std::filesystem::path& file, const PluginRegistry& plugins);
 
 // Adds every task of the file to the session, stopping at the first refusal, whose message then

@@ -30,6 +30,7 @@ struct TaskTimeline {
   double kill_at = 0.0;  // +infinity when no kill command is planned
   std::vector<StateInterval> states;
   std::string error;
+  std::string status;  // what its generator last said of it (live.host.task-status/1)
 };
 
 struct WinnerInterval {
@@ -65,6 +66,7 @@ class TimelineRecorder {
   std::string to_svg() const;
 
  private:
+  void copy_statuses();
   // An interval still running. Its rotations are sampled every `stride` frames into at most
   // kMaxSamples entries (the stride doubles when full), so that its middle is known when it
   // closes without keeping every frame.
@@ -88,6 +90,7 @@ class TimelineRecorder {
   std::vector<OpenWinners> open_;               // parallel to bones_
   std::vector<uint32_t> bone_offsets_;          // per character: its first row in bones_
   std::vector<uint32_t> scratch_;
+  uint64_t status_version_ = 0;          // the session's task-status version last copied
   std::vector<size_t> events_recorded_;  // per character: events of the last step already read
   double end_time_ = 0.0;
 };

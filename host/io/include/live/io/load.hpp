@@ -8,7 +8,10 @@
 #include <string>
 
 #include "live/host/character.hpp"
+#include "live/host/plugins.hpp"
 #include "live/host/result.hpp"
+#include "live/host/scene.hpp"
+#include "live/host/task_file.hpp"
 
 namespace live::io {
 
@@ -21,6 +24,15 @@ Result<std::shared_ptr<Character>> load_character(const std::string& model,
 
 // Loads the clips of a file (glTF or BVH) for a character that has them by bone name.
 Result<std::vector<Clip>> load_clips(const std::filesystem::path& file);
+
+// A task parameter that names a clip (declared with LIVE_PARAM_HINT_CLIP) may name a file
+// instead: "walk.bvh" (its first clip) or "Fox.glb#Run". For each such value, loads the file's
+// clips into the library of the task's character (a clip already there from the same file is
+// reused) and rewrites the value to the clip's name in the library, so the generator sees
+// library clips only. Relative files are read from `base_dir` (the task file's folder). Errors
+// name the task file, the JSON path of the parameter and what the file holds.
+Status resolve_clip_files(TaskFile& tasks, const Scene& scene, const PluginRegistry& plugins,
+                          const std::filesystem::path& base_dir);
 
 }  // namespace live::io
 

@@ -1,0 +1,65 @@
+#include "commands.hpp"
+
+namespace live::studio {
+
+AddTasksCommand::AddTasksCommand(Document& document, std::vector<TaskSpec> tasks,
+                                 const QString& text)
+    : QUndoCommand(text), document_(document), tasks_(std::move(tasks)) {}
+
+void AddTasksCommand::redo() {
+  first_ = document_.tasks().size();
+  for (size_t i = 0; i < tasks_.size(); ++i)
+    document_.insert_task(first_ + i, tasks_[i]);
+}
+
+void AddTasksCommand::undo() {
+  for (size_t i = tasks_.size(); i > 0; --i)
+    document_.remove_task(first_ + i - 1);
+}
+
+RemoveTaskCommand::RemoveTaskCommand(Document& document, size_t index)
+    : QUndoCommand(
+          QStringLiteral("Remove task %1").arg(QString::fromStdString(document.tasks()[index].id))),
+      document_(document),
+      index_(index),
+      removed_(document.tasks()[index]) {}
+
+void RemoveTaskCommand::redo() {
+  document_.remove_task(index_);
+}
+
+void RemoveTaskCommand::undo() {
+  document_.insert_task(index_, removed_);
+}
+
+EditTaskCommand::EditTaskCommand(Document& document, size_t index, TaskSpec after,
+                                 const QString& text)
+    : QUndoCommand(text),
+      document_(document),
+      index_(index),
+      before_(document.tasks()[index]),
+      after_(std::move(after)) {}
+
+void EditTaskCommand::redo() {
+  document_.replace_task(index_, after_);
+}
+
+void EditTaskCommand::undo() {
+  document_.replace_task(index_, before_);
+}
+
+AddRecordCommand::AddRecordCommand(Document& document, TaskFile::Record record)
+    : QUndoCommand(QStringLiteral("Record %1").arg(QString::fromStdString(record.spec.clip))),
+      document_(document),
+      record_(std::move(record)) {}
+
+void AddRecordCommand::redo() {
+  index_ = document_.task_file().records.size();
+  document_.insert_record(index_, record_);
+}
+
+void AddRecordCommand::undo() {
+  document_.remove_record(index_);
+}
+
+}  // namespace live::studio

@@ -1,0 +1,158 @@
+// The document live-studio edits: a scene, the task list (TaskSpecs, as in a task file) and the
+// recordings, and the Session that runs them. A Session cannot remove tasks, so every edit
+// rebuilds one from the list and replays it to the current time; scheduling and blending stay
+// the host's.
+#ifndef LIVE_STUDIO_DOCUMENT_HPP
+#define LIVE_STUDIO_DOCUMENT_HPP
+
+#include <QObject>
+#include <QString>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "live/host/orders.hpp"
+#include "live/host/plugins.hpp"
+#include "live/host/scene.hpp"
+#include "live/host/session.hpp"
+#include "live/host/task_file.hpp"
+#include "live/host/timeline.hpp"
+
+namespace live::studio {
+
+// A scene whose characters are copies (their clip libraries too), so that a session's
+// recordings never reach the original.
+Scene clone_scene(const Scene& scene);
+
+// `count` copies of the scene's first character, a metre and a half apart along x, named
+// "<name>", "<name>_2", ... (the benchmark's crowd).
+Scene crowd_scene(const Scene& scene, size_t count);
+
+// The demo tasks (the embedded Figure 5 demo) once per character of the scene, ids suffixed
+// with the character's number after the first.
+Result<TaskFile> demo_tasks(const Scene& scene, const PluginRegistry& plugins);
+
+// Loads the plugins the way `live` does: `extra` first, then LIVE_PLUGIN_PATH, then the folder
+// beside the program.
+void load_plugins(PluginRegistry& registry, const std::vector<std::filesystem::path>& extra);
+
+class Document : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit Document(const PluginRegistry& plugins, QObject* parent = nullptr);
+  ~Document() override;
+
+  const PluginRegistry& plugins() const { return plugins_; }
+
+  // --- the scene --------------------------------------------------------------------------
+  // The file, or empty for the embedded default.
+  const std::filesystem::path& scene_file() const { return scene_file_; }
+  Status open_scene(const std::filesystem::path& file);
+  void set_scene(Scene scene, std::filesystem::path file = {});
+  // The scene as loaded (the session runs a copy).
+  const Scene& scene() const { return scene_; }
+
+  // --- the task file ----------------------------------------------------------------------
+  const TaskFile& task_file() const { return file_; }
+  const std::vector<TaskSpec>& tasks() const { return file_.tasks; }
+  const std::filesystem::path& task_file_path() const { return task_file_path_; }
+  // Replaces tasks and recordings; the undo history belongs to the caller.
+  Status open_task_file(const std::filesystem::path& file);
+  void set_task_file(TaskFile file, std::filesystem::path path = {});
+  Status save_task_file(const std::filesystem::path& file);
+  std::string task_file_text() const;
+  bool modified() const { return modified_; }
+  void set_modified(bool modified);
+
+  // Whether a task can run in this scene (character, bones, the MCM's own checks), without
+  // changing anything; the error names the field.
+  Status check_task(const TaskSpec& spec) const;
+  // An id no task has: `base`, else base_2, base_3, ...
+  std::string unique_id(const std::string& base) const;
+  int index_of(const std::string& id) const;  // -1 when absent
+
+  // Edits, for the undo commands: each rebuilds the session at the current time.
+  void insert_task(size_t index, TaskSpec spec);
+  void remove_task(size_t index);
+  void replace_task(size_t index, TaskSpec spec);
+  void insert_record(size_t index, TaskFile::Record record);
+  void remove_record(size_t index);
+  void set_blend_mode(std::optional<BlendMode> mode);
+
+  // --- the run ----------------------------------------------------------------------------
+  Session& session() { return *session_; }
+  const Session& session() const { return *session_; }
+  const TimelineRecorder& timeline() const { return *timeline_; }
+  double fps() const { return fps_; }
+  void set_fps(double fps);
+  // The time of the last computed frame.
+  double time() const;
+  // The end of the last finite task or recording, plus two seconds (ten with none).
+  double duration() const;
+  // Computes the next frame.
+  void step();
+  // Moves to `time` (rounded to a frame): forwards by stepping, backwards by replaying.
+  void seek(double time);
+  // Rebuilds the session from the list and replays it to the current time.
+  void rebuild();
+
+  // Per task of the list: where it runs, or nothing when the session refused it (then why).
+  std::optional<TaskRef> task_ref(size_t index) const { return refs_[index]; }
+  const std::string& task_refusal(size_t index) const { return refusals_[index]; }
+  live_task_state task_state(size_t index) const;
+  // The row of the task in timeline().tasks(), or -1.
+  int timeline_row(size_t index) const;
+  // The bones of a task, resolved in its character's skeleton (empty when refused).
+  std::vector<uint32_t> task_bones(size_t index) const;
+  // The scene character index a task runs on (its character, else the first), or -1.
+  int task_character(size_t index) const;
+
+  // --- orders -----------------------------------------------------------------------------
+  // The decision units of the loaded plugins.
+  std::vector<std::string> decision_units() const;
+  // Runs `order` (split at " and " / ", then " as `live run` does) with the unit at the current
+  // time on a copy of the run, and returns the tasks it made, ready to add. Nothing is changed.
+  Result<std::vector<TaskSpec>> run_order(const std::string& unit, const std::string& order) const;
+
+  // --- export -----------------------------------------------------------------------------
+  // Bakes the run from 0 to duration() for `character` and writes binary glTF.
+  Status export_glb(const std::filesystem::path& file, uint32_t character) const;
+
+ signals:
+  void scene_changed();
+  void tasks_changed();  // the list or a task changed; the session was rebuilt
+  void time_changed();   // a frame was computed
+  void modified_changed(bool modified);
+
+ private:
+  struct Run {
+    std::unique_ptr<Session> session;
+    std::vector<std::optional<TaskRef>> refs;
+    std::vector<std::string> refusals;
+  };
+  // A session over a copy of the scene with the list's tasks (refused ones left out).
+  Run build_run(const std::vector<TaskSpec>& tasks, bool with_records) const;
+  void touch();
+
+  const PluginRegistry& plugins_;
+  Scene scene_;
+  std::filesystem::path scene_file_;
+  TaskFile file_;
+  std::filesystem::path task_file_path_;
+  bool modified_ = false;
+  double fps_ = 30.0;
+
+  std::unique_ptr<Session> session_;
+  std::unique_ptr<TimelineRecorder> timeline_;
+  std::vector<std::optional<TaskRef>> refs_;
+  std::vector<std::string> refusals_;
+  std::vector<int> timeline_rows_;
+};
+
+}  // namespace live::studio
+
+#endif  // LIVE_STUDIO_DOCUMENT_HPP

@@ -1,0 +1,122 @@
+// live-studio's window: the scene tree (left), the 3D view (centre), the timeline (bottom), the
+// task editor, task list, order box and plugin list (right), the transport bar, menus with the
+// usual shortcuts, and undo/redo over every edit.
+#ifndef LIVE_STUDIO_MAIN_WINDOW_HPP
+#define LIVE_STUDIO_MAIN_WINDOW_HPP
+
+#include <QMainWindow>
+#include <QMessageBox>
+#include <QUndoStack>
+
+#include <filesystem>
+#include <functional>
+
+#include "document.hpp"
+
+class QTableView;
+
+namespace live::studio {
+
+class OrderBox;
+class Player;
+class PluginsPanel;
+class SceneTree;
+class TaskEditor;
+class TaskListModel;
+class TimelineWidget;
+class TransportBar;
+class View3D;
+
+struct StudioOptions {
+  // The 3D view needs OpenGL; without it (QT_QPA_PLATFORM=offscreen cannot run one) the centre
+  // shows a placeholder.
+  bool gl_view = true;
+  // Remember recent files in the user's settings.
+  bool remember_recent = true;
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(const PluginRegistry& plugins, StudioOptions options = {},
+                      QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  Document& document() { return *document_; }
+  QUndoStack& undo_stack() { return undo_; }
+  Player& player() { return *player_; }
+  TimelineWidget* timeline() const { return timeline_; }
+  TaskEditor* editor() const { return editor_; }
+  SceneTree* scene_tree() const { return scene_tree_; }
+  OrderBox* order_box() const { return order_box_; }
+  PluginsPanel* plugins_panel() const { return plugins_panel_; }
+  TaskListModel* task_list() const { return task_model_; }
+  View3D* view() const { return view_; }
+  TransportBar* transport() const { return transport_; }
+  // An action by its object name ("add_task", "kill_task", "remove_task", "undo", "redo",
+  // "open_tasks", "save_tasks", ...).
+  QAction* action(const QString& name) const;
+
+  // The GUI's own actions, as the menus, buttons and timeline call them. Each edit is one undo
+  // step; a refused edit shows the host's message and changes nothing.
+  bool add_task(const TaskSpec& spec);
+  bool apply_task(int index, const TaskSpec& spec);
+  bool set_task_times(int index, double start, double end);
+  bool kill_task(int index);
+  bool remove_task(int index);
+  bool add_record(const TaskFile::Record& record);
+  bool send_order(const QString& unit, const QString& order);
+  void select_task(int index);
+  int selected_task() const { return selected_; }
+
+  bool open_task_file(const std::filesystem::path& file);
+  bool save_task_file(const std::filesystem::path& file);
+  bool open_scene(const std::filesystem::path& file);
+  bool export_glb(const std::filesystem::path& file);
+  // Asks about unsaved work; false when the user cancels.
+  bool maybe_save();
+
+  // Dialogs go through these, so tests can answer them.
+  std::function<void(const QString& message)> error_handler;
+  std::function<QMessageBox::StandardButton(const QString& question)> unsaved_handler;
+  std::function<QString(const QString& caption, const QString& filter, bool save)> file_handler;
+  const QString& last_error() const { return last_error_; }
+  QStringList recent_files() const;
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void build_actions();
+  void build_docks();
+  void show_error(const QString& message);
+  void add_recent(const QString& kind, const std::filesystem::path& file);
+  void rebuild_recent_menu();
+  void refresh_title();
+  void record_dialog();
+  void new_document();
+  QString ask_file(const QString& caption, const QString& filter, bool save);
+
+  StudioOptions options_;
+  std::unique_ptr<Document> document_;
+  QUndoStack undo_;
+  Player* player_ = nullptr;
+  TimelineWidget* timeline_ = nullptr;
+  TaskEditor* editor_ = nullptr;
+  SceneTree* scene_tree_ = nullptr;
+  OrderBox* order_box_ = nullptr;
+  PluginsPanel* plugins_panel_ = nullptr;
+  TaskListModel* task_model_ = nullptr;
+  QTableView* task_table_ = nullptr;
+  View3D* view_ = nullptr;
+  TransportBar* transport_ = nullptr;
+  class QMenu* recent_menu_ = nullptr;
+  int selected_ = -1;
+  int selected_character_ = 0;
+  QString last_error_;
+};
+
+}  // namespace live::studio
+
+#endif  // LIVE_STUDIO_MAIN_WINDOW_HPP

@@ -1,0 +1,49 @@
+#include "plugins_panel.hpp"
+
+#include <QHeaderView>
+
+namespace live::studio {
+
+PluginsPanel::PluginsPanel(const PluginRegistry& plugins, QWidget* parent)
+    : QTreeWidget(parent), plugins_(plugins) {
+  setHeaderLabels({"Plugin", "Detail"});
+  header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  rebuild();
+}
+
+void PluginsPanel::rebuild() {
+  clear();
+  auto* loaded = new QTreeWidgetItem(this, {QString("Loaded (%1)").arg(plugins_.loaded().size())});
+  for (const LoadedPlugin& plugin : plugins_.loaded()) {
+    const live_plugin_descriptor* d = plugin.descriptor;
+    auto* item = new QTreeWidgetItem(loaded, {QString::fromUtf8(d != nullptr ? d->id : "?"),
+                                              QString::fromStdString(plugin.file.string())});
+    item->setToolTip(1, QString::fromStdString(plugin.file.string()));
+    for (const live_mcm_descriptor* mcm : plugin.mcms) {
+      auto* m = new QTreeWidgetItem(
+          item, {QString("MCM %1").arg(mcm->id), QString::fromUtf8(mcm->description)});
+      for (uint32_t p = 0; p < mcm->param_count; ++p)
+        new QTreeWidgetItem(m, {QString::fromUtf8(mcm->params[p].id),
+                                QString::fromUtf8(mcm->params[p].description)});
+    }
+    for (const live_decision_descriptor* unit : plugin.decision_units)
+      new QTreeWidgetItem(
+          item, {QString("decision unit %1").arg(unit->id), QString::fromUtf8(unit->description)});
+    if (plugin.device_factory != nullptr) new QTreeWidgetItem(item, {"input devices"});
+  }
+  auto* skipped =
+      new QTreeWidgetItem(this, {QString("Skipped (%1)").arg(plugins_.skipped().size())});
+  for (const SkippedPlugin& plugin : plugins_.skipped()) {
+    auto* item =
+        new QTreeWidgetItem(skipped, {QString::fromStdString(plugin.file.filename().string()),
+                                      QString::fromStdString(plugin.reason)});
+    item->setToolTip(1, QString::fromStdString(plugin.file.string() + ": " + plugin.reason));
+  }
+  auto* searched = new QTreeWidgetItem(this, {"Searched"});
+  for (const auto& path : plugins_.searched())
+    new QTreeWidgetItem(searched, {QString::fromStdString(path.string())});
+  loaded->setExpanded(true);
+  skipped->setExpanded(true);
+}
+
+}  // namespace live::studio

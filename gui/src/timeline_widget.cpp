@@ -1,0 +1,430 @@
+#include "timeline_widget.hpp"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+#include "live/host/scheduler.hpp"
+
+namespace live::studio {
+
+namespace {
+
+constexpr double kEdgeGrab = 5.0;  // pixels either side of a bar's end that grab it
+constexpr const char* kLaneNames[3] = {"high", "medium", "low"};
+
+QColor lane_color(int lane) {
+  static const QColor colors[3] = {QColor(214, 190, 230), QColor(190, 212, 236),
+                                   QColor(214, 226, 200)};
+  return colors[std::clamp(lane, 0, 2)];
+}
+
+// A steady colour per task id for the winners strip.
+QColor id_color(const std::string& id) {
+  const size_t hash = std::hash<std::string>{}(id);
+  return QColor::fromHsv(static_cast<int>(hash % 360), 120, 225);
+}
+
+}  // namespace
+
+TimelineWidget::TimelineWidget(Document& document, QWidget* parent)
+    : QWidget(parent), document_(document) {
+  setMouseTracking(true);
+  setFocusPolicy(Qt::ClickFocus);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  connect(&document_, &Document::tasks_changed, this, [this] {
+    if (selected_ >= static_cast<int>(document_.tasks().size())) selected_ = -1;
+    relayout();
+  });
+  connect(&document_, &Document::time_changed, this, qOverload<>(&QWidget::update));
+  relayout();
+}
+
+QColor TimelineWidget::state_color(live_task_state state) {
+  switch (state) {
+    case LIVE_TASK_WAIT:
+      return QColor(158, 158, 158);
+    case LIVE_TASK_START:
+      return QColor(242, 201, 76);
+    case LIVE_TASK_RUN:
+      return QColor(76, 175, 80);
+    case LIVE_TASK_STANDBY:
+      return QColor(255, 152, 0);
+    case LIVE_TASK_KILL:
+      return QColor(229, 57, 53);
+  }
+  return Qt::black;
+}
+
+int TimelineWidget::lane_of(live_priority priority) {
+  switch (priority) {
+    case LIVE_PRIORITY_HIGH:
+      return 0;
+    case LIVE_PRIORITY_MEDIUM:
+      return 1;
+    default:
+      return 2;
+  }
+}
+
+void TimelineWidget::set_view(double from, double to) {
+  if (!(to > from) || !std::isfinite(from) || !std::isfinite(to)) return;
+  // Between a tenth of a second and a day on screen.
+  const double span = std::clamp(to - from, 0.1, 86400.0);
+  from_ = std::max(0.0, from);
+  to_ = from_ + span;
+  view_fitted_ = true;
+  place_bars();
+  update();
+}
+
+double TimelineWidget::time_to_x(double time) const {
+  const double width = std::max(1, this->width() - kLabelWidth - 8);
+  return kLabelWidth + (time - from_) / (to_ - from_) * width;
+}
+
+double TimelineWidget::x_to_time(double x) const {
+  const double width = std::max(1, this->width() - kLabelWidth - 8);
+  return from_ + (x - kLabelWidth) / width * (to_ - from_);
+}
+
+double TimelineWidget::bar_end(const TaskSpec& spec) const {
+  double end = spec.end;
+  if (std::isfinite(spec.kill_at)) end = std::min(end, spec.kill_at + spec.fade_out);
+  // An open end runs off the view.
+  return std::isfinite(end) ? end : std::max(to_, spec.start) + 1.0;
+}
+
+const TimelineWidget::Bar* TimelineWidget::bar_of(size_t task) const {
+  for (const Bar& bar : bars_)
+    if (bar.task == task) return &bar;
+  return nullptr;
+}
+
+const TimelineWidget::Bar* TimelineWidget::bar_at(QPointF point) const {
+  for (const Bar& bar : bars_) {
+    if (bar.rect.adjusted(-kEdgeGrab, 0, kEdgeGrab, 0).contains(point)) return &bar;
+  }
+  return nullptr;
+}
+
+void TimelineWidget::set_bone_filter(int character, int bone) {
+  filter_character_ = bone < 0 ? -1 : character;
+  filter_bone_ = bone < 0 ? -1 : bone;
+  relayout();
+}
+
+void TimelineWidget::set_selected(int task) {
+  selected_ = task;
+  update();
+}
+
+void TimelineWidget::resizeEvent(QResizeEvent*) {
+  place_bars();
+}
+
+void TimelineWidget::relayout() {
+  const auto& tasks = document_.tasks();
+  if (!view_fitted_) {
+    from_ = 0.0;
+    to_ = std::max(1.0, document_.duration());
+  }
+  // Tasks of a lane are packed into rows so that bars that overlap in time never overlap.
+  std::vector<std::vector<double>> row_ends[3];
+  bars_.clear();
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    if (filter_bone_ >= 0) {
+      if (document_.task_character(i) != filter_character_) continue;
+      const auto bones = document_.task_bones(i);
+      if (!std::binary_search(bones.begin(), bones.end(), static_cast<uint32_t>(filter_bone_)))
+        continue;
+    }
+    const int lane = lane_of(tasks[i].priority);
+    const double start = tasks[i].start;
+    const double end = std::isfinite(tasks[i].end) ? tasks[i].end : 1e300;
+    auto& rows = row_ends[lane];
+    size_t row = 0;
+    while (row < rows.size() && !rows[row].empty() && rows[row].back() > start)
+      ++row;
+    if (row == rows.size()) rows.emplace_back();
+    rows[row].push_back(end);
+    Bar bar;
+    bar.task = i;
+    bar.lane = lane;
+    bar.row = static_cast<int>(row);  // within the lane for now
+    bars_.push_back(bar);
+  }
+  int first = 0;
+  for (int lane = 0; lane < 3; ++lane) {
+    lane_first_row_[lane] = first;
+    lane_rows_[lane] = std::max<int>(1, static_cast<int>(row_ends[lane].size()));
+    first += lane_rows_[lane];
+  }
+  rows_ = first;
+  for (Bar& bar : bars_)
+    bar.row += lane_first_row_[bar.lane];
+  const int winners = filter_bone_ >= 0 ? kRowHeight + 6 : 0;
+  setMinimumHeight(kAxisHeight + rows_ * kRowHeight + winners + 4);
+  place_bars();
+  update();
+}
+
+void TimelineWidget::place_bars() {
+  const auto& tasks = document_.tasks();
+  for (Bar& bar : bars_) {
+    if (bar.task >= tasks.size()) continue;
+    const TaskSpec& spec = tasks[bar.task];
+    double start = spec.start, end = bar_end(spec);
+    if (drag_task_ == static_cast<int>(bar.task) && drag_ == Drag::start) start = drag_value_;
+    if (drag_task_ == static_cast<int>(bar.task) && drag_ == Drag::end) end = drag_value_;
+    const double x0 = time_to_x(start), x1 = time_to_x(end);
+    bar.rect =
+        QRectF(x0, kAxisHeight + bar.row * kRowHeight + 2, std::max(2.0, x1 - x0), kRowHeight - 4);
+  }
+}
+
+void TimelineWidget::paint_bar(QPainter& painter, const Bar& bar, double max_weight) {
+  const TaskSpec& spec = document_.tasks()[bar.task];
+  const QRectF rect = bar.rect;
+  painter.fillRect(rect, lane_color(bar.lane));
+  painter.save();
+  painter.setClipRect(rect);
+  const int row = document_.timeline_row(bar.task);
+  const double now = document_.time();
+  if (row >= 0) {
+    const TaskTimeline& timeline = document_.timeline().tasks()[static_cast<size_t>(row)];
+    for (size_t s = 0; s < timeline.states.size(); ++s) {
+      const StateInterval& state = timeline.states[s];
+      // The state still running lasts until now.
+      const double to = s + 1 == timeline.states.size() ? now : state.to;
+      const double x0 = time_to_x(state.from);
+      const double x1 = std::max(time_to_x(to), x0 + 1.0);
+      painter.fillRect(QRectF(x0, rect.top(), x1 - x0, rect.height()), state_color(state.state));
+    }
+  } else {
+    // Refused by the session: hatched.
+    painter.fillRect(rect, QBrush(QColor(200, 60, 60), Qt::BDiagPattern));
+  }
+  // The weight function times the fades, on the task's own time, scaled to the heaviest task.
+  // A constant weight without fades is a straight line: two points do.
+  const double end = std::isfinite(spec.end) ? spec.end : bar_end(spec);
+  double stop = spec.end;
+  if (std::isfinite(spec.kill_at)) stop = std::min(stop, spec.kill_at + spec.fade_out);
+  const bool flat =
+      spec.weight.shape == LIVE_WEIGHT_CONSTANT && spec.fade_in <= 0.0 && spec.fade_out <= 0.0;
+  const int samples = flat ? 1 : std::clamp(static_cast<int>(rect.width() / 4), 8, 200);
+  curve_.resize(samples + 1);
+  for (int k = 0; k <= samples; ++k) {
+    const double t = spec.start + (end - spec.start) * k / samples;
+    const double w = spec.weight.evaluate(normalised_time(spec, t)) *
+                     fade_factor(t, spec.start, stop, spec.fade_in, spec.fade_out);
+    curve_[k] = QPointF(time_to_x(t),
+                        rect.bottom() - 2 - (rect.height() - 7) * std::min(1.0, w / max_weight));
+  }
+  QPen pen(QColor(30, 30, 60));
+  pen.setCosmetic(true);
+  painter.setPen(pen);
+  painter.drawPolyline(curve_.constData(), static_cast<int>(curve_.size()));
+  painter.setPen(Qt::black);
+  painter.drawText(rect.adjusted(4, 0, -2, 0), Qt::AlignVCenter | Qt::AlignLeft,
+                   QString::fromStdString(spec.id));
+  painter.restore();
+  const bool selected = selected_ == static_cast<int>(bar.task);
+  painter.setPen(QPen(selected ? QColor(20, 90, 220) : QColor(60, 60, 60), selected ? 3 : 1));
+  painter.setBrush(Qt::NoBrush);
+  painter.drawRect(rect);
+}
+
+void TimelineWidget::paint_winners(QPainter& painter, int top) {
+  const QRectF strip(kLabelWidth, top, width() - kLabelWidth - 8, kRowHeight - 4);
+  painter.fillRect(QRectF(0, top, kLabelWidth - 4, kRowHeight - 4), palette().window());
+  painter.setPen(Qt::black);
+  painter.drawText(QRectF(4, top, kLabelWidth - 8, kRowHeight - 4), Qt::AlignVCenter, "winner");
+  painter.save();
+  painter.setClipRect(strip);
+  auto draw = [&](double from, double to, const std::vector<std::string>& ids) {
+    const double x0 = time_to_x(from), x1 = std::max(time_to_x(to), x0 + 1.0);
+    const QRectF rect(x0, top, x1 - x0, kRowHeight - 4);
+    QString text;
+    for (const std::string& id : ids)
+      text += (text.isEmpty() ? "" : " + ") + QString::fromStdString(id);
+    painter.fillRect(rect, ids.empty() ? QColor(235, 235, 235) : id_color(ids.front()));
+    painter.setPen(QColor(40, 40, 40));
+    painter.drawRect(rect);
+    painter.drawText(rect.adjusted(3, 0, 0, 0), Qt::AlignVCenter, text);
+  };
+  const SceneCharacter& character =
+      document_.scene().characters[static_cast<size_t>(filter_character_)];
+  const std::string& bone_name = character.skeleton->bone_name(static_cast<uint32_t>(filter_bone_));
+  double closed_until = 0.0;
+  for (const BoneTimeline* bone : document_.timeline().driven_bones()) {
+    if (bone->character != character.name || bone->bone != bone_name) continue;
+    for (const WinnerInterval& interval : bone->winners) {
+      draw(interval.from, interval.to, interval.tasks);
+      closed_until = std::max(closed_until, interval.to);
+    }
+  }
+  // The interval still open: who wins the bone now, since the last change.
+  const Session& session = document_.session();
+  if (static_cast<uint32_t>(filter_character_) < session.character_count()) {
+    std::vector<uint32_t> winners;
+    const Scheduler& scheduler = session.scheduler(static_cast<uint32_t>(filter_character_));
+    scheduler.bone_winners(static_cast<uint32_t>(filter_bone_), winners);
+    if (!winners.empty()) {
+      std::vector<std::string> ids;
+      for (uint32_t w : winners)
+        ids.push_back(scheduler.task_spec(w).id);
+      draw(closed_until, document_.time(), ids);
+    }
+  }
+  painter.restore();
+}
+
+void TimelineWidget::paintEvent(QPaintEvent*) {
+  QPainter painter(this);
+  painter.fillRect(rect(), palette().base());
+  painter.setRenderHint(QPainter::Antialiasing, false);
+  // Lanes.
+  for (int lane = 0; lane < 3; ++lane) {
+    const QRectF band(0, kAxisHeight + lane_first_row_[lane] * kRowHeight, width(),
+                      lane_rows_[lane] * kRowHeight);
+    painter.fillRect(band, lane % 2 == 0 ? QColor(248, 248, 248) : QColor(238, 238, 238));
+    painter.setPen(QColor(90, 90, 90));
+    painter.drawText(
+        band.adjusted(6, 0, 0, 0).intersected(QRectF(0, band.top(), kLabelWidth, band.height())),
+        Qt::AlignVCenter | Qt::AlignLeft, kLaneNames[lane]);
+  }
+  // Axis, with ticks at a step that keeps labels apart.
+  painter.fillRect(QRectF(0, 0, width(), kAxisHeight), QColor(225, 225, 230));
+  const double seconds_per_pixel = (to_ - from_) / std::max(1, width() - kLabelWidth - 8);
+  double step = 0.1;
+  for (double candidate : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 60.0, 120.0, 300.0,
+                           600.0, 1800.0, 3600.0}) {
+    step = candidate;
+    if (candidate / seconds_per_pixel >= 60.0) break;
+  }
+  painter.setPen(QColor(80, 80, 80));
+  for (double t = std::ceil(from_ / step) * step; t <= to_; t += step) {
+    const double x = time_to_x(t);
+    painter.drawLine(QPointF(x, kAxisHeight - 6), QPointF(x, kAxisHeight));
+    painter.drawText(QPointF(x + 2, kAxisHeight - 8), QString::number(t, 'g', 4) + " s");
+    painter.setPen(QColor(215, 215, 215));
+    painter.drawLine(QPointF(x, kAxisHeight), QPointF(x, height()));
+    painter.setPen(QColor(80, 80, 80));
+  }
+  double max_weight = 1.0;
+  for (const TaskSpec& spec : document_.tasks()) {
+    max_weight = std::max<double>(max_weight, spec.weight.value);
+    for (const auto& key : spec.weight.keys)
+      max_weight = std::max(max_weight, key.second);
+  }
+  painter.save();
+  painter.setClipRect(QRectF(kLabelWidth, kAxisHeight, width() - kLabelWidth, height()));
+  for (const Bar& bar : bars_)
+    paint_bar(painter, bar, max_weight);
+  painter.restore();
+  if (filter_bone_ >= 0 &&
+      static_cast<size_t>(filter_character_) < document_.scene().characters.size())
+    paint_winners(painter, kAxisHeight + rows_ * kRowHeight + 4);
+  // The current time.
+  const double x = time_to_x(document_.time());
+  if (x >= kLabelWidth) {
+    painter.setPen(QPen(QColor(220, 0, 0), 2));
+    painter.drawLine(QPointF(x, 0), QPointF(x, height()));
+  }
+}
+
+void TimelineWidget::mousePressEvent(QMouseEvent* event) {
+  const QPointF point = event->position();
+  if (event->button() == Qt::MiddleButton) {
+    drag_ = Drag::pan;
+    pan_anchor_time_ = x_to_time(point.x());
+    return;
+  }
+  if (event->button() != Qt::LeftButton) return;
+  if (point.y() > kAxisHeight) {
+    if (const Bar* bar = bar_at(point)) {
+      selected_ = static_cast<int>(bar->task);
+      emit task_selected(selected_);
+      if (std::abs(point.x() - bar->rect.left()) <= kEdgeGrab) {
+        drag_ = Drag::start;
+      } else if (std::abs(point.x() - bar->rect.right()) <= kEdgeGrab &&
+                 std::isfinite(document_.tasks()[bar->task].end)) {
+        drag_ = Drag::end;
+      } else {
+        update();
+        return;
+      }
+      drag_task_ = static_cast<int>(bar->task);
+      drag_value_ = x_to_time(point.x());
+      update();
+      return;
+    }
+  }
+  drag_ = Drag::scrub;
+  emit scrubbed(std::max(0.0, x_to_time(point.x())));
+}
+
+void TimelineWidget::mouseMoveEvent(QMouseEvent* event) {
+  const QPointF point = event->position();
+  switch (drag_) {
+    case Drag::scrub:
+      emit scrubbed(std::max(0.0, x_to_time(point.x())));
+      return;
+    case Drag::pan: {
+      const double shift = pan_anchor_time_ - x_to_time(point.x());
+      set_view(from_ + shift, to_ + shift);
+      return;
+    }
+    case Drag::start:
+    case Drag::end:
+      drag_value_ = std::max(0.0, x_to_time(point.x()));
+      place_bars();
+      update();
+      return;
+    case Drag::none: {
+      const Bar* bar = point.y() > kAxisHeight ? bar_at(point) : nullptr;
+      const bool edge = bar != nullptr && (std::abs(point.x() - bar->rect.left()) <= kEdgeGrab ||
+                                           std::abs(point.x() - bar->rect.right()) <= kEdgeGrab);
+      setCursor(edge ? Qt::SizeHorCursor : Qt::ArrowCursor);
+      return;
+    }
+  }
+}
+
+void TimelineWidget::mouseReleaseEvent(QMouseEvent*) {
+  const Drag drag = drag_;
+  const int task = drag_task_;
+  drag_ = Drag::none;
+  drag_task_ = -1;
+  if ((drag == Drag::start || drag == Drag::end) && task >= 0 &&
+      static_cast<size_t>(task) < document_.tasks().size()) {
+    const TaskSpec& spec = document_.tasks()[static_cast<size_t>(task)];
+    // A frame apart at least, so the bar keeps a length.
+    const double frame = 1.0 / document_.fps();
+    double start = spec.start, end = spec.end;
+    if (drag == Drag::start) start = std::clamp(drag_value_, 0.0, end - frame);
+    if (drag == Drag::end) end = std::max(drag_value_, start + frame);
+    place_bars();
+    if (start != spec.start || end != spec.end) emit task_times_edited(task, start, end);
+  }
+}
+
+void TimelineWidget::wheelEvent(QWheelEvent* event) {
+  const double steps = event->angleDelta().y() / 120.0;
+  const double horizontal = event->angleDelta().x() / 120.0;
+  if ((event->modifiers() & Qt::ShiftModifier) || horizontal != 0.0) {
+    const double shift = -(to_ - from_) * 0.1 * (horizontal != 0.0 ? horizontal : steps);
+    set_view(from_ + shift, to_ + shift);
+  } else {
+    const double anchor = x_to_time(event->position().x());
+    const double factor = std::pow(0.8, steps);
+    set_view(anchor - (anchor - from_) * factor, anchor + (to_ - anchor) * factor);
+  }
+  event->accept();
+}
+
+}  // namespace live::studio

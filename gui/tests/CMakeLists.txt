@@ -1,0 +1,39 @@
+# QtTest suites: models and widgets offscreen; the real window with OpenGL under Xvfb.
+find_program(LIVE_XVFB_RUN xvfb-run)
+if(NOT LIVE_XVFB_RUN)
+  message(FATAL_ERROR "live-studio's GL test needs xvfb-run (Debian package xvfb, with xauth and "
+                      "libgl1-mesa-dri); run scripts/install-deps or configure with "
+                      "-DLIVE_BUILD_GUI=OFF")
+endif()
+
+set(_plugins live_plugin_pose live_plugin_playback live_plugin_ik live_plugin_livescript
+             live_plugin_lua)
+function(live_studio_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE live_studio_core Qt6::Test)
+  target_compile_definitions(${name} PRIVATE
+    LIVE_PLUGIN_DIR="${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
+    LIVE_ARTEFACT_DIR="${CMAKE_BINARY_DIR}/artefacts")
+  foreach(_plugin IN LISTS _plugins)
+    if(TARGET ${_plugin})
+      add_dependencies(${name} ${_plugin})
+    endif()
+  endforeach()
+endfunction()
+
+live_studio_test(gui_test_document test_document.cpp)
+add_test(NAME gui_test_document COMMAND gui_test_document)
+live_studio_test(gui_test_widgets test_widgets.cpp)
+add_test(NAME gui_test_widgets COMMAND gui_test_widgets)
+set_tests_properties(gui_test_document gui_test_widgets PROPERTIES
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/artefacts)
+live_studio_test(gui_test_window_gl test_window_gl.cpp)
+add_test(NAME gui_test_window_gl
+  COMMAND ${LIVE_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:gui_test_window_gl>)
+# Under ASan, Mesa and libdbus leak at exit; that is theirs, not ours.
+set_tests_properties(gui_test_window_gl PROPERTIES
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
+
+live_studio_test(gui_bench_frame bench_frame.cpp)

@@ -1,0 +1,102 @@
+// Frame time of live-studio with ten characters playing the demo: a host step, the timeline's
+// paint and the 3D view's paint, each measured over a few hundred frames. Run under Xvfb:
+//   xvfb-run -a -s "-screen 0 1600x1000x24" build/.../bin/gui_bench_frame
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QTest>
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "main_window.hpp"
+#include "timeline_widget.hpp"
+#include "view3d.hpp"
+
+using namespace live;
+using namespace live::studio;
+
+namespace {
+
+struct Stats {
+  double median, p95, max;
+};
+
+Stats stats(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back()};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  PluginRegistry plugins;
+  load_plugins(plugins, {LIVE_PLUGIN_DIR});
+  StudioOptions options;
+  options.remember_recent = false;
+  MainWindow window(plugins, options);
+  constexpr size_t kCharacters = 10;
+  window.document().set_scene(crowd_scene(window.document().scene(), kCharacters));
+  auto tasks = demo_tasks(window.document().scene(), plugins);
+  if (!tasks) {
+    std::fprintf(stderr, "error: %s\n", tasks.error().message.c_str());
+    return 1;
+  }
+  window.document().set_task_file(tasks.value());
+  window.resize(1500, 950);
+  window.show();
+  if (!QTest::qWaitForWindowExposed(&window)) return 1;
+  window.view()->frame_selection();
+
+  constexpr int kFrames = 300;
+  std::vector<double> step_ms, timeline_ms, view_ms, paint_gl_ms, frame_ms;
+  QImage canvas(window.timeline()->size(), QImage::Format_ARGB32_Premultiplied);
+  QElapsedTimer timer;
+  for (int f = 0; f < kFrames; ++f) {
+    timer.start();
+    window.document().step();
+    step_ms.push_back(timer.nsecsElapsed() / 1e6);
+    // The timeline's own painting, into an image: what the widget costs apart from the window.
+    timer.start();
+    window.timeline()->render(&canvas);
+    timeline_ms.push_back(timer.nsecsElapsed() / 1e6);
+    // The 3D view's paintGL, finished on the GPU (here Mesa's llvmpipe on the CPU).
+    timer.start();
+    window.view()->makeCurrent();
+    window.view()->repaint();
+    window.view()->makeCurrent();
+    QOpenGLContext::currentContext()->functions()->glFinish();
+    view_ms.push_back(timer.nsecsElapsed() / 1e6);
+    paint_gl_ms.push_back(window.view()->last_paint_ms());
+    // A whole frame as the program runs one: a step, then the event loop paints and composes the
+    // window (every dock, the view's texture) and flushes it to the X server.
+    timer.start();
+    window.document().step();
+    QCoreApplication::sendPostedEvents();
+    app.processEvents();
+    frame_ms.push_back(timer.nsecsElapsed() / 1e6);
+  }
+  // An edit: the session rebuilt from the list and replayed to the current time (10 s).
+  std::vector<double> rebuild_ms;
+  for (int r = 0; r < 5; ++r) {
+    timer.start();
+    window.document().rebuild();
+    rebuild_ms.push_back(timer.nsecsElapsed() / 1e6);
+  }
+  std::printf("live-studio frame times, %zu characters, %zu tasks, %d frames (ms)\n", kCharacters,
+              window.document().tasks().size(), 2 * kFrames);
+  for (const auto& [name, values] :
+       {std::pair{"host step", &step_ms}, std::pair{"timeline paint", &timeline_ms},
+        std::pair{"3D view paintGL (CPU)", &paint_gl_ms},
+        std::pair{"3D view paint+finish", &view_ms}, std::pair{"whole window frame", &frame_ms},
+        std::pair{"rebuild+replay to 10 s", &rebuild_ms}}) {
+    const Stats s = stats(*values);
+    std::printf("  %-24s median %7.3f  p95 %7.3f  max %7.3f\n", name, s.median, s.p95, s.max);
+  }
+  const Stats whole = stats(frame_ms);
+  std::printf("  => %.0f fps at the median frame (60 fps needs 16.7 ms)\n", 1000.0 / whole.median);
+  return 0;
+}

@@ -1,0 +1,444 @@
+// The GUI's models and its own actions, offscreen: adding, editing, killing and removing tasks,
+// undo and redo, the timeline following the host while playing, task files saved and opened.
+#include <QApplication>
+#include <QComboBox>
+#include <QTemporaryDir>
+#include <QWheelEvent>
+#include <QtTest>
+
+#include <cmath>
+#include <fstream>
+
+#include "commands.hpp"
+#include "document.hpp"
+#include "live/io/load.hpp"
+#include "main_window.hpp"
+#include "order_box.hpp"
+#include "scene_tree.hpp"
+#include "task_editor.hpp"
+#include "task_file_writer.hpp"
+#include "timeline_widget.hpp"
+#include "transport.hpp"
+
+using namespace live;
+using namespace live::studio;
+
+namespace {
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+TaskSpec pose_task(const PluginRegistry& plugins, const std::string& id, const std::string& bone,
+                   double start, double end) {
+  TaskSpec spec;
+  spec.id = id;
+  spec.mcm = "pose";
+  spec.bones = {bone};
+  spec.start = start;
+  spec.end = end;
+  spec.priority = LIVE_PRIORITY_MEDIUM;
+  spec.params = ParamSet::defaults(*plugins.find_mcm("pose").descriptor);
+  spec.params.find("euler_deg")->numbers = {10.0, 20.0, 30.0};
+  return spec;
+}
+
+}  // namespace
+
+class TestDocument : public QObject {
+  Q_OBJECT
+
+  PluginRegistry plugins_;
+  std::unique_ptr<MainWindow> window_;
+  QStringList errors_;
+  QTemporaryDir dir_;
+
+  MainWindow& window() { return *window_; }
+  Document& doc() { return window_->document(); }
+
+ private slots:
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    load_plugins(plugins_, {LIVE_PLUGIN_DIR});
+    QVERIFY2(plugins_.find_mcm("pose").descriptor != nullptr, "the pose plugin was not found");
+  }
+
+  void init() {
+    StudioOptions options;
+    options.gl_view = false;
+    options.remember_recent = false;
+    window_ = std::make_unique<MainWindow>(plugins_, options);
+    window_->error_handler = [this](const QString& message) { errors_ << message; };
+    window_->unsaved_handler = [](const QString&) { return QMessageBox::Cancel; };
+    errors_.clear();
+  }
+
+  void cleanup() {
+    window_->document().set_modified(false);
+    window_.reset();
+  }
+
+  void starts_with_the_demo_all_accepted() {
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    for (size_t i = 0; i < doc().tasks().size(); ++i)
+      QVERIFY2(doc().task_ref(i).has_value(), doc().task_refusal(i).c_str());
+    QCOMPARE(doc().time(), 0.0);
+    QVERIFY(!doc().modified());
+  }
+
+  void the_timeline_follows_the_host_while_playing() {
+    window().show();
+    const TimelineWidget& timeline = *window().timeline();
+    const int task1 = doc().index_of("fig5-task1");
+    const int task2 = doc().index_of("fig5-task2");
+    const int bow = doc().index_of("bow");
+    const int lean = doc().index_of("lean");
+    // Lanes by priority: bow is high, fig5-task2 medium, fig5-task1 and lean low.
+    QCOMPARE(timeline.bar_of(size_t(bow))->lane, 0);
+    QCOMPARE(timeline.bar_of(size_t(task2))->lane, 1);
+    QCOMPARE(timeline.bar_of(size_t(task1))->lane, 2);
+    QCOMPARE(timeline.bar_of(size_t(lean))->lane, 2);
+    // fig5-task1 and look-around overlap in the low lane, so they get rows of their own.
+    QVERIFY(timeline.bar_of(size_t(task1))->row !=
+            timeline.bar_of(size_t(doc().index_of("look-around")))->row);
+
+    // Play through the timer's own tick until 12 s of run time have been computed.
+    window().player().set_speed(8.0);
+    window().player().play();
+    QTRY_VERIFY_WITH_TIMEOUT(doc().time() >= 12.0, 60000);
+    window().player().pause();
+    window().player().set_speed(1.0);
+    const double now = doc().time();
+    // At 12 s: fig5-task2 (medium, 10-30 s) holds the forearm, so fig5-task1 (low) waits in
+    // STANDBY; bow (high, 8-16 s) holds the spine over lean (low, open).
+    QCOMPARE(doc().task_state(size_t(task1)), LIVE_TASK_STANDBY);
+    QCOMPARE(doc().task_state(size_t(task2)), LIVE_TASK_RUN);
+    QCOMPARE(doc().task_state(size_t(bow)), LIVE_TASK_RUN);
+    QCOMPARE(doc().task_state(size_t(lean)), LIVE_TASK_STANDBY);
+    QCOMPARE(doc().task_state(size_t(doc().index_of("fig5-task3"))), LIVE_TASK_WAIT);
+
+    // The host's intervals for fig5-task1: WAIT to 2 s, START, RUN, STANDBY from 10 s.
+    const TaskTimeline& row = doc().timeline().tasks()[size_t(doc().timeline_row(size_t(task1)))];
+    std::vector<live_task_state> states;
+    for (const StateInterval& interval : row.states)
+      states.push_back(interval.state);
+    QCOMPARE(states, (std::vector<live_task_state>{LIVE_TASK_WAIT, LIVE_TASK_START, LIVE_TASK_RUN,
+                                                   LIVE_TASK_STANDBY}));
+    // START on the first frame at or after 2 s; STANDBY once fig5-task2 drives the bone, on
+    // its start frame (10 s) or the one after.
+    const double frame = 1.0 / doc().fps();
+    QCOMPARE(row.states[1].from, 2.0);
+    QVERIFY(row.states[3].from >= 10.0 && row.states[3].from <= 10.0 + frame + 1e-9);
+
+    // The bar shows those states in their colours, at their times.
+    const QImage image = window().timeline()->grab().toImage();
+    const TimelineWidget::Bar& bar = *timeline.bar_of(size_t(task1));
+    const int y = static_cast<int>(bar.rect.top()) + 3;
+    auto color_at = [&](double t) {
+      return image.pixelColor(static_cast<int>(std::lround(timeline.time_to_x(t))), y);
+    };
+    QCOMPARE(color_at(6.0), TimelineWidget::state_color(LIVE_TASK_RUN));
+    QCOMPARE(color_at(11.0), TimelineWidget::state_color(LIVE_TASK_STANDBY));
+    // Not reached yet: the lane's planned colour, not a state's.
+    QVERIFY(color_at(now + 3.0) != TimelineWidget::state_color(LIVE_TASK_STANDBY));
+    QVERIFY(color_at(now + 3.0) != TimelineWidget::state_color(LIVE_TASK_RUN));
+  }
+
+  void adds_edits_kills_and_removes_through_the_actions_with_undo() {
+    TaskEditor& editor = *window().editor();
+    window().select_task(-1);
+    editor.set_spec(pose_task(plugins_, "wave2", "RightArm", 1.0, 5.0));
+    window().action("add_task")->trigger();
+    QVERIFY2(errors_.isEmpty(), qPrintable(errors_.join("\n")));
+    QCOMPARE(doc().tasks().size(), size_t{9});
+    const size_t added = size_t(doc().index_of("wave2"));
+    QCOMPARE(added, size_t{8});
+    QVERIFY(doc().task_ref(added).has_value());
+    QCOMPARE(doc().tasks()[added].params.find("euler_deg")->numbers,
+             (std::vector<double>{10.0, 20.0, 30.0}));
+    QCOMPARE(window().selected_task(), 8);
+    QVERIFY(doc().modified());
+
+    // Edit: start at 2 s through the editor and the apply action.
+    editor.set_spec(pose_task(plugins_, "wave2", "RightArm", 2.0, 5.0));
+    window().action("apply_task")->trigger();
+    QCOMPARE(doc().tasks()[added].start, 2.0);
+
+    // Kill at 3 s (frame 90 at 30 fps) while it runs; it is KILL on the next frame.
+    doc().seek(3.0);
+    QCOMPARE(doc().task_state(added), LIVE_TASK_RUN);
+    window().action("kill_task")->trigger();
+    QCOMPARE(doc().tasks()[added].kill_at, 3.0);
+    doc().seek(3.5);
+    QCOMPARE(doc().task_state(added), LIVE_TASK_KILL);
+    // Killing it again is refused with a message.
+    QVERIFY(!window().kill_task(int(added)));
+    QCOMPARE(errors_.size(), 1);
+    QVERIFY(errors_.front().contains("not running"));
+
+    window().action("remove_task")->trigger();
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    QCOMPARE(doc().index_of("wave2"), -1);
+    QCOMPARE(window().undo_stack().count(), 4);
+
+    // Undo each step, in reverse.
+    window().action("undo")->trigger();
+    QCOMPARE(doc().index_of("wave2"), 8);
+    window().action("undo")->trigger();
+    QVERIFY(std::isinf(doc().tasks()[added].kill_at));
+    QCOMPARE(doc().task_state(added), LIVE_TASK_RUN);  // at 3.5 s, no kill any more
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks()[added].start, 1.0);
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    QVERIFY(!doc().modified());  // back where it was opened
+    // And redo them all.
+    for (int i = 0; i < 4; ++i)
+      window().action("redo")->trigger();
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    QCOMPARE(doc().index_of("wave2"), -1);
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks()[added].kill_at, 3.0);
+    QCOMPARE(doc().tasks()[added].start, 2.0);
+  }
+
+  void a_task_the_host_refuses_changes_nothing() {
+    window().select_task(-1);
+    window().editor()->set_spec(pose_task(plugins_, "bad", "NoSuchBone", 1.0, 5.0));
+    window().action("add_task")->trigger();
+    QCOMPARE(errors_.size(), 1);
+    // The session's message names the field.
+    QVERIFY2(errors_.front().startsWith("bones[0]"), qPrintable(errors_.front()));
+    QVERIFY2(errors_.front().contains("NoSuchBone"), qPrintable(errors_.front()));
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    QCOMPARE(window().undo_stack().count(), 0);
+    // Same id as another task: refused too.
+    QVERIFY(!window().add_task(pose_task(plugins_, "bow", "Head", 1.0, 5.0)));
+    QCOMPARE(errors_.size(), 2);
+    QVERIFY(errors_.back().startsWith("id:"));
+  }
+
+  void dragging_a_bar_end_moves_the_task_end() {
+    window().resize(1400, 900);
+    window().show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window()));
+    TimelineWidget& timeline = *window().timeline();
+    timeline.set_view(0.0, 32.0);
+    const size_t task = size_t(doc().index_of("raise-left-arm"));  // 4-14 s
+    const QRectF bar = timeline.bar_of(task)->rect;
+    const QPoint from(static_cast<int>(std::lround(bar.right())),
+                      static_cast<int>(bar.center().y()));
+    const QPoint to(static_cast<int>(std::lround(timeline.time_to_x(20.0))), from.y());
+    QTest::mousePress(&timeline, Qt::LeftButton, {}, from);
+    QTest::mouseMove(&timeline, to);
+    QTest::mouseRelease(&timeline, Qt::LeftButton, {}, to);
+    // Within a pixel of 20 s.
+    const double pixel = 32.0 / (timeline.width() - TimelineWidget::kLabelWidth - 8);
+    QVERIFY2(std::abs(doc().tasks()[task].end - 20.0) <= pixel,
+             qPrintable(QString::number(doc().tasks()[task].end)));
+    QCOMPARE(doc().tasks()[task].start, 4.0);
+    QCOMPARE(window().selected_task(), int(task));
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks()[task].end, 14.0);
+    // A click on the axis scrubs.
+    QTest::mouseClick(&timeline, Qt::LeftButton, {},
+                      QPoint(static_cast<int>(std::lround(timeline.time_to_x(7.0))), 5));
+    QVERIFY(std::abs(doc().time() - 7.0) <= pixel + 1.0 / 30.0);
+  }
+
+  void a_selected_bone_filters_the_timeline_and_shows_its_winners() {
+    const Skeleton& skeleton = *doc().scene().characters[0].skeleton;
+    const int forearm = static_cast<int>(*skeleton.find_bone("RightForeArm"));
+    window().scene_tree()->select_bone(0, forearm);
+    TimelineWidget& timeline = *window().timeline();
+    QCOMPARE(timeline.filter_bone(), forearm);
+    // The three Figure 5 tasks, and nothing else, drive the right forearm.
+    QCOMPARE(timeline.bars().size(), size_t{3});
+    for (const TimelineWidget::Bar& bar : timeline.bars())
+      QVERIFY(doc().tasks()[bar.task].id.rfind("fig5-", 0) == 0);
+    doc().seek(25.0);
+    // Who won it: fig5-task1 from 2 s, fig5-task2 from 10 s, then 2 and 3 blended from 20 s.
+    const BoneTimeline* bone = nullptr;
+    for (const BoneTimeline* b : doc().timeline().driven_bones())
+      if (b->bone == "RightForeArm") bone = b;
+    QVERIFY(bone != nullptr);
+    QVERIFY(bone->winners.size() >= 2);
+    QCOMPARE(bone->winners[0].tasks, (std::vector<std::string>{"fig5-task1"}));
+    const double frame = 1.0 / doc().fps();
+    QVERIFY(bone->winners[0].from >= 2.0 && bone->winners[0].from <= 2.0 + frame + 1e-9);
+    QCOMPARE(bone->winners[1].tasks, (std::vector<std::string>{"fig5-task2"}));
+    QVERIFY(bone->winners[1].from >= 10.0 && bone->winners[1].from <= 10.0 + frame + 1e-9);
+    std::vector<uint32_t> now;
+    doc().session().scheduler(0).bone_winners(static_cast<uint32_t>(forearm), now);
+    QCOMPARE(now.size(), size_t{2});
+    window().scene_tree()->clearSelection();
+    QCOMPARE(timeline.filter_bone(), -1);
+    QCOMPARE(timeline.bars().size(), size_t{8});
+  }
+
+  void save_then_open_gives_the_same_task_file() {
+    const std::filesystem::path file = dir_.filePath("demo.json").toStdString();
+    const std::string before = doc().task_file_text();
+    QVERIFY(window().save_task_file(file));
+    QCOMPARE(read_file(file), before);
+    window().open_task_file(file);
+    QVERIFY2(errors_.isEmpty(), qPrintable(errors_.join("\n")));
+    QCOMPARE(doc().task_file_text(), before);
+    // And `live run --tasks` reads it as the embedded demo it came from.
+    auto saved = load_task_file(file, plugins_);
+    QVERIFY2(saved.ok(), saved.ok() ? "" : saved.error().message.c_str());
+    auto demo = demo_tasks(doc().scene(), plugins_);
+    QCOMPARE(saved.value().tasks.size(), demo.value().tasks.size());
+    QCOMPARE(format_task_file(saved.value(), plugins_), format_task_file(demo.value(), plugins_));
+    QVERIFY(saved.value().blend_mode == BlendMode::euler);
+    const TaskSpec& wave = saved.value().tasks[size_t(doc().index_of("wave"))];
+    QCOMPARE(wave.params.find("keys")->numbers.size(), size_t{24});  // 6 keys of [u, x, y, z]
+    QCOMPARE(wave.fade_in, 1.0);
+    QCOMPARE(saved.value().tasks[size_t(doc().index_of("look-around"))].kill_at, 26.0);
+    QVERIFY(std::isinf(saved.value().tasks[size_t(doc().index_of("lean"))].end));
+  }
+
+  void records_are_saved_and_replayed_into_the_library() {
+    TaskFile::Record record;
+    record.spec.clip = "wave_take";
+    record.spec.bones = {"left_arm"};
+    record.spec.start = 4.0;
+    record.spec.end = 6.0;
+    QVERIFY(window().add_record(record));
+    doc().seek(7.0);
+    const ClipLibrary& library = doc().session().scene().characters[0].character->library;
+    const Clip* clip = library.find("wave_take");
+    QVERIFY(clip != nullptr);
+    // Two seconds at 30 fps: frames 4.0 ... 6.0, so keys from 0 to 2 s.
+    QCOMPARE(clip->end_time(), 2.0f);
+    // The recording is in the saved file, and only the session's library got the clip.
+    QVERIFY(doc().task_file_text().find("\"wave_take\"") != std::string::npos);
+    QVERIFY(doc().scene().characters[0].character->library.find("wave_take") == nullptr);
+    // A bad bone is refused.
+    record.spec.clip = "other";
+    record.spec.bones = {"Tail"};
+    QVERIFY(!window().add_record(record));
+    QVERIFY(errors_.back().startsWith("bones[0]"));
+  }
+
+  void bad_files_show_the_hosts_message_and_keep_the_work() {
+    const std::filesystem::path broken = dir_.filePath("broken.json").toStdString();
+    write_file(broken, "{ \"tasks\": [ { \"mcm\": \"pose\", ");
+    QVERIFY(!window().open_task_file(broken));
+    QCOMPARE(errors_.size(), 1);
+    QVERIFY2(errors_.back().contains("broken.json"), qPrintable(errors_.back()));
+    const std::filesystem::path wrong = dir_.filePath("wrong.json").toStdString();
+    write_file(wrong, R"({ "tasks": [ { "mcm": "nope", "bones": ["Head"] } ] })");
+    QVERIFY(!window().open_task_file(wrong));
+    QVERIFY2(errors_.back().contains("tasks[0].mcm"), qPrintable(errors_.back()));
+    QVERIFY(!window().open_task_file(dir_.filePath("missing.json").toStdString()));
+    QCOMPARE(errors_.size(), 3);
+    QCOMPARE(doc().tasks().size(), size_t{8});  // the demo is still there
+    const std::filesystem::path scene = dir_.filePath("scene.json").toStdString();
+    write_file(scene, R"({ "characters": [] })");
+    QVERIFY(!window().open_scene(scene));
+    QVERIFY2(errors_.back().contains("characters"), qPrintable(errors_.back()));
+    QCOMPARE(doc().scene().characters.size(), size_t{1});
+    // Saving where no file can be written says so and keeps the work unsaved.
+    window().remove_task(0);
+    // Under a file (broken.json), no folder can be made, even by root.
+    const std::filesystem::path under_a_file = broken / "tasks.json";
+    QVERIFY(!window().save_task_file(under_a_file));
+    QVERIFY(errors_.back().contains(QString::fromStdString(under_a_file.string())));
+    QVERIFY(doc().modified());
+  }
+
+  void unsaved_work_is_never_dropped_without_asking() {
+    window().show();
+    window().remove_task(0);
+    QVERIFY(doc().modified());
+    QStringList asked;
+    window().unsaved_handler = [&](const QString& question) {
+      asked << question;
+      return QMessageBox::Cancel;
+    };
+    window().action("new")->trigger();
+    QCOMPARE(asked.size(), 1);
+    QCOMPARE(doc().tasks().size(), size_t{7});
+    QVERIFY(!window().close());
+    QCOMPARE(asked.size(), 2);
+    // Save: the file is asked for, written, and then the new document comes.
+    const QString file = dir_.filePath("kept.json");
+    window().unsaved_handler = [](const QString&) { return QMessageBox::Save; };
+    window().file_handler = [&](const QString&, const QString&, bool save) {
+      return save ? file : QString();
+    };
+    window().action("new")->trigger();
+    QCOMPARE(doc().tasks().size(), size_t{0});
+    auto kept = load_task_file(file.toStdString(), plugins_);
+    QVERIFY(kept.ok());
+    QCOMPARE(kept.value().tasks.size(), size_t{7});
+  }
+
+  void the_wheel_zooms_around_the_pointer_and_shift_pans() {
+    window().resize(1400, 900);
+    window().show();
+    TimelineWidget& timeline = *window().timeline();
+    timeline.set_view(0.0, 32.0);
+    const QPointF at(timeline.time_to_x(8.0), 40.0);
+    QWheelEvent zoom(at, timeline.mapToGlobal(at), {}, QPoint(0, 120), Qt::NoButton, Qt::NoModifier,
+                     Qt::NoScrollPhase, false);
+    QApplication::sendEvent(&timeline, &zoom);
+    // One notch zooms by 0.8 around 8 s: [8 - 8 * 0.8, 8 + 24 * 0.8] = [1.6, 27.2].
+    QVERIFY(std::abs(timeline.view_from() - 1.6) < 1e-9);
+    QVERIFY(std::abs(timeline.view_to() - 27.2) < 1e-9);
+    QWheelEvent pan(at, timeline.mapToGlobal(at), {}, QPoint(0, -120), Qt::NoButton,
+                    Qt::ShiftModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(&timeline, &pan);
+    // Shift pans by a tenth of the span (25.6 s) per notch.
+    QVERIFY(std::abs(timeline.view_from() - 4.16) < 1e-9);
+    QVERIFY(std::abs(timeline.view_to() - 29.76) < 1e-9);
+  }
+
+  void exports_the_run_as_binary_gltf() {
+    const std::filesystem::path file = dir_.filePath("run.glb").toStdString();
+    QVERIFY2(window().export_glb(file), qPrintable(window().last_error()));
+    const std::string bytes = read_file(file);
+    QVERIFY(bytes.size() > 1000);
+    QCOMPARE(bytes.substr(0, 4), std::string("glTF"));  // the binary glTF magic
+    // It reads back as a character with the run as a clip of the demo's length (32 s).
+    auto clips = io::load_clips(file);
+    QVERIFY2(clips.ok(), clips.ok() ? "" : clips.error().message.c_str());
+    QCOMPARE(clips.value().size(), size_t{1});
+    QVERIFY(std::abs(clips.value()[0].end_time() - 32.0f) < 1e-3f);
+    // Under a file, no folder can be made, even by root.
+    const std::filesystem::path under_a_file = file / "run.glb";
+    QVERIFY(!window().export_glb(under_a_file));
+    QVERIFY(errors_.back().contains(QString::fromStdString(under_a_file.string())));
+  }
+
+  void an_order_adds_its_tasks_in_one_undo_step() {
+    const std::vector<std::string> units = doc().decision_units();
+    QVERIFY2(std::find(units.begin(), units.end(), "livescript") != units.end(),
+             "the livescript decision unit was not loaded");
+    const size_t before = doc().tasks().size();
+    QVERIFY2(window().send_order("livescript", "walk to the red box"),
+             qPrintable(window().last_error()));
+    QVERIFY(doc().tasks().size() > before);
+    for (size_t i = before; i < doc().tasks().size(); ++i) {
+      QVERIFY2(doc().task_ref(i).has_value(), doc().task_refusal(i).c_str());
+      QVERIFY(doc().tasks()[i].start >= 0.0);
+    }
+    QVERIFY(
+        window().order_box()->result().contains(QString::fromStdString(doc().tasks()[before].id)));
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks().size(), before);
+    // An order no script understands comes back as the unit's message.
+    QVERIFY(!window().send_order("livescript", "juggle three flaming torches"));
+    QVERIFY(!window().last_error().isEmpty());
+    QCOMPARE(doc().tasks().size(), before);
+  }
+};
+
+QTEST_MAIN(TestDocument)
+#include "test_document.moc"

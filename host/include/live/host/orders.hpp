@@ -1,0 +1,124 @@
+// The decision unit on the host side: a script-language plugin (live/decision.h) loaded with its
+// order library, orders handed to it, and the tasks it asks for added to a Session.
+//
+// The order library is docs/orders.md. A unit's default scripts are the files
+// `<folder of the plugin library>/scripts/orders.<file_extension>`; more can be loaded from files.
+#ifndef LIVE_HOST_ORDERS_HPP
+#define LIVE_HOST_ORDERS_HPP
+
+#include <live/decision.h>
+
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "live/host/plugins.hpp"
+#include "live/host/result.hpp"
+#include "live/host/session.hpp"
+#include "live/host/task.hpp"
+
+namespace live {
+
+// A message from a script, with where it is about.
+struct OrderDiagnostic {
+  live_log_level level = LIVE_LOG_ERROR;
+  std::string file;
+  uint32_t line = 0;    // from 1; 0 when unknown
+  uint32_t column = 0;  // from 1; 0 when unknown
+  std::string message;
+
+  // "file:line:column: message" (the parts that are known).
+  std::string text() const;
+};
+
+// What one order gave.
+struct OrderOutcome {
+  std::string order;            // normalised
+  std::vector<TaskSpec> tasks;  // as added, with their unique ids and absolute times
+  std::vector<TaskRef> refs;    // where they live in the session
+  std::vector<OrderDiagnostic> diagnostics;
+};
+
+// The order text as scripts see it: trimmed, lower case, one space between words, no final '.'
+// or '!'.
+std::string normalize_order(std::string_view order);
+
+// An order no script understands, split into the orders it is made of at " and " and ", then "
+// (empty when it holds neither).
+std::vector<std::string> split_order(std::string_view order);
+
+class DecisionUnit {
+ public:
+  // Creates the unit `unit_id` of the loaded plugins for this session (its live_host) and loads
+  // its default scripts. Errors name the unit (and list the units there are) or the script.
+  static Result<std::unique_ptr<DecisionUnit>> create(Session& session,
+                                                      const PluginRegistry& plugins,
+                                                      std::string_view unit_id);
+  ~DecisionUnit();
+  DecisionUnit(const DecisionUnit&) = delete;
+  DecisionUnit& operator=(const DecisionUnit&) = delete;
+
+  const live_decision_descriptor& descriptor() const { return *unit_->descriptor; }
+
+  // Loads a script; syntax errors come back as one error whose message is the first diagnostic's
+  // text (file:line:column: ...); every diagnostic is kept in diagnostics().
+  Status load_script(const std::string& file_name, std::string_view source);
+  Status load_script_file(const std::filesystem::path& file);
+
+  // The patterns the loaded scripts understand ("walk to <object>").
+  std::vector<std::string> orders() const;
+
+  // Runs one order now: the tasks it asks for are added to the session at `now` + their times.
+  // An order no pattern matches is split (split_order) and its parts run in sequence through
+  // OrderQueue; here it is refused. A script error, or a task the session refuses, fails the
+  // order: the tasks it had added by then are killed at `now`, so nothing half-done runs.
+  Result<OrderOutcome> handle(std::string_view order, double now);
+
+  const std::vector<OrderDiagnostic>& diagnostics() const { return diagnostics_; }
+  // Whether the last handle() failed because no pattern matched the order.
+  bool not_understood() const { return not_understood_; }
+  Session& session() { return session_; }
+  const Session& session() const { return session_; }
+
+ private:
+  DecisionUnit(Session& session, const PluginRegistry& plugins, const live_decision_unit* unit,
+               std::filesystem::path folder);
+  struct Sink;
+
+  Session& session_;
+  const PluginRegistry& plugins_;
+  const live_decision_unit* unit_;
+  bool not_understood_ = false;
+  std::filesystem::path plugin_folder_;
+  std::vector<OrderDiagnostic> diagnostics_;
+};
+
+// Orders run one after another: the next starts when every task of the one before with a finite
+// end has ended (open-ended tasks go on). Call update() after every Session::step().
+class OrderQueue {
+ public:
+  explicit OrderQueue(DecisionUnit& unit) : unit_(unit) {}
+
+  // Queues an order; one that no pattern matches but splits (split_order) queues its parts.
+  void push(std::string order);
+
+  // Starts the next order when the current one is over. Returns its outcome when an order was
+  // started this call; an error when one failed (the queue then drops the orders after it).
+  Result<std::optional<OrderOutcome>> update(double now);
+
+  bool done() const;  // nothing queued and the current order's finite tasks have ended
+  const std::vector<OrderOutcome>& history() const { return history_; }
+
+ private:
+  DecisionUnit& unit_;
+  std::deque<std::string> pending_;
+  std::vector<OrderOutcome> history_;
+};
+
+}  // namespace live
+
+#endif  // LIVE_HOST_ORDERS_HPP

@@ -1,0 +1,112 @@
+// The host extensions that tell about the scene and its tasks: live.host.scene/1 (where
+// characters stand and face, and clip summaries, for decision scripts that plan with them) and
+// live.host.task-status/1 (a generator's word on one of its tasks, for the timeline).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "live/host/session.hpp"
+
+namespace live {
+
+const live_host_scene* Session::scene_extension() {
+  static const live_host_scene extension = {&host_character_count, &host_get_character,
+                                            &host_find_character, &host_get_clip_summary};
+  return &extension;
+}
+
+uint32_t Session::host_character_count(const live_host* host) {
+  return host == nullptr ? 0 : self(host).character_count();
+}
+
+live_status Session::host_get_character(const live_host* host, uint32_t index,
+                                        live_scene_character* out) {
+  if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const Session& session = self(host);
+  if (index >= session.character_count()) return LIVE_ERROR_NOT_FOUND;
+  const Pose& pose = session.schedulers_[index]->pose();
+  const glm::vec3 root = pose.root_translation;
+  // The root's forward (+Z of the model, glTF's front) flattened onto the ground.
+  const glm::quat rotation =
+      pose.world_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f) : pose.world_rotations[0];
+  const glm::vec3 forward = rotation * glm::vec3(0.0f, 0.0f, 1.0f);
+  double heading = 0.0;
+  if (std::hypot(forward.x, forward.z) > 1e-6)
+    heading = std::atan2(double(forward.x), double(forward.z)) * 180.0 / M_PI;
+  if (heading <= -180.0) heading += 360.0;
+  out->name = session.scene_.characters[index].name.c_str();
+  out->position = {root.x, 0.0f, root.z};
+  out->heading_deg = heading;
+  out->root_height = root.y;
+  out->bone_count = static_cast<uint32_t>(session.schedulers_[index]->skeleton().bone_count());
+  return LIVE_OK;
+}
+
+live_status Session::host_find_character(const live_host* host, const char* name, uint32_t* index) {
+  if (host == nullptr || name == nullptr || index == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const int found = self(host).scene_.character_index(name);
+  if (found < 0) return LIVE_ERROR_NOT_FOUND;
+  *index = static_cast<uint32_t>(found);
+  return LIVE_OK;
+}
+
+live_status Session::host_get_clip_summary(const live_host* host, uint32_t character,
+                                           const char* name, live_clip_summary* out) {
+  if (host == nullptr || name == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const Session& session = self(host);
+  if (character >= session.scene_.characters.size()) return LIVE_ERROR_NOT_FOUND;
+  const Clip* clip = session.scene_.characters[character].character->library.find(name);
+  if (clip == nullptr) return LIVE_ERROR_NOT_FOUND;
+  out->name = clip->name.c_str();
+  out->duration = double(clip->end_time()) - double(clip->start_time());
+  out->root_displacement = {0.0f, 0.0f, 0.0f};
+  // The root is the skeleton's bone 0; its translation track, first value to last.
+  const Skeleton& skeleton = session.schedulers_[character]->skeleton();
+  for (const Track& track : clip->tracks) {
+    if (track.target != TrackTarget::translation || track.times.empty()) continue;
+    if (track.bone >= clip->bone_names.size() ||
+        clip->bone_names[track.bone] != skeleton.bone_name(0))
+      continue;
+    const size_t stride = track.interpolation == Interpolation::cubic_spline ? 9 : 3;
+    const size_t first = track.interpolation == Interpolation::cubic_spline ? 3 : 0;
+    const size_t last = (track.times.size() - 1) * stride + first;
+    out->root_displacement = {track.values[last] - track.values[first],
+                              track.values[last + 1] - track.values[first + 1],
+                              track.values[last + 2] - track.values[first + 2]};
+    break;
+  }
+  return LIVE_OK;
+}
+
+const live_host_task_status* Session::task_status_extension() {
+  static const live_host_task_status extension = {&host_set_task_status};
+  return &extension;
+}
+
+live_status Session::host_set_task_status(const live_host* host, const char* task_id,
+                                          const char* text) {
+  if (host == nullptr || task_id == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  bool known = false;
+  for (const auto& scheduler : session.schedulers_)
+    for (uint32_t t = 0; t < scheduler->task_count() && !known; ++t)
+      known = scheduler->task_spec(t).id == task_id;
+  if (!known) return LIVE_ERROR_NOT_FOUND;
+  // One line: a status is shown in a bar of the timeline.
+  std::string line = text != nullptr ? text : "";
+  line = line.substr(0, std::min(line.find('\n'), size_t{200}));
+  if (line.empty()) {
+    session.task_status_.erase(task_id);
+  } else {
+    session.task_status_[task_id] = std::move(line);
+  }
+  ++session.task_status_version_;
+  return LIVE_OK;
+}
+
+const std::string* Session::task_status(const std::string& task_id) const {
+  const auto found = task_status_.find(task_id);
+  return found == task_status_.end() ? nullptr : &found->second;
+}
+
+}  // namespace live

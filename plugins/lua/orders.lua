@@ -1,0 +1,88 @@
+-- The order library of docs/orders.md, in Lua. Every constant and formula is the contract's,
+-- computed in its order; the livescript library (plugins/livescript/orders.live) gives the same
+-- tasks.
+
+local REACH = 0.4      -- m: a walk stops with the root this far from the object's centre
+local WALK_FADE = 0.3  -- s: the walk's fade-out, and the stand's overlap and fade-in
+
+local sqrt = math.sqrt
+
+local function walk_to(o)
+  local object = o.object
+  local character = live.character()
+  local dx = object.position.x - character.position.x
+  local dz = object.position.z - character.position.z
+  local distance = sqrt(dx * dx + dz * dz)
+  local d = live.clip("walk").root_displacement
+  local speed = sqrt(d.x * d.x + d.z * d.z) / live.clip("walk").duration
+  local walk_time = (distance - REACH) / speed
+  -- While the walk fades out, the root eases to a stop: about half the way at full speed.
+  local walk_end = walk_time + WALK_FADE / 2
+  if distance - REACH <= 0 then
+    live.info("already within reach of " .. object.name)
+    return
+  end
+  live.task{
+    name = "walk", mcm = "playback", bones = {"lower_body", "arms"},
+    start = 0, ["end"] = walk_end, priority = "medium", fade_out = WALK_FADE,
+    params = {clip = "walk", cyclic = true, init_time = 0.4, root_motion = true,
+              heading_object = object.name},
+  }
+  -- The stand leaves the hips to nobody, so the root stays where the walk left it.
+  live.task{
+    name = "stand", mcm = "playback", bones = {"legs", "upper_body"},
+    after = "walk", start = -WALK_FADE, priority = "low", fade_in = WALK_FADE,
+    params = {clip = "stand"},
+  }
+end
+
+live.order("walk to <object>", walk_to)
+live.order("go to <object>", walk_to)
+
+live.order("grasp <object>", function(o)
+  live.task{
+    name = "reach", mcm = "playback", bones = {"right_arm"},
+    start = 0, ["end"] = 3, priority = "medium", fade_out = 0.5,
+    params = {clip = "reach", init_time = 0.5},
+  }
+  live.task{
+    name = "grasp", mcm = "ik", bones = {"right_arm"},
+    start = 0.5, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
+    params = {chain = {"right_arm"}, goal_object = o.object.name,
+              effector_offset = {-0.08, 0, 0},  -- the palm
+              threshold = 0.01},
+  }
+end)
+
+live.order("look at <object>", function(o)
+  live.task{
+    name = "look", mcm = "ik", bones = {"head"},
+    start = 0, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
+    params = {chain = {"head"}, goal_object = o.object.name, effector_offset = {0, 0, 1},
+              threshold = 0.01},
+  }
+end)
+
+-- The character turns its back to the seat, steps back onto it and stays seated.
+local function sit_on(object)
+  local character = live.character()
+  -- The direction of travel: the sit clip steps backwards, towards the seat.
+  local heading = live.atan2(object.position.x - character.position.x,
+                             object.position.z - character.position.z)
+  live.task{
+    name = "sit", mcm = "playback", bones = {"all"},
+    start = 0, priority = "medium",
+    params = {clip = "sit", init_time = 0.6, root_motion = true, heading_deg = heading},
+  }
+end
+
+live.order("sit down", function() sit_on(live.object("chair")) end)
+live.order("sit on <object>", function(o) sit_on(o.object) end)
+
+live.order("wave", function()
+  live.task{
+    name = "wave", mcm = "playback", bones = {"right_arm"},
+    start = 0, ["end"] = 3.6, priority = "medium", fade_out = 0.4,
+    params = {clip = "wave", cyclic = true, init_time = 0.4},
+  }
+end)
