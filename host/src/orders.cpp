@@ -74,8 +74,15 @@ bool task_over(const Session& session, const TaskRef& ref) {
 
 std::string OrderDiagnostic::text() const {
   std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  if (line > 0 && column > 0) out += ":" + std::to_string(column);
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string().
+  if (line > 0) {
+    out += ':';
+    out += std::to_string(line);
+  }
+  if (line > 0 && column > 0) {
+    out += ':';
+    out += std::to_string(column);
+  }
   return out.empty() ? message : out + ": " + message;
 }
 

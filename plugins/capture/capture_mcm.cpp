@@ -9,6 +9,7 @@
 // The plugin also offers live.device-factory/1, so that `live devices` lists what hidapi sees and
 // records a device's raw reports into a replay file.
 #include <live/cpp/plugin.hpp>
+#include <live/cpp/skeleton.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -100,19 +101,9 @@ bool ends_with(const std::string& text, const char* suffix) {
   return text.size() > n && text.compare(text.size() - n, n, suffix) == 0;
 }
 
-int find_bone(const live_skeleton& skeleton, const char* name) {
-  for (uint32_t b = 0; b < skeleton.bone_count; ++b) {
-    if (std::strcmp(skeleton.bone_names[b], name) == 0) return static_cast<int>(b);
-  }
-  return -1;
-}
+using live::sdk::find_bone;
 
-int slot_of(const live_task_info& task, uint32_t bone) {
-  for (uint32_t i = 0; i < task.bone_count; ++i) {
-    if (task.bones[i] == bone) return static_cast<int>(i);
-  }
-  return -1;
-}
+using live::sdk::task_slot;
 
 capture::Axes axes_of(const char* text) {
   if (std::strcmp(text, "parent") == 0) return capture::Axes::parent;
@@ -159,7 +150,7 @@ std::string resolve_slots(const live_skeleton& skeleton, const live_task_info& t
     const std::string where = "sensors[" + std::to_string(i) + "]: ";
     const int bone = find_bone(skeleton, name.c_str());
     if (bone < 0) return where + "expected a bone of the character, found \"" + name + "\"";
-    const int view = slot_of(task, static_cast<uint32_t>(bone));
+    const int view = task_slot(task, static_cast<uint32_t>(bone));
     if (view < 0) {
       return where + "the bone " + quoted(name) +
              " is not among the task's bones; the task's bones must include every mapped bone";

@@ -10,6 +10,7 @@
 // rotations, so an active arm is always drawn on this frame's shoulder; only the forces it feels
 // from the body's motion lag one frame.
 #include <live/cpp/plugin.hpp>
+#include <live/cpp/skeleton.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -69,19 +70,9 @@ std::string quoted(const std::string& text) {
   return "'" + text + "'";
 }
 
-int find_bone(const live_skeleton& skeleton, const char* name) {
-  for (uint32_t b = 0; b < skeleton.bone_count; ++b) {
-    if (std::strcmp(skeleton.bone_names[b], name) == 0) return static_cast<int>(b);
-  }
-  return -1;
-}
+using live::sdk::find_bone;
 
-int slot_of(const live_task_info& task, uint32_t bone) {
-  for (uint32_t i = 0; i < task.bone_count; ++i) {
-    if (task.bones[i] == bone) return static_cast<int>(i);
-  }
-  return -1;
-}
+using live::sdk::task_slot;
 
 glm::dquat to_dquat(const live_quat& q) {
   const glm::dquat d(q.w, q.x, q.y, q.z);
@@ -289,7 +280,7 @@ class DynamicsMcm final : public live::sdk::Mcm {
     }
     const int found = find_bone(skeleton_, name);
     if (found < 0) return "expected a bone of the character, found \"" + std::string(name) + "\"";
-    if (slot_of(task, static_cast<uint32_t>(found)) < 0) {
+    if (task_slot(task, static_cast<uint32_t>(found)) < 0) {
       return "the bone " + quoted(name) +
              " is not among the task's bones; only the task's bones can be pushed";
     }

@@ -7,6 +7,7 @@
 // from the host's character extension when it has one. Only the chain's bones are written; any
 // other bone of the task keeps the pose it was given.
 #include <live/cpp/plugin.hpp>
+#include <live/cpp/skeleton.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -78,12 +79,8 @@ std::string quoted(const std::string& text) {
   return "'" + text + "'";
 }
 
-int find_bone(const live_skeleton& skeleton, const char* name) {
-  for (uint32_t b = 0; b < skeleton.bone_count; ++b) {
-    if (std::strcmp(skeleton.bone_names[b], name) == 0) return static_cast<int>(b);
-  }
-  return -1;
-}
+using live::sdk::find_bone;
+using live::sdk::task_slot;
 
 const live_bone_group* find_group(const live_skeleton& skeleton, const char* name) {
   for (uint32_t g = 0; g < skeleton.group_count; ++g) {
@@ -326,7 +323,7 @@ class IkMcm final : public live::sdk::Mcm {
     const std::string chain_error = resolve_chain(skeleton_, params.value("chain"), chain);
     if (!chain_error.empty()) return error.invalid_parameter("chain", chain_error);
     for (size_t k = 0; k < chain.size(); ++k) {
-      if (slot_of(task, chain[k]) < 0) {
+      if (task_slot(task, chain[k]) < 0) {
         return error.invalid_parameter(
             "chain", "the bone " + quoted(skeleton_.bone_names[chain[k]]) +
                          " is not among the task's bones; the task's bones must include the "
@@ -399,7 +396,7 @@ class IkMcm final : public live::sdk::Mcm {
     }
     setup.view_bone_count = task.bone_count;
     for (uint32_t bone : setup.chain)
-      setup.view_slots.push_back(static_cast<uint32_t>(slot_of(task, bone)));
+      setup.view_slots.push_back(static_cast<uint32_t>(task_slot(task, bone)));
     setup.base_parent = skeleton_.parents[setup.chain.front()];
     setup.rest_base = rest_base(setup.chain.front());
 
@@ -458,13 +455,6 @@ class IkMcm final : public live::sdk::Mcm {
   }
 
  private:
-  static int slot_of(const live_task_info& task, uint32_t bone) {
-    for (uint32_t i = 0; i < task.bone_count; ++i) {
-      if (task.bones[i] == bone) return static_cast<int>(i);
-    }
-    return -1;
-  }
-
   const live_host_character* character_extension() const {
     const live_host* host = host_.c_host();
     if (host == nullptr || host->get_extension == nullptr) return nullptr;

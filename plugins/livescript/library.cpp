@@ -33,9 +33,14 @@ Diagnostic diagnostic(live_log_level level, const std::string& file, Place place
 
 std::string Diagnostic::text() const {
   std::string out = file;
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string().
   if (line > 0) {
-    out += ":" + std::to_string(line);
-    if (column > 0) out += ":" + std::to_string(column);
+    out += ':';
+    out += std::to_string(line);
+    if (column > 0) {
+      out += ':';
+      out += std::to_string(column);
+    }
   }
   return out + ": " + message;
 }

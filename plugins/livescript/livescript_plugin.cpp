@@ -4,6 +4,7 @@
 #include <live/decision.h>
 #include <live/entry.h>
 #include <live/scene.h>
+#include <live/cpp/skeleton.hpp>
 
 #include <cstdio>
 #include <cstring>
@@ -57,20 +58,7 @@ Vec3 to_vec3(const live_vec3& v) {
   return Vec3{v.x, v.y, v.z};
 }
 
-const char* shape_name(uint32_t shape) {
-  switch (shape) {
-    case LIVE_SHAPE_BOX:
-      return "box";
-    case LIVE_SHAPE_SPHERE:
-      return "sphere";
-    case LIVE_SHAPE_CAPSULE:
-      return "capsule";
-    case LIVE_SHAPE_MESH:
-      return "mesh";
-    default:
-      return "unknown";
-  }
-}
+using live::sdk::shape_name;
 
 bool same_ignoring_case(const char* a, const std::string& b) {
   if (a == nullptr || std::strlen(a) != b.size()) return false;

@@ -13,6 +13,7 @@
 #include "lua_unit.hpp"
 
 #include <live/scene.h>
+#include <live/cpp/skeleton.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -1019,20 +1020,7 @@ void push_vec3(lua_State* L, const live_vec3& v) {
   set_number(L, "z", v.z);
 }
 
-const char* shape_name(uint32_t shape) {
-  switch (shape) {
-    case LIVE_SHAPE_BOX:
-      return "box";
-    case LIVE_SHAPE_SPHERE:
-      return "sphere";
-    case LIVE_SHAPE_CAPSULE:
-      return "capsule";
-    case LIVE_SHAPE_MESH:
-      return "mesh";
-    default:
-      return "unknown";
-  }
-}
+using live::sdk::shape_name;
 
 void push_object(lua_State* L, const live_scene_object& object) {
   lua_createtable(L, 0, 6);
