@@ -3,10 +3,20 @@
 namespace live::studio {
 
 AddTasksCommand::AddTasksCommand(Document& document, std::vector<TaskSpec> tasks,
-                                 const QString& text)
-    : QUndoCommand(text), document_(document), tasks_(std::move(tasks)) {}
+                                 const QString& text, std::vector<OrderResult::Kill> kills)
+    : QUndoCommand(text), document_(document), tasks_(std::move(tasks)), kills_(std::move(kills)) {}
 
 void AddTasksCommand::redo() {
+  killed_before_.clear();
+  for (const OrderResult::Kill& kill : kills_) {
+    const int index = document_.index_of(kill.task_id);
+    if (index < 0) continue;
+    TaskSpec spec = document_.tasks()[static_cast<size_t>(index)];
+    if (!(kill.time < spec.kill_at)) continue;
+    killed_before_.emplace_back(static_cast<size_t>(index), spec);
+    spec.kill_at = kill.time;
+    document_.replace_task(static_cast<size_t>(index), std::move(spec));
+  }
   first_ = document_.tasks().size();
   for (size_t i = 0; i < tasks_.size(); ++i)
     document_.insert_task(first_ + i, tasks_[i]);
@@ -15,6 +25,8 @@ void AddTasksCommand::redo() {
 void AddTasksCommand::undo() {
   for (size_t i = tasks_.size(); i > 0; --i)
     document_.remove_task(first_ + i - 1);
+  for (auto it = killed_before_.rbegin(); it != killed_before_.rend(); ++it)
+    document_.replace_task(it->first, it->second);
 }
 
 RemoveTaskCommand::RemoveTaskCommand(Document& document, size_t index)

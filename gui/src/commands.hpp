@@ -10,16 +10,20 @@
 
 namespace live::studio {
 
-// Adds tasks at the end of the list (one from the editor, several from an order).
+// Adds tasks at the end of the list (one from the editor, several from an order), and applies
+// the kills an order sent to tasks already there (as their kill_at, so that they replay).
 class AddTasksCommand : public QUndoCommand {
  public:
-  AddTasksCommand(Document& document, std::vector<TaskSpec> tasks, const QString& text);
+  AddTasksCommand(Document& document, std::vector<TaskSpec> tasks, const QString& text,
+                  std::vector<OrderResult::Kill> kills = {});
   void redo() override;
   void undo() override;
 
  private:
   Document& document_;
   std::vector<TaskSpec> tasks_;
+  std::vector<OrderResult::Kill> kills_;
+  std::vector<std::pair<size_t, TaskSpec>> killed_before_;  // index, spec before the kill
   size_t first_ = 0;
 };
 

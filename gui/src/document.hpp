@@ -39,6 +39,18 @@ Result<TaskFile> demo_tasks(const Scene& scene, const PluginRegistry& plugins);
 // beside the program.
 void load_plugins(PluginRegistry& registry, const std::vector<std::filesystem::path>& extra);
 
+// What an order gave: the tasks it made, and the kill commands its scripts sent to tasks of the
+// list. Kills are part of the edit (kept as the tasks' kill_at), so that every rebuild replays
+// them, a save keeps them and an undo takes them back.
+struct OrderResult {
+  struct Kill {
+    std::string task_id;  // a task of the list
+    double time = 0.0;    // seconds
+  };
+  std::vector<TaskSpec> tasks;  // a kill of one of these is already in its kill_at
+  std::vector<Kill> kills;
+};
+
 class Document : public QObject {
   Q_OBJECT
 
@@ -116,7 +128,15 @@ class Document : public QObject {
   std::vector<std::string> decision_units() const;
   // Runs `order` (split at " and " / ", then " as `live run` does) with the unit at the current
   // time on a copy of the run, and returns the tasks it made, ready to add. Nothing is changed.
-  Result<std::vector<TaskSpec>> run_order(const std::string& unit, const std::string& order) const;
+  // Kills the scripts sent are found from the copy's state changes (a task ending before its
+  // end and its kill_at say, and not by failing), so only those that took effect while the copy
+  // ran are seen; see OrderResult.
+  Result<OrderResult> run_order(const std::string& unit, const std::string& order) const;
+  // Order scripts loaded into every decision unit after its own (as `live run --script`).
+  void set_order_scripts(std::vector<std::filesystem::path> scripts) {
+    order_scripts_ = std::move(scripts);
+  }
+  const std::vector<std::filesystem::path>& order_scripts() const { return order_scripts_; }
 
   // --- export -----------------------------------------------------------------------------
   // Bakes the run from 0 to duration() for `character` and writes binary glTF.
@@ -151,6 +171,7 @@ class Document : public QObject {
   std::vector<std::optional<TaskRef>> refs_;
   std::vector<std::string> refusals_;
   std::vector<int> timeline_rows_;
+  std::vector<std::filesystem::path> order_scripts_;
 };
 
 }  // namespace live::studio

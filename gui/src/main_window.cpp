@@ -13,6 +13,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
+#include <QPainter>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
@@ -57,8 +58,13 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
     document_->set_task_file(std::move(demo.value()));
   }
   if (options_.gl_view) {
-    view_ = new View3D(*document_, this);
-    setCentralWidget(view_);
+    view_ = new View3D(*document_);
+    // The container owns the window from here on.
+    view_container_ = QWidget::createWindowContainer(view_, this);
+    view_container_->setObjectName("view3d");
+    view_container_->setFocusPolicy(Qt::ClickFocus);
+    view_container_->setMinimumSize(320, 240);
+    setCentralWidget(view_container_);
   } else {
     auto* placeholder = new QLabel("(3D view off: no OpenGL)", this);
     placeholder->setAlignment(Qt::AlignCenter);
@@ -91,6 +97,17 @@ MainWindow::~MainWindow() {
   delete centralWidget();
   view_ = nullptr;
   delete transport_;
+}
+
+QImage MainWindow::screenshot() {
+  QImage shot = grab().toImage();
+  if (view_ == nullptr || view_container_ == nullptr) return shot;
+  const QImage view = view_->render_image();
+  if (view.isNull()) return shot;
+  QPainter painter(&shot);
+  painter.drawImage(QRect(view_container_->mapTo(this, QPoint(0, 0)), view_container_->size()),
+                    view);
+  return shot;
 }
 
 QAction* MainWindow::action(const QString& name) const {
@@ -401,20 +418,23 @@ bool MainWindow::add_record(const TaskFile::Record& record) {
 }
 
 bool MainWindow::send_order(const QString& unit, const QString& order) {
-  auto tasks = document_->run_order(unit.toStdString(), order.toStdString());
-  if (!tasks) {
-    const QString message = QString::fromStdString(tasks.error().message);
+  auto result = document_->run_order(unit.toStdString(), order.toStdString());
+  if (!result) {
+    const QString message = QString::fromStdString(result.error().message);
     order_box_->set_result(message, true);
     show_error(message);
     return false;
   }
   QStringList ids;
-  for (TaskSpec& task : tasks.value()) {
+  for (TaskSpec& task : result.value().tasks) {
     task.id = document_->unique_id(task.id);
     ids << QString::fromStdString(task.id);
   }
-  undo_.push(new AddTasksCommand(*document_, std::move(tasks.value()),
-                                 QString("Order \"%1\"").arg(order)));
+  for (const OrderResult::Kill& kill : result.value().kills)
+    ids << QString("kills %1").arg(QString::fromStdString(kill.task_id));
+  undo_.push(new AddTasksCommand(*document_, std::move(result.value().tasks),
+                                 QString("Order \"%1\"").arg(order),
+                                 std::move(result.value().kills)));
   order_box_->set_result(QString("\"%1\": %2").arg(order, ids.join(", ")), false);
   return true;
 }

@@ -53,6 +53,9 @@ class MainWindow : public QMainWindow {
   PluginsPanel* plugins_panel() const { return plugins_panel_; }
   TaskListModel* task_list() const { return task_model_; }
   View3D* view() const { return view_; }
+  // The whole window as shown, the 3D view included (QWidget::grab() leaves a native child
+  // window such as the view out).
+  QImage screenshot();
   TransportBar* transport() const { return transport_; }
   // An action by its object name ("add_task", "kill_task", "remove_task", "undo", "redo",
   // "open_tasks", "save_tasks", ...).
@@ -110,6 +113,7 @@ class MainWindow : public QMainWindow {
   TaskListModel* task_model_ = nullptr;
   QTableView* task_table_ = nullptr;
   View3D* view_ = nullptr;
+  QWidget* view_container_ = nullptr;  // shows view_ among the widgets
   TransportBar* transport_ = nullptr;
   class QMenu* recent_menu_ = nullptr;
   int selected_ = -1;

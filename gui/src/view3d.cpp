@@ -1,8 +1,10 @@
 #include "view3d.hpp"
 
+#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QOpenGLFramebufferObject>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -80,7 +82,8 @@ Geometry unit_sphere() {
     for (int s = 0; s < kSegments; ++s) {
       const uint32_t a = static_cast<uint32_t>(r * (kSegments + 1) + s);
       const uint32_t b = a + kSegments + 1;
-      g.indices.insert(g.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+      // Counter-clockwise seen from outside, so that back faces can be culled.
+      g.indices.insert(g.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
     }
   return g;
 }
@@ -91,10 +94,18 @@ glm::mat4 to_glm(const live_mat4& m) {
 
 }  // namespace
 
-View3D::View3D(Document& document, QWidget* parent) : QOpenGLWidget(parent), document_(document) {
-  setFocusPolicy(Qt::ClickFocus);
-  setMinimumSize(320, 240);
-  connect(&document_, &Document::time_changed, this, qOverload<>(&QWidget::update));
+QSurfaceFormat view_surface_format() {
+  QSurfaceFormat format;
+  format.setDepthBufferSize(24);
+  format.setSamples(0);
+  return format;
+}
+
+View3D::View3D(Document& document, QWindow* parent)
+    : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate, parent), document_(document) {
+  setFormat(view_surface_format());
+  // Several frames computed in one player tick ask for one paint: update() only schedules one.
+  connect(&document_, &Document::time_changed, this, qOverload<>(&QPaintDeviceWindow::update));
   connect(&document_, &Document::scene_changed, this, [this] {
     scene_dirty_ = true;
     update();
@@ -145,7 +156,7 @@ void View3D::frame_selection() {
   }
   if (selected_object_ >= 0 && static_cast<size_t>(selected_object_) < scene.objects.size()) {
     const SceneObject& object = scene.objects[static_cast<size_t>(selected_object_)];
-    target_ = object.position;
+    target_ = object.position_at(document_.time());
     distance_ = std::max(1.0f, 3.0f * glm::length(object.size));
     update();
     return;
@@ -188,6 +199,7 @@ void View3D::initializeGL() {
     fill(mesh->vertices, g.vertices.data(), static_cast<int>(g.vertices.size() * sizeof(float)));
     fill(mesh->indices, g.indices.data(), static_cast<int>(g.indices.size() * sizeof(uint32_t)));
     mesh->index_count = static_cast<int>(g.indices.size());
+    mesh->closed = true;
     return mesh;
   };
   cube_ = make(unit_cube());
@@ -232,6 +244,9 @@ void View3D::upload_scene() {
       fill(gpu->indices, mesh.indices.data(),
            static_cast<int>(mesh.indices.size() * sizeof(uint32_t)));
       gpu->index_count = static_cast<int>(mesh.indices.size());
+      // The built-in humanoid's capsules and boxes are closed and wound outward; a loaded
+      // model's meshes may be open or double-sided, so they keep both faces.
+      gpu->closed = scene.characters[c].character->source == "builtin:humanoid";
       if (mesh.skinned()) gpu->skinned = std::move(vertices);
       meshes_.push_back(std::move(gpu));
     }
@@ -257,6 +272,14 @@ void View3D::draw(GpuMesh& mesh, const float* model, const float* color, bool li
   glUniformMatrix4fv(model_location_, 1, GL_FALSE, model);
   glUniform4fv(color_location_, 1, color);
   program_->setUniformValue(lit_location_, lit ? 1.0f : 0.0f);
+  // Culling halves the triangles the software rasteriser sets up and shades.
+  if (mesh.closed != cull_enabled_) {
+    if (mesh.closed)
+      glEnable(GL_CULL_FACE);
+    else
+      glDisable(GL_CULL_FACE);
+    cull_enabled_ = mesh.closed;
+  }
   mesh.vertices.bind();
   program_->enableAttributeArray(0);
   program_->enableAttributeArray(1);
@@ -272,9 +295,14 @@ void View3D::paintGL() {
   QElapsedTimer timer;
   timer.start();
   if (scene_dirty_) upload_scene();
+  const qreal ratio = devicePixelRatio();
+  glViewport(0, 0, static_cast<int>(width() * ratio), static_cast<int>(height() * ratio));
   glClearColor(0.62f, 0.70f, 0.78f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
+  glCullFace(GL_BACK);
+  glDisable(GL_CULL_FACE);
+  cull_enabled_ = false;
   if (!program_ || !program_->isLinked()) return;
   program_->bind();
   const glm::mat4 view_projection = projection_ * view_matrix();
@@ -304,7 +332,8 @@ void View3D::paintGL() {
   const Scene& scene = document_.scene();
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const SceneObject& object = scene.objects[o];
-    glm::mat4 model = glm::translate(identity, object.position) * glm::mat4_cast(object.rotation);
+    glm::mat4 model = glm::translate(identity, object.position_at(document_.time())) *
+                      glm::mat4_cast(object.rotation);
     GpuMesh* shape = cube_.get();
     if (object.shape == LIVE_SHAPE_SPHERE) {
       model = glm::scale(model, glm::vec3(object.size.x));
@@ -361,6 +390,8 @@ void View3D::paintGL() {
 
   // The skeleton, over everything; the selected bone (always shown) in yellow.
   glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  cull_enabled_ = false;
   for (uint32_t c = 0; c < session.character_count(); ++c) {
     const bool this_selected = static_cast<int>(c) == selected_character_ && selected_bone_ >= 0;
     if (!show_skeleton_ && !this_selected) continue;
@@ -396,6 +427,26 @@ void View3D::paintGL() {
   glLineWidth(1.0f);
   program_->release();
   last_paint_ms_ = timer.nsecsElapsed() / 1e6;
+  ++paint_count_;
+}
+
+void View3D::paint_now() {
+  update();
+  QEvent request(QEvent::UpdateRequest);
+  QCoreApplication::sendEvent(this, &request);
+}
+
+QImage View3D::render_image() {
+  if (!isValid()) return {};
+  makeCurrent();
+  const QSize pixels = size() * devicePixelRatio();
+  QOpenGLFramebufferObject target(pixels, QOpenGLFramebufferObject::Depth);
+  target.bind();
+  paintGL();
+  QImage image = target.toImage();
+  target.release();
+  doneCurrent();
+  return image;
 }
 
 void View3D::mousePressEvent(QMouseEvent* event) {
@@ -430,7 +481,7 @@ void View3D::keyPressEvent(QKeyEvent* event) {
     frame_selection();
     return;
   }
-  QOpenGLWidget::keyPressEvent(event);
+  QOpenGLWindow::keyPressEvent(event);
 }
 
 }  // namespace live::studio

@@ -1,13 +1,21 @@
 // The 3D view: the characters' shape layers (the built-in humanoid's bone meshes, skinned glTF
 // meshes skinned on the CPU), the skeleton on demand, the scene's objects and the ground. Left
 // drag orbits, right or middle drag pans, the wheel zooms, F frames the selection.
+//
+// It is a QOpenGLWindow shown through QWidget::createWindowContainer, not a QOpenGLWidget: a
+// QOpenGLWidget makes Qt compose the whole top-level window with OpenGL on every flush (the
+// window's pixels uploaded as a texture, drawn, swapped), which under Mesa's software rasteriser
+// cost more than drawing the scene. A window of its own swaps only its own pixels, and the
+// other widgets flush only what they repainted.
 #ifndef LIVE_STUDIO_VIEW3D_HPP
 #define LIVE_STUDIO_VIEW3D_HPP
 
+#include <QImage>
 #include <QOpenGLBuffer>
 #include <QOpenGLFunctions>
 #include <QOpenGLShaderProgram>
-#include <QOpenGLWidget>
+#include <QOpenGLWindow>
+#include <QSurfaceFormat>
 
 #include <memory>
 #include <vector>
@@ -16,11 +24,15 @@
 
 namespace live::studio {
 
-class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
+// The view's surface: a depth buffer and no multisampling (4x multisampling quadruples the
+// fragments a software rasteriser shades).
+QSurfaceFormat view_surface_format();
+
+class View3D : public QOpenGLWindow, protected QOpenGLFunctions {
   Q_OBJECT
 
  public:
-  explicit View3D(Document& document, QWidget* parent = nullptr);
+  explicit View3D(Document& document, QWindow* parent = nullptr);
   ~View3D() override;
 
   void set_show_skeleton(bool show);
@@ -31,8 +43,13 @@ class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
   void frame_selection();
   // How long the last paintGL took, milliseconds (the benchmark reads it).
   double last_paint_ms() const { return last_paint_ms_; }
-
-  QSize sizeHint() const override { return {800, 500}; }
+  // How many times paintGL ran (the benchmark checks each frame painted the view once).
+  uint64_t paint_count() const { return paint_count_; }
+  // Paints and swaps now, as the next update would (the benchmark's frame).
+  void paint_now();
+  // The view drawn into an image of its size (for screenshots): rendered again into a
+  // framebuffer object, since a window's back buffer is undefined after a swap.
+  QImage render_image();
 
  protected:
   void initializeGL() override;
@@ -49,6 +66,7 @@ class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
     QOpenGLBuffer indices{QOpenGLBuffer::IndexBuffer};
     int index_count = 0;
     int character = -1;
+    bool closed = false;         // a closed, outward-wound mesh: back faces can be culled
     const Mesh* mesh = nullptr;  // in the document's scene
     std::vector<float> skinned;  // scratch for CPU skinning, reused every frame
   };
@@ -75,7 +93,9 @@ class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
   QPoint last_mouse_;
   glm::mat4 projection_{1.0f};
   double last_paint_ms_ = 0.0;
+  uint64_t paint_count_ = 0;
   std::vector<float> line_scratch_;
+  bool cull_enabled_ = false;
   int model_location_ = -1, color_location_ = -1, lit_location_ = -1;
   int view_projection_location_ = -1;
 };

@@ -28,6 +28,15 @@ add_test(NAME gui_test_widgets COMMAND gui_test_widgets)
 set_tests_properties(gui_test_document gui_test_widgets PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
+# The program itself, run without a display.
+add_executable(gui_test_command_line test_command_line.cpp)
+target_link_libraries(gui_test_command_line PRIVATE Qt6::Core Qt6::Test)
+target_compile_definitions(gui_test_command_line PRIVATE
+  LIVE_STUDIO_PROGRAM="$<TARGET_FILE:live-studio>")
+add_dependencies(gui_test_command_line live-studio)
+add_test(NAME gui_test_command_line COMMAND gui_test_command_line)
+set_tests_properties(gui_test_command_line PROPERTIES TIMEOUT 120)
+
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/artefacts)
 live_studio_test(gui_test_window_gl test_window_gl.cpp)
 add_test(NAME gui_test_window_gl

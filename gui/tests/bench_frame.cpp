@@ -1,6 +1,6 @@
 // Frame time of live-studio with ten characters playing the demo: a host step, the timeline's
 // paint and the 3D view's paint, each measured over a few hundred frames. Run under Xvfb:
-//   xvfb-run -a -s "-screen 0 1600x1000x24" build/.../bin/gui_bench_frame
+//   xvfb-run -a -s "-screen 0 1280x800x24" build/.../bin/gui_bench_frame
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QOpenGLContext>
@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   std::vector<double> step_ms, timeline_ms, view_ms, paint_gl_ms, frame_ms;
   QImage canvas(window.timeline()->size(), QImage::Format_ARGB32_Premultiplied);
   QElapsedTimer timer;
+  int late_view_paints = 0;
   for (int f = 0; f < kFrames; ++f) {
     timer.start();
     window.document().step();
@@ -65,18 +66,27 @@ int main(int argc, char** argv) {
     timeline_ms.push_back(timer.nsecsElapsed() / 1e6);
     // The 3D view's paintGL, finished on the GPU (here Mesa's llvmpipe on the CPU).
     timer.start();
-    window.view()->makeCurrent();
-    window.view()->repaint();
+    window.view()->paint_now();
     window.view()->makeCurrent();
     QOpenGLContext::currentContext()->functions()->glFinish();
     view_ms.push_back(timer.nsecsElapsed() / 1e6);
     paint_gl_ms.push_back(window.view()->last_paint_ms());
-    // A whole frame as the program runs one: a step, then the event loop paints and composes the
-    // window (every dock, the view's texture) and flushes it to the X server.
+    // A whole frame as the program runs one: a step, then the event loop paints the widgets
+    // that changed and flushes them to the X server, and the view paints and swaps its own
+    // window. The view's update comes as an update request the platform may deliver later: when
+    // the event loop has not painted it yet, it is painted here, so every frame counts one paint
+    // of the view, finished.
     timer.start();
+    const uint64_t paints = window.view()->paint_count();
     window.document().step();
     QCoreApplication::sendPostedEvents();
     app.processEvents();
+    if (window.view()->paint_count() == paints) {
+      window.view()->paint_now();
+      ++late_view_paints;
+    }
+    window.view()->makeCurrent();
+    QOpenGLContext::currentContext()->functions()->glFinish();
     frame_ms.push_back(timer.nsecsElapsed() / 1e6);
   }
   // An edit: the session rebuilt from the list and replayed to the current time (10 s).
@@ -96,6 +106,8 @@ int main(int argc, char** argv) {
     const Stats s = stats(*values);
     std::printf("  %-24s median %7.3f  p95 %7.3f  max %7.3f\n", name, s.median, s.p95, s.max);
   }
+  std::printf("  (the view's update request came after the event loop in %d of %d frames)\n",
+              late_view_paints, kFrames);
   const Stats whole = stats(frame_ms);
   std::printf("  => %.0f fps at the median frame (60 fps needs 16.7 ms)\n", 1000.0 / whole.median);
   return 0;

@@ -417,6 +417,77 @@ class TestDocument : public QObject {
     QVERIFY(errors_.back().contains(QString::fromStdString(under_a_file.string())));
   }
 
+  // A kill sent by an order's script, and one by the user's Kill action, are part of the edit:
+  // an unrelated edit rebuilds the session, and both tasks are still killed at the same frame.
+  void kills_from_orders_and_the_user_replay_after_a_rebuild() {
+    const std::filesystem::path script = dir_.filePath("kills.live").toStdString();
+    write_file(script,
+               "order \"stop leaning\"\n"
+               "  task hold: pose  bones head  start 0  end open  fade_out 0.2\n"
+               "  kill lean at 0.5\n"
+               "  kill hold at 1\n"
+               "end\n");
+    doc().set_order_scripts({script});
+    doc().seek(4.0);
+    const size_t lean = size_t(doc().index_of("lean"));
+    QVERIFY(std::isinf(doc().tasks()[lean].kill_at));
+    QCOMPARE(doc().task_state(lean), LIVE_TASK_RUN);
+    QVERIFY2(window().send_order("livescript", "stop leaning"),
+             errors_.isEmpty() ? "" : qPrintable(errors_.front()));
+    // The order's kill of a task of the list is now that task's kill_at (4 s + 0.5 s, to within
+    // a frame), and the kill of its own task is in the new task's.
+    const double frame = 1.0 / doc().fps();
+    QVERIFY2(std::abs(doc().tasks()[lean].kill_at - 4.5) <= frame + 1e-9,
+             qPrintable(QString::number(doc().tasks()[lean].kill_at)));
+    const int hold = doc().index_of("hold");
+    QVERIFY(hold >= 0);
+    QVERIFY2(std::abs(doc().tasks()[size_t(hold)].kill_at - 5.0) <= frame + 1e-9,
+             qPrintable(QString::number(doc().tasks()[size_t(hold)].kill_at)));
+
+    // The user's kill of another running task.
+    doc().seek(6.0);
+    const size_t look = size_t(doc().index_of("look-around"));
+    QCOMPARE(doc().task_state(look), LIVE_TASK_RUN);
+    QVERIFY(window().kill_task(int(look)));
+
+    // When each task reached KILL, from the timeline the host recorded.
+    auto kill_times = [&] {
+      doc().seek(12.0);
+      std::vector<double> times;
+      for (const char* id : {"lean", "hold", "look-around"}) {
+        const int row = doc().timeline_row(size_t(doc().index_of(id)));
+        double at = -1.0;
+        if (row >= 0) {
+          for (const auto& span : doc().timeline().tasks()[size_t(row)].states)
+            if (span.state == LIVE_TASK_KILL && at < 0.0) at = span.from;
+        }
+        times.push_back(at);
+      }
+      return times;
+    };
+    const std::vector<double> before = kill_times();
+    for (double at : before)
+      QVERIFY2(at > 0.0 && at < 12.0, qPrintable(QString::number(at)));
+    QVERIFY(before[0] < 6.0);  // lean: killed at 4.5 s, ended after its fade-out
+    QVERIFY(before[1] < 6.0);  // hold: killed at 5 s
+
+    // An unrelated edit: a new task on another bone. The session is rebuilt and replayed.
+    const size_t tasks = doc().tasks().size();
+    window().undo_stack().push(new AddTasksCommand(
+        doc(), {pose_task(plugins_, "unrelated", "LeftHand", 1.0, 3.0)}, "Add"));
+    QCOMPARE(doc().tasks().size(), tasks + 1);
+    QCOMPARE(kill_times(), before);
+
+    // Undoing the order takes its kill back: lean goes on (in STANDBY under the bow at 12 s).
+    window().undo_stack().undo();  // the unrelated task
+    window().undo_stack().undo();  // the user's kill
+    window().undo_stack().undo();  // the order
+    QVERIFY(std::isinf(doc().tasks()[size_t(doc().index_of("lean"))].kill_at));
+    QCOMPARE(doc().index_of("hold"), -1);
+    doc().seek(12.0);
+    QCOMPARE(doc().task_state(size_t(doc().index_of("lean"))), LIVE_TASK_STANDBY);
+  }
+
   void an_order_adds_its_tasks_in_one_undo_step() {
     const std::vector<std::string> units = doc().decision_units();
     QVERIFY2(std::find(units.begin(), units.end(), "livescript") != units.end(),

@@ -1,6 +1,7 @@
 // The real window under Xvfb with Mesa's software OpenGL: it starts, plays the demo, and a
 // screenshot of the window (timeline and 3D view) is written as a test artefact.
 #include <QDir>
+#include <QScreen>
 #include <QtTest>
 
 #include <set>
@@ -47,7 +48,7 @@ class TestWindowGl : public QObject {
     View3D& view = *window.view();
     QVERIFY(view.isValid());
     view.frame_selection();
-    const QImage rest = view.grabFramebuffer();
+    const QImage rest = view.render_image();
 
     // Play the demo on its own timer until the bow (8-16 s) is under way.
     window.player().set_speed(8.0);
@@ -58,7 +59,7 @@ class TestWindowGl : public QObject {
             LIVE_TASK_RUN);
     window.action("show_skeleton")->trigger();
     QTest::qWait(100);
-    const QImage playing = view.grabFramebuffer();
+    const QImage playing = view.render_image();
 
     // Not blank: many colours (sky, ground, grid, objects, the lit character), none covering
     // nearly everything; and the character moved between the two frames.
@@ -72,9 +73,21 @@ class TestWindowGl : public QObject {
         changed += playing.pixel(x, y) != rest.pixel(x, y) ? 1 : 0;
     QVERIFY2(changed > 50, qPrintable(QString::number(changed)));
 
+    // What the X server shows where the view is (the view's own window, swapped to the screen),
+    // not only what it renders when asked: it must be the scene too.
+    QWidget& container = *window.findChild<QWidget*>("view3d");
+    const QPoint corner = container.mapToGlobal(QPoint(0, 0));
+    const QImage shown =
+        window.screen()
+            ->grabWindow(0, corner.x(), corner.y(), container.width(), container.height())
+            .toImage();
+    const auto [shown_colours, shown_top_share] = colour_spread(shown);
+    QVERIFY2(shown_colours >= 16, qPrintable(QString::number(shown_colours)));
+    QVERIFY2(shown_top_share < 0.9, qPrintable(QString::number(shown_top_share)));
+
     QDir().mkpath(LIVE_ARTEFACT_DIR);
     const QString file = QString(LIVE_ARTEFACT_DIR) + "/live-studio.png";
-    const QImage shot = window.grab().toImage();
+    const QImage shot = window.screenshot();
     QVERIFY(shot.save(file));
     QVERIFY(QFileInfo(file).size() > 10000);
     // The screenshot holds the timeline's bars: the RUN green of a running task is in it.
@@ -85,6 +98,13 @@ class TestWindowGl : public QObject {
         green = shot.pixelColor(x, y) == run;
     QVERIFY(green);
     qInfo("screenshot: %s", qPrintable(file));
+
+    // The window's shortcuts still work while the view (a window of its own) has the focus.
+    QVERIFY(view.show_skeleton());
+    view.requestActivate();
+    QTRY_VERIFY(QGuiApplication::focusWindow() == &view);
+    QTest::keyClick(&view, Qt::Key_S);
+    QVERIFY(!view.show_skeleton());
   }
 };
 

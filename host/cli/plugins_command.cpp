@@ -110,6 +110,12 @@ int plugins_command(const std::vector<std::string>& args) {
       std::cout << "    decision unit " << unit->id << ": "
                 << (unit->description ? unit->description : "") << "\n";
     }
+    if (plugin.device_factory != nullptr) {
+      const char* backend = plugin.device_factory->backend;
+      std::cout << "    devices: through "
+                << (backend != nullptr && backend[0] != '\0' ? backend : "an unnamed layer")
+                << " (`live devices` lists them)\n";
+    }
   }
   std::cout << "Skipped (" << registry.skipped().size() << "):\n";
   for (const SkippedPlugin& skipped : registry.skipped()) {

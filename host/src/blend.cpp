@@ -4,6 +4,10 @@
 #include <cmath>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace live {
 
 std::optional<BlendMode> parse_blend_mode(std::string_view name) {
@@ -41,6 +45,32 @@ BoneTaskMap BoneTaskMap::build(uint32_t bone_count,
         map.entries.begin() + map.offsets[b], map.entries.begin() + map.offsets[b + 1],
         [&](const Entry& x, const Entry& y) { return priorities[x.task] < priorities[y.task]; });
   }
+  // The runs (see the header).
+  const auto count_of = [&](uint32_t b) { return map.offsets[b + 1] - map.offsets[b]; };
+  const auto continues = [&](uint32_t begin, uint32_t b) {
+    if (count_of(b) != count_of(begin)) return false;
+    for (uint32_t k = 0; k < count_of(b); ++k) {
+      const Entry& first = map.entries[map.offsets[begin] + k];
+      const Entry& here = map.entries[map.offsets[b] + k];
+      if (here.task != first.task || here.slot != first.slot + (b - begin)) return false;
+    }
+    return true;
+  };
+  for (uint32_t b = 1; b < bone_count;) {
+    const Entry* e = map.entries.data() + map.offsets[b];
+    bool eligible = count_of(b) >= 3;
+    for (uint32_t k = 1; eligible && k < count_of(b); ++k)
+      eligible = priorities[e[k].task] == priorities[e[0].task];
+    if (!eligible) {
+      ++b;
+      continue;
+    }
+    uint32_t end = b + 1;
+    while (end < bone_count && continues(b, end))
+      ++end;
+    map.runs.push_back(Run{b, end});
+    b = end;
+  }
   return map;
 }
 
@@ -56,9 +86,29 @@ bool ResolveJob::run() const {
   std::fill(task_drives.begin(), task_drives.begin() + tasks.size(), 0);
   const uint32_t bones = static_cast<uint32_t>(map->offsets.size() - 1);
   const BoneTaskMap::Entry* entries = map->entries.data();
+  const BoneTaskMap::Run* next_run = map->runs.data();
+  const BoneTaskMap::Run* runs_end = next_run + map->runs.size();
   for (uint32_t b = 0; b < bones; ++b) {
     const uint32_t begin = map->offsets[b];
     const uint32_t end = map->offsets[b + 1];
+    if (next_run != runs_end && next_run->begin == b) {
+      // A run whose tasks (of one priority) are all active and fully faded in: that priority is
+      // the floor of each of its bones, and every one of its tasks drives.
+      const BoneTaskMap::Run& here = *next_run++;
+      bool all_full = true;
+      for (uint32_t i = begin; all_full && i < end; ++i) {
+        const TaskFrame& task = tasks[entries[i].task];
+        all_full = task.active && task.fade >= 1.0f;
+      }
+      if (all_full) {
+        std::fill(floor_levels.begin() + here.begin, floor_levels.begin() + here.end,
+                  static_cast<int8_t>(tasks[entries[begin].task].priority));
+        for (uint32_t i = begin; i < end; ++i)
+          task_drives[entries[i].task] = 1;
+        b = here.end - 1;
+        continue;
+      }
+    }
     int floor = -1;
     // Entries ascend in priority, so the last fully faded-in one gives the floor.
     for (uint32_t i = end; i > begin; --i) {
@@ -213,6 +263,9 @@ void BlendScratch::resize(uint32_t bone_count) {
   t.resize(bone_count);
   from_share.resize(bone_count);
   to_share.resize(bone_count);
+  sum_bones.resize(bone_count);
+  for (std::vector<float>& v : sum)
+    v.resize(bone_count);
 }
 
 namespace {
@@ -300,6 +353,118 @@ void slerp_pairs(BlendScratch& scratch, uint32_t count, std::span<live_quat> rot
   }
 }
 
+void normalize_sums(BlendScratch& scratch, uint32_t count, std::span<live_quat> rotations) {
+  float* x = scratch.sum[0].data();
+  float* y = scratch.sum[1].data();
+  float* z = scratch.sum[2].data();
+  float* w = scratch.sum[3].data();
+  uint32_t i = 0;
+#if defined(__SSE2__)
+  // By hand, because without -fno-math-errno the compiler keeps std::sqrt scalar. sqrtps and
+  // divps round as sqrtss and divss do, so the lanes equal normalize() bit for bit.
+  const __m128 tiny = _mm_set1_ps(1e-24f);
+  const __m128 one = _mm_set1_ps(1.0f);
+  for (; i + 4 <= count; i += 4) {
+    const __m128 vx = _mm_loadu_ps(x + i), vy = _mm_loadu_ps(y + i);
+    const __m128 vz = _mm_loadu_ps(z + i), vw = _mm_loadu_ps(w + i);
+    const __m128 length_squared = _mm_add_ps(
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(vx, vx), _mm_mul_ps(vy, vy)), _mm_mul_ps(vz, vz)),
+        _mm_mul_ps(vw, vw));
+    const __m128 usable = _mm_cmpgt_ps(length_squared, tiny);
+    const __m128 safe = _mm_or_ps(_mm_and_ps(usable, length_squared), _mm_andnot_ps(usable, one));
+    const __m128 inverse = _mm_div_ps(one, _mm_sqrt_ps(safe));
+    _mm_storeu_ps(x + i, _mm_and_ps(usable, _mm_mul_ps(vx, inverse)));
+    _mm_storeu_ps(y + i, _mm_and_ps(usable, _mm_mul_ps(vy, inverse)));
+    _mm_storeu_ps(z + i, _mm_and_ps(usable, _mm_mul_ps(vz, inverse)));
+    _mm_storeu_ps(
+        w + i, _mm_or_ps(_mm_and_ps(usable, _mm_mul_ps(vw, inverse)), _mm_andnot_ps(usable, one)));
+  }
+#endif
+  for (; i < count; ++i) {
+    const live_quat q = normalize(live_quat{x[i], y[i], z[i], w[i]});
+    x[i] = q.x;
+    y[i] = q.y;
+    z[i] = q.z;
+    w[i] = q.w;
+  }
+  for (uint32_t k = 0; k < count; ++k) {
+    rotations[scratch.sum_bones[k]] = live_quat{x[k], y[k], z[k], w[k]};
+  }
+}
+
+size_t normalize_rotations(std::span<live_quat> rotations) {
+  // Written as a count rather than an early exit, so that the loop has no branch and vectorises;
+  // a NaN fails the comparison and is counted.
+  uint32_t off_unit = 0;
+  for (const live_quat& q : rotations) {
+    const float length_squared = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+    off_unit += !(std::fabs(length_squared - 1.0f) <= 1e-6f);
+  }
+  if (off_unit == 0) return rotations.size();
+  for (size_t i = 0; i < rotations.size(); ++i) {
+    live_quat& q = rotations[i];
+    const float length_squared = dot(q, q);
+    if (!std::isfinite(length_squared) || length_squared < 1e-12f) return i;
+    if (!(std::fabs(length_squared - 1.0f) <= 1e-6f)) q = normalize(q);
+  }
+  return rotations.size();
+}
+
+namespace {
+
+// sum += w q (q turned onto reference's side) over `count` bones: straight-line code over the
+// tasks' buffers, which the compiler runs several bones at a time.
+void accumulate_aligned(const live_quat* __restrict q, const live_quat* __restrict reference,
+                        float w, float* __restrict x, float* __restrict y, float* __restrict z,
+                        float* __restrict s, uint32_t count) {
+  for (uint32_t j = 0; j < count; ++j) {
+    const float d = reference[j].x * q[j].x + reference[j].y * q[j].y + reference[j].z * q[j].z +
+                    reference[j].w * q[j].w;
+    const float signed_w = d < 0.0f ? -w : w;
+    x[j] += signed_w * q[j].x;
+    y[j] += signed_w * q[j].y;
+    z[j] += signed_w * q[j].z;
+    s[j] += signed_w * q[j].w;
+  }
+}
+
+}  // namespace
+
+bool BlendJob::blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const {
+  const BoneTaskMap::Entry* e = map->entries.data() + map->offsets[run.begin];
+  const uint32_t count = map->offsets[run.begin + 1] - map->offsets[run.begin];
+  float weight_sum = 0.0f;
+  for (uint32_t k = 0; k < count; ++k) {
+    const TaskFrame& task = tasks[e[k].task];
+    if (!task.active || task.fade < 1.0f) return false;
+    weight_sum += task.weight * task.fade;
+  }
+  // As the per-bone path (level_quaternion()): the same floats in the same order.
+  const bool use_fades = weight_sum <= 0.0f;
+  const uint32_t length = run.end - run.begin;
+  BlendScratch& out = *scratch;
+  float* x = out.sum[0].data() + sum_count;
+  float* y = out.sum[1].data() + sum_count;
+  float* z = out.sum[2].data() + sum_count;
+  float* w = out.sum[3].data() + sum_count;
+  const live_quat* reference = tasks[e[0].task].rotations + e[0].slot;
+  const float w0 = Level::weight_of(tasks[e[0].task], use_fades);
+  for (uint32_t j = 0; j < length; ++j) {
+    x[j] = w0 * reference[j].x;
+    y[j] = w0 * reference[j].y;
+    z[j] = w0 * reference[j].z;
+    w[j] = w0 * reference[j].w;
+    out.sum_bones[sum_count + j] = run.begin + j;
+  }
+  for (uint32_t k = 1; k < count; ++k) {
+    const TaskFrame& task = tasks[e[k].task];
+    accumulate_aligned(task.rotations + e[k].slot, reference, Level::weight_of(task, use_fades), x,
+                       y, z, w, length);
+  }
+  sum_count += length;
+  return true;
+}
+
 bool BlendJob::validate() const {
   if (map == nullptr || map->offsets.empty()) return false;
   const size_t bones = map->offsets.size() - 1;
@@ -316,9 +481,18 @@ bool BlendJob::run() const {
   const uint32_t bones = static_cast<uint32_t>(map->offsets.size() - 1);
   const BoneTaskMap::Entry* entries = map->entries.data();
   BlendScratch& pairs = *scratch;
-  uint32_t pair_count = 0;
+  uint32_t pair_count = 0, sum_count = 0;
   *root_translation = rest_root_translation;
+  const BoneTaskMap::Run* next_run = map->runs.data();
+  const BoneTaskMap::Run* runs_end = next_run + map->runs.size();
   for (uint32_t b = 0; b < bones; ++b) {
+    if (next_run != runs_end && next_run->begin == b) {
+      const BoneTaskMap::Run& here = *next_run++;
+      if (mode == BlendMode::quaternion && blend_run(here, sum_count)) {
+        b = here.end - 1;
+        continue;
+      }
+    }
     const BoneTaskMap::Entry* e = entries + map->offsets[b];
     const BoneTaskMap::Entry* end = entries + map->offsets[b + 1];
     const int floor = floor_levels[b];
@@ -326,23 +500,26 @@ bool BlendJob::run() const {
     // Most bones have one task (co-operation) or two fully faded-in tasks of one priority
     // (concurrency): recognise those first. Two fully faded-in contributors are necessarily of
     // the same priority, since the higher one would hide the other.
-    const TaskFrame* first = nullptr;
-    const TaskFrame* second = nullptr;
-    uint32_t first_slot = 0, second_slot = 0, count = 0;
+    // Up to kGathered contributors are remembered (count goes one past when there are more).
+    constexpr uint32_t kGathered = 8;
+    const TaskFrame* gathered[kGathered];
+    uint32_t slots[kGathered];
+    uint32_t count = 0;
     bool all_full = true;
-    for (const BoneTaskMap::Entry* i = e; i != end && count <= 2; ++i) {
+    for (const BoneTaskMap::Entry* i = e; i != end && count <= kGathered; ++i) {
       const TaskFrame& task = tasks[i->task];
       if (!task.active || static_cast<int>(task.priority) < floor || task.fade <= 0.0f) continue;
-      if (count == 0) {
-        first = &task;
-        first_slot = i->slot;
-      } else if (count == 1) {
-        second = &task;
-        second_slot = i->slot;
+      if (count < kGathered) {
+        gathered[count] = &task;
+        slots[count] = i->slot;
       }
       ++count;
       all_full = all_full && task.fade >= 1.0f;
     }
+    const TaskFrame* first = count > 0 ? gathered[0] : nullptr;
+    const TaskFrame* second = count > 1 ? gathered[1] : nullptr;
+    const uint32_t first_slot = count > 0 ? slots[0] : 0;
+    const uint32_t second_slot = count > 1 ? slots[1] : 0;
     if (count == 0) {
       rotations[b] = rest_rotations[b];
       continue;
@@ -372,6 +549,33 @@ bool BlendJob::run() const {
       if (b == 0 && first->root_translation != nullptr && second->root_translation != nullptr) {
         *root_translation = glm::mix(*first->root_translation, *second->root_translation, t);
       }
+      continue;
+    }
+    if (count >= 3 && count <= kGathered && all_full && mode == BlendMode::quaternion && b != 0) {
+      // One level of fully faded-in tasks (see above): level_quaternion()'s sign-aligned
+      // weighted sum, in the same order and so the same floats, normalised with the others at
+      // the end. (Bone 0 takes the general path below, which also averages the root.)
+      float weight_sum = 0.0f;
+      for (uint32_t k = 0; k < count; ++k)
+        weight_sum += gathered[k]->weight * gathered[k]->fade;
+      const bool use_fades = weight_sum <= 0.0f;
+      const live_quat reference = gathered[0]->rotations[slots[0]];
+      live_quat sum{0.0f, 0.0f, 0.0f, 0.0f};
+      for (uint32_t k = 0; k < count; ++k) {
+        live_quat q = gathered[k]->rotations[slots[k]];
+        if (k > 0 && dot(reference, q) < 0.0f) q = negated(q);
+        const float w = Level::weight_of(*gathered[k], use_fades);
+        sum.x += w * q.x;
+        sum.y += w * q.y;
+        sum.z += w * q.z;
+        sum.w += w * q.w;
+      }
+      pairs.sum_bones[sum_count] = b;
+      pairs.sum[0][sum_count] = sum.x;
+      pairs.sum[1][sum_count] = sum.y;
+      pairs.sum[2][sum_count] = sum.z;
+      pairs.sum[3][sum_count] = sum.w;
+      ++sum_count;
       continue;
     }
 
@@ -410,6 +614,7 @@ bool BlendJob::run() const {
     if (b == 0) *root_translation = root;
   }
   slerp_pairs(pairs, pair_count, rotations);
+  normalize_sums(pairs, sum_count, rotations);
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "live/host/scene.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "json_reader.hpp"
@@ -72,7 +74,56 @@ Result<glm::vec<N, float>> read_vector(const jsonio::Reader& reader, const nlohm
   return v;
 }
 
+// An object's "path": [{"time": t, "position": [x, y, z]}, ...], times strictly ascending.
+Result<std::vector<ObjectKey>> read_object_path(const jsonio::Reader& reader,
+                                                const nlohmann::json& value,
+                                                const std::string& path) {
+  constexpr double kMaxTime = 86400.0;  // a day of scene time
+  constexpr size_t kMaxKeys = 100000;
+  if (!value.is_array() || value.empty() || value.size() > kMaxKeys) {
+    return reader.expected(path, "an array of 1 to 100000 keys {\"time\", \"position\"}", value);
+  }
+  std::vector<ObjectKey> keys;
+  keys.reserve(value.size());
+  for (size_t k = 0; k < value.size(); ++k) {
+    const std::string key_path = jsonio::index_path(path, k);
+    const nlohmann::json& item = value[k];
+    if (!item.is_object()) return reader.expected(key_path, "an object", item);
+    if (auto bad = reader.check_keys(item, key_path, {"time", "position"})) return *bad;
+    if (!item.contains("time") || !item.contains("position"))
+      return reader.fail(key_path, "a key needs a \"time\" and a \"position\"");
+    auto time = reader.number(item["time"], jsonio::key_path(key_path, "time"), 0.0, kMaxTime);
+    if (!time) return time.error();
+    if (!keys.empty() && time.value() <= keys.back().time) {
+      return reader.expected(jsonio::key_path(key_path, "time"), "a time after the previous key's",
+                             item["time"]);
+    }
+    auto position = read_vector<3>(reader, item["position"], jsonio::key_path(key_path, "position"),
+                                   -kMaxCoordinate, kMaxCoordinate);
+    if (!position) return position.error();
+    keys.push_back(ObjectKey{time.value(), position.value()});
+  }
+  return keys;
+}
+
 }  // namespace
+
+glm::vec3 SceneObject::position_at(double time) const {
+  if (path.empty()) return position;
+  if (path.size() == 1) return path.front().position;
+  const double first = path.front().time, last = path.back().time;
+  // A loop's last key is its first again: the path starts over at every period.
+  if (path_loop && time >= last) time = first + std::fmod(time - first, last - first);
+  if (time <= first) return path.front().position;
+  if (time >= last) return path.back().position;
+  // Binary search: an object is asked for a few times per frame, its path may be long.
+  const auto after = std::upper_bound(path.begin(), path.end(), time,
+                                      [](double t, const ObjectKey& key) { return t < key.time; });
+  const ObjectKey& b = *after;
+  const ObjectKey& a = *(after - 1);
+  const float u = static_cast<float>((time - a.time) / (b.time - a.time));
+  return glm::mix(a.position, b.position, u);
+}
 
 const SceneCharacter* Scene::find_character(std::string_view name) const {
   const int index = character_index(name);
@@ -190,7 +241,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source,
     const nlohmann::json& item = objects[i];
     if (!item.is_object()) return reader.expected(path, "an object", item);
     if (auto bad = reader.check_keys(
-            item, path, {"name", "shape", "size", "color", "position", "rotation_deg"})) {
+            item, path,
+            {"name", "shape", "size", "color", "position", "rotation_deg", "path", "path_loop"})) {
       return *bad;
     }
     SceneObject o;
@@ -226,6 +278,24 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source,
                               -kMaxCoordinate, kMaxCoordinate);
       if (!p) return p.error();
       o.position = p.value();
+    }
+    if (item.contains("path")) {
+      if (item.contains("position")) {
+        return reader.fail(jsonio::key_path(path, "path"),
+                           "an object has either a \"position\" or a \"path\", not both");
+      }
+      auto keys = read_object_path(reader, item["path"], jsonio::key_path(path, "path"));
+      if (!keys) return keys.error();
+      o.path = std::move(keys.value());
+      o.position = o.path.front().position;
+    }
+    if (item.contains("path_loop")) {
+      const std::string loop_path = jsonio::key_path(path, "path_loop");
+      if (!item["path_loop"].is_boolean())
+        return reader.expected(loop_path, "true or false", item["path_loop"]);
+      if (o.path.size() < 2)
+        return reader.fail(loop_path, "a loop needs a \"path\" of at least two keys");
+      o.path_loop = item["path_loop"].get<bool>();
     }
     if (item.contains("rotation_deg")) {
       auto r = read_vector<3>(reader, item["rotation_deg"], jsonio::key_path(path, "rotation_deg"),

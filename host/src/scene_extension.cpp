@@ -1,6 +1,7 @@
 // The host extensions that tell about the scene and its tasks: live.host.scene/1 (where
 // characters stand and face, and clip summaries, for decision scripts that plan with them) and
-// live.host.task-status/1 (a generator's word on one of its tasks, for the timeline).
+// live.host.task-status/1 (a generator's word on one of its tasks, for the timeline) and
+// live.host.underlying-pose/1 (the blend of the other tasks under a task's bones).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -101,6 +102,41 @@ live_status Session::host_set_task_status(const live_host* host, const char* tas
     session.task_status_[task_id] = std::move(line);
   }
   ++session.task_status_version_;
+  return LIVE_OK;
+}
+
+std::pair<Scheduler*, uint32_t> Session::find_task(const char* task_id) const {
+  for (const auto& scheduler : schedulers_)
+    for (uint32_t t = 0; t < scheduler->task_count(); ++t)
+      if (scheduler->task_spec(t).id == task_id) return {scheduler.get(), t};
+  return {nullptr, 0};
+}
+
+const live_host_underlying_pose* Session::underlying_pose_extension() {
+  static const live_host_underlying_pose extension = {&host_track_underlying, &host_get_underlying};
+  return &extension;
+}
+
+live_status Session::host_track_underlying(const live_host* host, const char* task_id) {
+  if (host == nullptr || task_id == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const auto [scheduler, task] = self(host).find_task(task_id);
+  if (scheduler == nullptr) return LIVE_ERROR_NOT_FOUND;
+  return scheduler->track_underlying(task) ? LIVE_OK : LIVE_ERROR_NOT_FOUND;
+}
+
+live_status Session::host_get_underlying(const live_host* host, const char* task_id,
+                                         live_quat* rotations, uint32_t count,
+                                         live_vec3* root_translation) {
+  if (host == nullptr || task_id == nullptr || rotations == nullptr)
+    return LIVE_ERROR_INVALID_ARGUMENT;
+  const auto [scheduler, task] = self(host).find_task(task_id);
+  if (scheduler == nullptr) return LIVE_ERROR_NOT_FOUND;
+  if (count != scheduler->task_bones(task).size()) return LIVE_ERROR_INVALID_ARGUMENT;
+  glm::vec3 root{0.0f};
+  if (!scheduler->underlying_pose(task, std::span<live_quat>(rotations, count), &root)) {
+    return LIVE_ERROR_NOT_FOUND;
+  }
+  if (root_translation != nullptr) *root_translation = to_live(root);
   return LIVE_OK;
 }
 

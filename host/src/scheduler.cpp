@@ -15,13 +15,6 @@ inline float smooth_ramp(double x) {
   return static_cast<float>(x * x * (3.0 - 2.0 * x));
 }
 
-inline bool is_unit_quaternion(live_quat& q) {
-  const float length_squared = dot(q, q);
-  if (!std::isfinite(length_squared) || length_squared < 1e-12f) return false;
-  q = normalize(q);
-  return true;
-}
-
 }  // namespace
 
 double normalised_time(const TaskSpec& spec, double time) {
@@ -105,6 +98,10 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
   // generator fails), and end_all() once more: room for that keeps the frame loop free of
   // reallocation.
   events_.reserve(3 * tasks_.size() + 2);
+  if (tracking_count_ > 0) {
+    underlying_frames_.resize(frames_.size());
+    underlying_drives_.resize(frames_.size());
+  }
   return static_cast<uint32_t>(tasks_.size() - 1);
 }
 
@@ -237,13 +234,12 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
     }
     // The host never passes on what it cannot blend: a NaN or a zero quaternion ends the task.
     bool valid = std::isfinite(root.x) && std::isfinite(root.y) && std::isfinite(root.z);
-    for (size_t k = 0; valid && k < slot.buffer.size(); ++k) {
-      if (!is_unit_quaternion(slot.buffer[k])) {
-        std::snprintf(error.message, sizeof error.message,
-                      "the generator wrote a non-finite or zero rotation for bone '%s'",
-                      settings_.skeleton->bone_name(slot.bones[k]).c_str());
-        valid = false;
-      }
+    if (const size_t k = valid ? normalize_rotations(slot.buffer) : slot.buffer.size();
+        k < slot.buffer.size()) {
+      std::snprintf(error.message, sizeof error.message,
+                    "the generator wrote a non-finite or zero rotation for bone '%s'",
+                    settings_.skeleton->bone_name(slot.bones[k]).c_str());
+      valid = false;
     }
     if (!valid) {
       if (error.message[0] == '\0') {
@@ -263,12 +259,16 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   last_time_ = time;
   update_states(frame, time, dt);
 
-  ResolveJob resolve;
-  resolve.map = &map_;
-  resolve.tasks = frames_;
-  resolve.floor_levels = floor_levels_;
-  resolve.task_drives = drives_;
-  resolve.run();
+  resolve(frames_, floor_levels_, drives_);
+
+  // A task whose output a tracking task blends under its own bones is working, not waiting:
+  // it is evaluated, and stays in RUN, even where that task hides it on every bone.
+  for (uint32_t t = 0; tracking_count_ > 0 && t < tasks_.size(); ++t) {
+    if (!tasks_[t].tracks_underlying || !frames_[t].active) continue;
+    resolve_without(t);
+    for (uint32_t i = 0; i < tasks_.size(); ++i)
+      drives_[i] |= underlying_drives_[i];
+  }
 
   for (uint32_t i = 0; i < tasks_.size(); ++i) {
     Slot& slot = tasks_[i];
@@ -295,20 +295,14 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   evaluate_tasks(frame, time, dt);
 
   Pose& out = poses_[1 - current_];
-  BlendJob blend;
-  blend.mode = settings_.blend_mode;
-  blend.euler_order = settings_.euler_order;
-  blend.map = &map_;
-  blend.tasks = frames_;
-  blend.floor_levels = floor_levels_;
   const Pose& previous = poses_[current_];
   if (!fallback_rotations_.empty()) fallback_rotations_[0] = previous.local_rotations[0];
-  blend.rest_rotations = fallback_rotations_;
-  blend.rest_root_translation = previous.root_translation;
-  blend.rotations = out.local_rotations;
-  blend.root_translation = &out.root_translation;
-  blend.scratch = &blend_scratch_;
-  blend.run();
+  out.root_translation = previous.root_translation;
+  blend(frames_, floor_levels_, out.local_rotations, out.root_translation);
+
+  for (uint32_t t = 0; tracking_count_ > 0 && t < tasks_.size(); ++t) {
+    if (tasks_[t].tracks_underlying && frames_[t].active) blend_without(t, previous);
+  }
 
   LocalToWorldJob fk;
   fk.skeleton = settings_.skeleton.get();
@@ -328,6 +322,83 @@ void Scheduler::end_all(uint64_t frame, double time, double dt) {
       end_task(i, LIVE_END_SHUTDOWN, frame, time, dt);
     }
   }
+}
+
+bool Scheduler::track_underlying(uint32_t task) {
+  if (task >= tasks_.size()) return false;
+  Slot& slot = tasks_[task];
+  if (slot.tracks_underlying) return true;
+  slot.tracks_underlying = true;
+  slot.underlying_ready = false;
+  slot.underlying.assign(slot.bones.size(), kIdentityQuat);
+  ++tracking_count_;
+  const uint32_t bones = settings_.skeleton->bone_count();
+  underlying_frames_.resize(frames_.size());
+  underlying_drives_.resize(frames_.size());
+  underlying_floor_.resize(bones);
+  underlying_rotations_.resize(bones);
+  return true;
+}
+
+bool Scheduler::underlying_pose(uint32_t task, std::span<live_quat> rotations,
+                                glm::vec3* root_translation) const {
+  if (task >= tasks_.size()) return false;
+  const Slot& slot = tasks_[task];
+  if (!slot.tracks_underlying || rotations.size() != slot.bones.size()) return false;
+  if (slot.underlying_ready) {
+    std::copy(slot.underlying.begin(), slot.underlying.end(), rotations.begin());
+    if (root_translation != nullptr) *root_translation = slot.underlying_root;
+    return true;
+  }
+  const Pose& previous = pose();
+  for (size_t k = 0; k < slot.bones.size(); ++k)
+    rotations[k] = previous.local_rotations[slot.bones[k]];
+  if (root_translation != nullptr) *root_translation = previous.root_translation;
+  return true;
+}
+
+void Scheduler::resolve_without(uint32_t task) {
+  std::copy(frames_.begin(), frames_.end(), underlying_frames_.begin());
+  underlying_frames_[task].active = false;
+  resolve(underlying_frames_, underlying_floor_, underlying_drives_);
+}
+
+void Scheduler::resolve(std::span<const TaskFrame> frames, std::span<int8_t> floor_levels,
+                        std::span<uint8_t> drives) const {
+  ResolveJob job;
+  job.map = &map_;
+  job.tasks = frames;
+  job.floor_levels = floor_levels;
+  job.task_drives = drives;
+  job.run();
+}
+
+void Scheduler::blend(std::span<const TaskFrame> frames, std::span<const int8_t> floor_levels,
+                      std::span<live_quat> rotations, glm::vec3& root_translation) {
+  BlendJob job;
+  job.mode = settings_.blend_mode;
+  job.euler_order = settings_.euler_order;
+  job.map = &map_;
+  job.tasks = frames;
+  job.floor_levels = floor_levels;
+  job.rest_rotations = fallback_rotations_;
+  job.rest_root_translation = root_translation;
+  job.rotations = rotations;
+  job.root_translation = &root_translation;
+  job.scratch = &blend_scratch_;
+  job.run();
+}
+
+void Scheduler::blend_without(uint32_t task, const Pose& previous) {
+  // Again after the generators ran: one may have failed, which leaves it inactive in frames_.
+  resolve_without(task);
+  glm::vec3 root = previous.root_translation;
+  blend(underlying_frames_, underlying_floor_, underlying_rotations_, root);
+  Slot& slot = tasks_[task];
+  for (size_t k = 0; k < slot.bones.size(); ++k)
+    slot.underlying[k] = underlying_rotations_[slot.bones[k]];
+  slot.underlying_root = root;
+  slot.underlying_ready = true;
 }
 
 void Scheduler::bone_winners(uint32_t bone, std::vector<uint32_t>& out) const {

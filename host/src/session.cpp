@@ -202,6 +202,11 @@ Result<Session::Resolved> Session::resolve(const TaskSpec& spec) {
                               spec.fade_out};
     status = resolved.mcm->validate_task(resolved.mcm, &info, &params, &error);
   }
+  if (status == LIVE_ERROR_INVALID_PARAMETER) {
+    auto pending = pending_clip(resolved.character, spec, descriptor, error.param);
+    if (!pending) return pending.error();
+    if (pending.value()) status = LIVE_OK;
+  }
   if (status != LIVE_OK) {
     const std::string message =
         error.message[0] != '\0' ? error.message : "refused without a reason";
@@ -315,6 +320,42 @@ Session& Session::self(const live_host* host) {
   return *static_cast<Session*>(host->host_data);
 }
 
+Result<bool> Session::pending_clip(uint32_t character, const TaskSpec& spec,
+                                   const live_mcm_descriptor& descriptor,
+                                   const char* refused) const {
+  const live_param_info* info = nullptr;
+  for (uint32_t p = 0; p < descriptor.param_count; ++p)
+    if (std::strcmp(descriptor.params[p].id, refused) == 0) info = &descriptor.params[p];
+  if (info == nullptr || info->hint != LIVE_PARAM_HINT_CLIP || info->type != LIVE_PARAM_STRING)
+    return false;
+  const ParamSet::Value* value = spec.params.find(info->id);
+  if (value == nullptr || value->text.empty()) return false;
+  // A clip the library holds was refused for another reason: the generator's word stands.
+  if (scene_.characters[character].character->library.find(value->text) != nullptr) return false;
+  const Scheduler& scheduler = *schedulers_[character];
+  for (uint32_t t = 0; t < scheduler.task_count(); ++t) {
+    const TaskSpec& recorder = scheduler.task_spec(t);
+    const live_mcm_descriptor* recorder_mcm = plugins_.find_mcm(recorder.mcm).descriptor;
+    if (recorder_mcm == nullptr) continue;
+    for (uint32_t p = 0; p < recorder_mcm->param_count; ++p) {
+      const live_param_info& declared = recorder_mcm->params[p];
+      if (declared.hint != LIVE_PARAM_HINT_NEW_CLIP || declared.type != LIVE_PARAM_STRING) continue;
+      const ParamSet::Value* recorded = recorder.params.find(declared.id);
+      if (recorded == nullptr || recorded->text != value->text) continue;
+      // The clip is in the library at the end of the recording task's last frame.
+      if (std::isfinite(recorder.end) && spec.start > recorder.end) return true;
+      std::string why = "clip " + in_quotes(value->text) + " is recorded by task " +
+                        in_quotes(recorder.id) + " until ";
+      why += std::isfinite(recorder.end) ? sdk::format_number(recorder.end) + " s" : "its open end";
+      why += "; a task that plays it must start after that, found a start at ";
+      why += sdk::format_number(spec.start);
+      why += " s";
+      return Error{std::move(why), std::string("params.") + info->id};
+    }
+  }
+  return false;
+}
+
 const void* Session::host_get_extension(const live_host* host, const char* extension_id) {
   if (host == nullptr || extension_id == nullptr) return nullptr;
   if (std::strcmp(extension_id, LIVE_HOST_CHARACTER_ID) == 0)
@@ -322,6 +363,8 @@ const void* Session::host_get_extension(const live_host* host, const char* exten
   if (std::strcmp(extension_id, LIVE_HOST_RECORDING_ID) == 0) return recording_extension();
   if (std::strcmp(extension_id, LIVE_HOST_SCENE_ID) == 0) return scene_extension();
   if (std::strcmp(extension_id, LIVE_HOST_TASK_STATUS_ID) == 0) return task_status_extension();
+  if (std::strcmp(extension_id, LIVE_HOST_UNDERLYING_POSE_ID) == 0)
+    return underlying_pose_extension();
   return nullptr;
 }
 
@@ -446,13 +489,13 @@ uint32_t Session::host_object_count(const live_host* host) {
   return host == nullptr ? 0 : static_cast<uint32_t>(self(host).scene_.objects.size());
 }
 
-static void fill_object(const SceneObject& o, live_scene_object* out) {
+static void fill_object(const SceneObject& o, double time, live_scene_object* out) {
   out->name = o.name.c_str();
   out->shape = o.shape;
   out->size = to_live(o.size);
   for (int i = 0; i < 4; ++i)
     out->color[i] = o.color[i];
-  out->position = to_live(o.position);
+  out->position = to_live(o.position_at(time));
   out->rotation = to_live(o.rotation);
 }
 
@@ -461,7 +504,7 @@ live_status Session::host_get_object(const live_host* host, uint32_t index,
   if (host == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
   const Scene& scene = self(host).scene_;
   if (index >= scene.objects.size()) return LIVE_ERROR_NOT_FOUND;
-  fill_object(scene.objects[index], out);
+  fill_object(scene.objects[index], self(host).clock_time(), out);
   return LIVE_OK;
 }
 
@@ -470,7 +513,7 @@ live_status Session::host_find_object(const live_host* host, const char* name,
   if (host == nullptr || name == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
   const SceneObject* o = self(host).scene_.find_object(name);
   if (o == nullptr) return LIVE_ERROR_NOT_FOUND;
-  fill_object(*o, out);
+  fill_object(*o, self(host).clock_time(), out);
   return LIVE_OK;
 }
 

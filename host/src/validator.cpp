@@ -392,6 +392,29 @@ class PluginChecker {
       if (status != LIVE_OK) return "the declared defaults are refused (" + error_text(error) + ")";
       return run_task(mcm, bones, defaults, settings_.frames, false);
     });
+    if (required) {
+      check(id + ": required-examples", [&]() -> Failure {
+        std::optional<ParamSet> example = examples(descriptor, false);
+        if (!example) {
+          return Failure(
+              "a required parameter has no hint (clip, object, bone) the validator could fill, so "
+              "evaluate() cannot be exercised; declare one");
+        }
+        std::vector<uint32_t> bones = all;
+        const live_task_info info = task(bones);
+        live_error error{};
+        if (mcm->validate_task(mcm, &info, &example->c_set(), &error) != LIVE_OK) {
+          example = examples(descriptor, true);
+          error = live_error{};
+          if (mcm->validate_task(mcm, &info, &example->c_set(), &error) != LIVE_OK) {
+            return "a set with the required parameters (and the optional clips and objects) "
+                   "filled from the scene (" +
+                   describe(descriptor, *example) + ") is refused (" + error_text(error) + ")";
+          }
+        }
+        return run_task(mcm, bones, *example, settings_.frames, false);
+      });
+    }
     if (!required) {
       check(id + ": zero-bones",
             [&] { return run_task(mcm, {}, defaults, settings_.frames, true); });
@@ -478,6 +501,86 @@ class PluginChecker {
       if (info.type == LIVE_PARAM_CHOICE && info.choice_count > 0) v.text = info.choices[0];
     }
     return set;
+  }
+
+  // For an MCM with required parameters, a set it should accept on the validator's scene, so
+  // that its evaluate() is exercised too: the defaults, and for each required parameter a value
+  // of what its hint says it names: the character's first clip, the scene's first object, and
+  // for bones the line of three bones ending at the deepest one (a chain for IK). Empty when a
+  // required parameter has no hint to go by.
+  // With `optional_too`, the optional clip and object parameters are filled as well, for an MCM
+  // that needs one of several (IK: goal, goal_object or path).
+  std::optional<ParamSet> examples(const live_mcm_descriptor& descriptor, bool optional_too) {
+    ParamSet set = complete(descriptor);
+    const SceneCharacter& c = session_.scene().characters[0];
+    const Skeleton& skeleton = *c.skeleton;
+    const std::span<const int32_t> parents = skeleton.parents();
+    uint32_t deepest = 0, deepest_depth = 0;
+    for (uint32_t b = 0; b < skeleton.bone_count(); ++b) {
+      uint32_t depth = 0;
+      for (int32_t p = parents[b]; p >= 0; p = parents[p])
+        ++depth;
+      if (depth > deepest_depth) deepest = b, deepest_depth = depth;
+    }
+    std::vector<std::string> line;
+    for (int32_t b = static_cast<int32_t>(deepest); b >= 0 && line.size() < 3; b = parents[b])
+      line.insert(line.begin(), skeleton.bone_name(static_cast<uint32_t>(b)));
+    for (uint32_t i = 0; i < descriptor.param_count; ++i) {
+      const live_param_info& info = descriptor.params[i];
+      const bool required = (info.flags & LIVE_PARAM_FLAG_REQUIRED) != 0;
+      const bool named_thing =
+          info.hint == LIVE_PARAM_HINT_CLIP || info.hint == LIVE_PARAM_HINT_OBJECT;
+      if (!required && !(optional_too && named_thing)) continue;
+      ParamSet::Value& v = *set.find(info.id);
+      const bool list = info.type == LIVE_PARAM_STRING_LIST;
+      if (info.type != LIVE_PARAM_STRING && !list) continue;  // complete() gave a value
+      std::vector<std::string> values;
+      if (info.hint == LIVE_PARAM_HINT_CLIP && c.character->library.size() > 0) {
+        values = {c.character->library.at(0).name};
+      } else if (info.hint == LIVE_PARAM_HINT_OBJECT && !session_.scene().objects.empty()) {
+        values = {session_.scene().objects.front().name};
+      } else if (info.hint == LIVE_PARAM_HINT_BONE) {
+        values = list ? line : std::vector<std::string>{line.back()};
+      } else if (required) {
+        return std::nullopt;
+      } else {
+        continue;
+      }
+      if (list) {
+        v.texts = values;
+      } else {
+        v.text = values.front();
+      }
+    }
+    return set;
+  }
+
+  // The required values of `set`, for a message: chain = [Spine, Chest, Neck], clip = "walk".
+  static std::string describe(const live_mcm_descriptor& descriptor, const ParamSet& set) {
+    std::string text;
+    for (uint32_t i = 0; i < descriptor.param_count; ++i) {
+      const live_param_info& info = descriptor.params[i];
+      if (!(info.flags & LIVE_PARAM_FLAG_REQUIRED)) continue;
+      const ParamSet::Value& v = *set.find(info.id);
+      if (!text.empty()) text += ", ";
+      text += info.id;
+      text += " = ";
+      if (info.type == LIVE_PARAM_STRING_LIST) {
+        text += "[";
+        for (size_t k = 0; k < v.texts.size(); ++k) {
+          if (k > 0) text += ", ";
+          text += v.texts[k];
+        }
+        text += "]";
+      } else if (info.type == LIVE_PARAM_STRING || info.type == LIVE_PARAM_CHOICE) {
+        text += "\"";
+        text += v.text;
+        text += "\"";
+      } else {
+        text += sdk::format_number(v.number);
+      }
+    }
+    return text;
   }
 
   Failure check_param(const live_mcm* mcm, const live_mcm_descriptor& descriptor,

@@ -75,7 +75,7 @@ constexpr live_param_info kParams[] = {
     live::sdk::param::text("record", "Record",
                            "A clip name: the task's bones are recorded from its start to its end "
                            "into this new clip of the character's library.",
-                           ""),
+                           "", LIVE_PARAM_HINT_NEW_CLIP),
     live::sdk::param::integer("record_button", "Record button",
                               "3D mouse: a button (0 = the first) that starts and stops a "
                               "recording instead, one clip per take (record, record_2, ...; the "

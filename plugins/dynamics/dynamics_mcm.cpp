@@ -9,6 +9,13 @@
 // as the kinematic pose (what the host offers: live_host::get_previous_pose). The output is local
 // rotations, so an active arm is always drawn on this frame's shoulder; only the forces it feels
 // from the body's motion lag one frame.
+//
+// `target: animated` follows the motion under the task: with the host extension
+// live.host.underlying-pose/1 (sdk/include/live/underlying.h), the task asks at its start for the
+// blend of every other task on its bones, and each frame its muscles pull towards that blend (the
+// previous frame's). A host without the extension gives the pose the bones had when the task took
+// them, held.
+#include <live/underlying.h>
 #include <live/cpp/plugin.hpp>
 #include <live/cpp/skeleton.hpp>
 
@@ -39,7 +46,7 @@ constexpr live_param_info kParams[] = {
                              100, 1, "x"),
     live::sdk::param::choice("target", "Target",
                              "What the muscles pull towards: animated (the pose the other tasks "
-                             "gave the bones when this task took them) or rest (the rest pose).",
+                             "give the bones, followed frame by frame) or rest (the rest pose).",
                              kTargets, 2, "animated"),
     live::sdk::param::numbers("gravity", "Gravity", "Gravity on the task's bones, world axes.", 3,
                               1, 1, -100, 100, kDefaultGravity, 3, "m/s2"),
@@ -103,7 +110,8 @@ class DynamicsMcm;
 
 class DynamicsTask final : public live::sdk::Task {
  public:
-  DynamicsTask(DynamicsMcm& mcm, TaskSetup setup) : mcm_(mcm), setup_(std::move(setup)) {}
+  DynamicsTask(DynamicsMcm& mcm, TaskSetup setup)
+      : mcm_(mcm), setup_(std::move(setup)), underlying_(setup_.bones.size()) {}
   // The SDK deletes a task when it ends, with or without an end() call: its bones go then.
   ~DynamicsTask() override;
 
@@ -113,6 +121,11 @@ class DynamicsTask final : public live::sdk::Task {
   void resume(const live_eval_context& context) override;
 
   const TaskSetup& setup() const { return setup_; }
+  // Whether the host blends the other tasks under this one (live.host.underlying-pose/1), and
+  // where their pose of the task's bones is read each frame (one per bone, sized at the start).
+  bool tracking() const { return tracking_; }
+  void set_tracking(bool tracking) { tracking_ = tracking; }
+  std::vector<live_quat>& underlying() { return underlying_; }
   bool holding() const { return holding_; }
   void set_holding(bool holding) { holding_ = holding; }
   bool push_due(double time) const {
@@ -123,6 +136,8 @@ class DynamicsTask final : public live::sdk::Task {
  private:
   DynamicsMcm& mcm_;
   TaskSetup setup_;
+  std::vector<live_quat> underlying_;
+  bool tracking_ = false;
   bool holding_ = false;
   bool pushed_ = false;
 };
@@ -187,9 +202,37 @@ class DynamicsMcm final : public live::sdk::Mcm {
     setup.substep_rate = params.number("substep_rate");
     simulation().set_substep_rate(setup.substep_rate);
     auto started = std::make_unique<DynamicsTask>(*this, std::move(setup));
+    // `animated` follows the other tasks when the host can blend them without this one; an older
+    // host (or one that refuses) leaves the pose the bones had when the task took them.
+    const live_host_underlying_pose* underlying = underlying_extension();
+    if (started->setup().animated && underlying != nullptr && underlying->track != nullptr &&
+        underlying->get != nullptr) {
+      started->set_tracking(underlying->track(host_.c_host(), started->setup().id.c_str()) ==
+                            LIVE_OK);
+    }
     tasks_.push_back(started.get());
     take(*started, context);
     return started;
+  }
+
+  // The targets of a tracking task's bones: the pose the other tasks give them (the previous
+  // frame's blend). Keeps the last targets when the host has none to give.
+  void follow_underlying(DynamicsTask& task) {
+    if (!task.tracking()) return;
+    const live_host_underlying_pose* underlying = underlying_extension();
+    std::vector<live_quat>& rotations = task.underlying();
+    const TaskSetup& setup = task.setup();
+    if (underlying == nullptr ||
+        underlying->get(host_.c_host(), setup.id.c_str(), rotations.data(),
+                        static_cast<uint32_t>(rotations.size()), nullptr) != LIVE_OK) {
+      return;
+    }
+    Simulation& sim = simulation();
+    for (size_t i = 0; i < setup.bones.size(); ++i) {
+      const live_quat& q = rotations[i];
+      if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w))
+        sim.drive(setup.bones[i]).target = to_dquat(q);
+    }
   }
 
   // Gives the task's bones to the simulation, at the previous frame's pose.
@@ -242,6 +285,7 @@ class DynamicsMcm final : public live::sdk::Mcm {
     }
     read_previous_pose();
     for (DynamicsTask* task : tasks_) {
+      if (task->holding()) follow_underlying(*task);
       if (task->holding() && task->push_due(context.time)) {
         sim.push(task->setup().push_bone, task->setup().push);
         task->set_pushed();
@@ -286,6 +330,13 @@ class DynamicsMcm final : public live::sdk::Mcm {
     }
     bone = static_cast<uint32_t>(found);
     return "";
+  }
+
+  const live_host_underlying_pose* underlying_extension() const {
+    const live_host* host = host_.c_host();
+    if (host == nullptr || host->get_extension == nullptr) return nullptr;
+    return static_cast<const live_host_underlying_pose*>(
+        host->get_extension(host, LIVE_HOST_UNDERLYING_POSE_ID));
   }
 
   const live_host_character* character_extension() const {

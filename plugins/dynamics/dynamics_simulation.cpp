@@ -11,7 +11,6 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <BulletDynamics/Featherstone/btMultiBodySphericalJointMotor.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +31,10 @@ constexpr double kStiffnessCap = 0.25;
 // The base's acceleration is a finite difference of the kinematic pose: a pose that jumps would
 // give a spike that no body could take, so it is bounded (20 g).
 constexpr double kMaxBaseAcceleration = 200.0;
+// The dampers' conjugate gradient (Simulation::damp()): at most this many steps, fewer once the
+// residual's (preconditioned) square norm is this fraction of the first.
+constexpr int kDampingIterations = 8;
+constexpr double kDampingTolerance = 1e-6;
 
 btVector3 bt(const glm::dvec3& v) {
   return btVector3(v.x, v.y, v.z);
@@ -182,19 +185,28 @@ struct Simulation::Island {
   std::unique_ptr<btMultiBody> body;
   std::vector<uint32_t> link_bone;   // per link
   std::vector<uint8_t> link_active;  // per link: a spherical joint (1) or a fixed kinematic one (0)
-  std::vector<glm::dvec3> stiffness_cap, limit_stiffness, stop_damping;  // per link and axis
+  // Per link and axis: the inertia its joint turns (see set_active()), and what it bounds.
+  std::vector<glm::dvec3> joint_inertia, stiffness_cap, limit_stiffness, stop_damping;
   std::vector<std::unique_ptr<btCollisionShape>> child_shapes;
   std::vector<std::unique_ptr<btCompoundShape>> shapes;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;       // links, then the base
-  std::vector<std::unique_ptr<btMultiBodySphericalJointMotor>> dampers;  // per link, or null
-  mutable std::vector<btVector3> scratch_omega, scratch_velocity;        // for energy()
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // links, then the base
+  mutable std::vector<btVector3> scratch_omega, scratch_velocity;   // for energy()
+  // The dampers' implicit solve (Simulation::damp()), per degree of freedom: the damping (with
+  // the springs' h K) and its root, the preconditioner, the joint velocity, the conjugate
+  // gradient's vectors; `force` and `response` hold a generalised force and M^-1 of it (6 + dofs,
+  // the base's first). Sized when the island is built: a substep allocates nothing.
+  std::vector<double> damping, root_damping, preconditioner, velocity, solution, residual,
+      direction, product, preconditioned, torque;
+  btAlignedObjectArray<btScalar> force, response, scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  std::vector<btVector3> link_force;  // per link: the force given this substep, world axes
+  btVector3 base_force{0, 0, 0};      // a floating base's
   bool in_world = false;
   bool failed = false;
 
   void remove() {
     if (!in_world) return;
-    for (auto& damper : dampers)
-      if (damper) world->removeMultiBodyConstraint(damper.get());
     for (auto& collider : colliders)
       world->removeCollisionObject(collider.get());
     world->removeMultiBody(body.get());
@@ -380,6 +392,7 @@ void Simulation::set_active(std::span<const uint8_t> active, const KinematicPose
             bone_inertia(parent) + parent.mass * (glm::dvec3(glm::dot(e, e)) - e * e);
         about_joint = about_joint * parent_about / (about_joint + parent_about);
       }
+      island->joint_inertia.push_back(about_joint);
       island->stiffness_cap.push_back(kStiffnessCap * about_joint / (h * h));
       island->limit_stiffness.push_back(kStiffnessCap * about_joint / (h * h));
       island->stop_damping.push_back(about_joint / h);
@@ -422,7 +435,7 @@ void Simulation::set_active(std::span<const uint8_t> active, const KinematicPose
       mb.setJointVelMultiDof(i, velocity);
     }
     world.addMultiBody(&mb, kBodyGroup, kGroundGroup);
-    // Colliders: the motors act only on links that have one (their island ids come from them).
+    // Colliders: each link and a floating base touch the ground through one.
     auto add_collider = [&](int link, uint32_t b) {
       const BoneBody& bone = body_.bones[b];
       std::unique_ptr<btCollisionShape> child;
@@ -452,22 +465,29 @@ void Simulation::set_active(std::span<const uint8_t> active, const KinematicPose
     for (int i = 0; i < links; ++i)
       add_collider(i, island->link_bone[i]);
     if (floating) add_collider(-1, island->root);
-    for (int i = 0; i < links; ++i) {
-      if (!island->link_active[i]) {
-        island->dampers.push_back(nullptr);
-        continue;
-      }
-      auto damper = std::make_unique<btMultiBodySphericalJointMotor>(&mb, i, 1.0);
-      damper->setPositionTargetMultiDof(btQuaternion(0, 0, 0, 1), btVector3(0, 0, 0));
-      damper->setMaxAppliedImpulseMultiDof(btVector3(0, 0, 0));
-      world.addMultiBodyConstraint(damper.get());
-      island->dampers.push_back(std::move(damper));
-    }
+    const size_t dofs = static_cast<size_t>(mb.getNumDofs());
+    for (std::vector<double>* v :
+         {&island->damping, &island->root_damping, &island->preconditioner, &island->velocity,
+          &island->solution, &island->residual, &island->direction, &island->product,
+          &island->preconditioned, &island->torque})
+      v->assign(dofs, 0.0);
+    island->link_force.assign(links, btVector3(0, 0, 0));
+    island->force.resize(static_cast<int>(6 + dofs), 0.0);
+    island->response.resize(static_cast<int>(6 + dofs), 0.0);
+    // The largest sizes Bullet gives its scratch space, so that a substep never allocates.
+    island->scratch_r.resize(static_cast<int>(2 * dofs + 7), 0.0);
+    island->scratch_v.resize(8 * links + 6, btVector3(0, 0, 0));
+    island->scratch_m.resize(4 * links + 4, btMatrix3x3::getIdentity());
     island->in_world = true;
     island->scratch_omega.assign(links + 1, btVector3(0, 0, 0));
     island->scratch_velocity.assign(links + 1, btVector3(0, 0, 0));
     mb.forwardKinematics(world_->scratch_rotations, world_->scratch_origins);
     mb.updateCollisionObjectWorldTransforms(world_->scratch_rotations, world_->scratch_origins);
+    // The articulated inertias that damp() uses are Bullet's from its last forward dynamics; a
+    // pass of no time computes them for the first substep without moving anything.
+    mb.clearForcesAndTorques();
+    mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(
+        0.0, island->scratch_r, island->scratch_v, island->scratch_m, false, false, false);
     islands_.push_back(std::move(island));
   }
 }
@@ -502,7 +522,8 @@ void Simulation::substep() {
         island->base_bone >= 0 ? joint_acceleration_[island->base_bone] : glm::dvec3(0.0);
     if (island->base_bone < 0) {
       const uint32_t b = island->root;
-      mb.addBaseForce(bt(body_.bones[b].mass * drives_[b].gravity + pending_impulse_[b] / h));
+      island->base_force = bt(body_.bones[b].mass * drives_[b].gravity + pending_impulse_[b] / h);
+      mb.addBaseForce(island->base_force);
       pending_impulse_[b] = glm::dvec3(0.0);
     }
     for (size_t k = 0; k < island->link_bone.size(); ++k) {
@@ -510,8 +531,9 @@ void Simulation::substep() {
       const uint32_t b = island->link_bone[k];
       const BoneBody& bone = body_.bones[b];
       const BoneDrive& drive = island->link_active[k] ? drives_[b] : root_drive;
-      mb.addLinkForce(
-          i, bt(bone.mass * (drive.gravity - base_acceleration) + pending_impulse_[b] / h));
+      island->link_force[k] =
+          bt(bone.mass * (drive.gravity - base_acceleration) + pending_impulse_[b] / h);
+      mb.addLinkForce(i, island->link_force[k]);
       pending_impulse_[b] = glm::dvec3(0.0);
       if (!island->link_active[k]) continue;
       const btScalar* qp = mb.getJointPosMultiDof(i);
@@ -524,24 +546,135 @@ void Simulation::substep() {
           glm::min(glm::dvec3(bone_stiffness(b)), island->stiffness_cap[k]);
       glm::dvec3 torque = stiffness * rotation_vector(glm::conjugate(q) * target);
       glm::dvec3 damping(bone.damping * drive.damping_scale);
-      // The limit: a stiff spring back inside it, and the joint stopped while it is outside.
+      glm::dvec3 spring = stiffness;
+      // The limit: a stiff spring back inside it, critically damped while the joint is outside.
       const glm::dquat allowed = live::ik::clamp_to_limit(bone.limit, q);
       const glm::dvec3 over = rotation_vector(glm::conjugate(q) * allowed);
       if (glm::dot(over, over) > 1e-18) {
         torque += island->limit_stiffness[k] * over;
         damping += island->stop_damping[k];
+        spring += island->limit_stiffness[k];
       }
-      const glm::dvec3 cap = damping * glm::abs(w) * h;
-      island->dampers[k]->setMaxAppliedImpulseMultiDof(bt(cap));
-      // A joint at rest needs no damper: a zero impulse takes its rows out of the solver.
-      island->dampers[k]->setMaxAppliedImpulse(std::max({cap.x, cap.y, cap.z}) > 1e-12 ? 1.0 : 0.0);
-      const double t[3] = {torque.x, torque.y, torque.z};
-      mb.addJointTorqueMultiDof(i, t);
+      // The springs are stiff for the step too: their pull over the substep, -K h w', is taken
+      // with the dampers at the end velocity (see damp()), so a stiff arm cannot overshoot.
+      damping += h * spring;
+      const size_t dof = static_cast<size_t>(mb.getLink(i).m_dofOffset);
+      for (int a = 0; a < 3; ++a) {
+        island->damping[dof + a] = damping[a];
+        island->velocity[dof + a] = w[a];
+        island->preconditioner[dof + a] =
+            1.0 / (1.0 + damping[a] * h / island->joint_inertia[k][a]);
+        island->torque[dof + a] = torque[a];
+      }
+    }
+    // The dampers' torques add to the springs'. Bullet's addJointTorqueMultiDof(link, array)
+    // replaces the joint's torque rather than adding to it: one call per joint, with the sum.
+    damp(*island, h);
+    for (size_t k = 0; k < island->link_bone.size(); ++k) {
+      if (!island->link_active[k]) continue;
+      const int i = static_cast<int>(k);
+      mb.addJointTorqueMultiDof(i, &island->torque[static_cast<size_t>(mb.getLink(i).m_dofOffset)]);
     }
   }
   world_->world.stepSimulation(h, 0, h);
   for (const auto& island : islands_)
     if (!island->failed) check_island(*island);
+}
+
+void Simulation::damp(Island& island, double h) {
+  // The dampers, implicit and coupled: the torques tau = -C w' of the damping C (diagonal, per
+  // joint axis, with h K of the springs K added: "stable PD") at the end velocity of the substep
+  // w' = w + h M^-1 (springs + tau), for the whole body at once, so a damper much stiffer than its
+  // joint's inertia allows at this step (the hand's 3.9 N m s/rad on a twist inertia of
+  // 0.0003 kg m^2 is 50 times that at 240 Hz) stops the joint instead of reversing it, and the
+  // joints of a chain do not throw each other (a stiff shoulder whipping a light hand). With
+  // tau = S z, S = C^1/2, it is (1 + h S M^-1 S) z = -S w'': symmetric positive definite, solved
+  // by a few conjugate gradient steps (preconditioned by each joint's own inertia), each one
+  // product with M^-1 that Bullet computes in O(links) from the inertias of its last forward
+  // dynamics. Gravity and the contacts are left out of w' (the contacts come after, in the
+  // solver). This replaces a motor constraint per joint, whose three solver rows cost one such
+  // product each, plus the solver's sweeps.
+  btMultiBody& mb = *island.body;
+  const size_t n = island.damping.size();
+  std::vector<double>& x = island.solution;
+  std::vector<double>& r = island.residual;
+  std::vector<double>& p = island.direction;
+  std::vector<double>& ap = island.product;
+  std::vector<double>& z = island.preconditioned;
+  // The velocity the springs and the forces on the links (gravity, pushes) would give at the end
+  // of the substep: the forces as generalised forces (on each joint, the moment about it of the
+  // forces on the links it carries, in its link's axes), so that a body held still by its springs
+  // against gravity feels no damping.
+  for (int d = 0; d < 6; ++d)
+    island.force[d] = 0.0;
+  for (size_t d = 0; d < n; ++d)
+    island.force[static_cast<int>(6 + d)] = island.torque[d];
+  const bool floating = island.base_bone < 0;
+  btVector3 base_torque(0, 0, 0), base_force = floating ? island.base_force : btVector3(0, 0, 0);
+  for (int j = 0; j < mb.getNumLinks(); ++j) {
+    const btVector3& f = island.link_force[static_cast<size_t>(j)];
+    const btVector3 at = mb.getLink(j).m_collider->getWorldTransform().getOrigin();
+    for (int i = j; i >= 0; i = mb.getParent(i)) {
+      const btMultibodyLink& link = mb.getLink(i);
+      if (link.m_dofCount == 0) continue;
+      const btTransform& frame = link.m_collider->getWorldTransform();
+      const btVector3 pivot = frame.getOrigin() - frame.getBasis() * link.m_dVector;
+      const btVector3 moment = frame.getBasis().transpose() * (at - pivot).cross(f);
+      for (int a = 0; a < 3; ++a)
+        island.force[6 + link.m_dofOffset + a] += moment[a];
+    }
+    if (floating) {
+      base_torque += (at - mb.getBasePos()).cross(f);
+      base_force += f;
+    }
+  }
+  for (int a = 0; floating && a < 3; ++a) {
+    island.force[a] = base_torque[a];
+    island.force[3 + a] = base_force[a];
+  }
+  mb.calcAccelerationDeltasMultiDof(&island.force[0], &island.response[0], island.scratch_r,
+                                    island.scratch_v);
+  double rz = 0.0, first = 0.0;
+  for (size_t d = 0; d < n; ++d) {
+    island.root_damping[d] = std::sqrt(island.damping[d]);
+    x[d] = 0.0;
+    r[d] = -island.root_damping[d] *
+           (island.velocity[d] + h * island.response[static_cast<int>(6 + d)]);
+    z[d] = island.preconditioner[d] * r[d];
+    p[d] = z[d];
+    rz += r[d] * z[d];
+  }
+  first = rz;
+  for (int iteration = 0;
+       iteration < kDampingIterations && rz > kDampingTolerance * first && rz > 1e-30;
+       ++iteration) {
+    for (int d = 0; d < 6; ++d)
+      island.force[d] = 0.0;
+    for (size_t d = 0; d < n; ++d)
+      island.force[static_cast<int>(6 + d)] = island.root_damping[d] * p[d];
+    mb.calcAccelerationDeltasMultiDof(&island.force[0], &island.response[0], island.scratch_r,
+                                      island.scratch_v);
+    double pap = 0.0;
+    for (size_t d = 0; d < n; ++d) {
+      ap[d] = p[d] + h * island.root_damping[d] * island.response[static_cast<int>(6 + d)];
+      pap += p[d] * ap[d];
+    }
+    if (!(pap > 0.0)) break;
+    const double alpha = rz / pap;
+    double next = 0.0;
+    for (size_t d = 0; d < n; ++d) {
+      x[d] += alpha * p[d];
+      r[d] -= alpha * ap[d];
+      z[d] = island.preconditioner[d] * r[d];
+      next += r[d] * z[d];
+    }
+    const double beta = next / rz;
+    rz = next;
+    for (size_t d = 0; d < n; ++d)
+      p[d] = z[d] + beta * p[d];
+  }
+  for (size_t d = 0; d < n; ++d)
+    island.torque[d] += island.root_damping[d] * x[d];
 }
 
 void Simulation::check_island(Island& island) {

@@ -16,14 +16,16 @@
 //     so its mass hangs where it is drawn.
 //
 // Muscles are springs towards a target local rotation with the character's stiffness (N m / rad)
-// and damping (N m s / rad), each scaled per bone (BoneDrive). The spring is a joint torque; the
-// damping is a btMultiBodySphericalJointMotor driving the joint's velocity to zero whose impulse is
-// capped at damping * |velocity| * step on each axis: that is the viscous damper's impulse, except
-// that it can only stop the joint, never reverse it, so it stays stable however light the bone
-// (an explicit damping torque of the humanoid's hand, 3.9 N m s/rad on a twist inertia of
-// 0.0003 kg m^2, would not). Joint limits are a stiff one-sided spring outside the limit, where the
-// motor stops the joint. Stiffnesses are capped so that no joint's own oscillation is faster than
-// the substep can follow.
+// and damping (N m s / rad), each scaled per bone (BoneDrive). Both are joint torques. The spring
+// is explicit; the damper is implicit and coupled over the whole body ("stable PD"): the torques
+// -(C + h K) w' with w' the joint velocities at the end of the substep, solved for by a few
+// conjugate gradient steps on Bullet's own articulated inertia, so it can only slow a joint, never
+// reverse it, however light the bone (an explicit damping torque of the humanoid's hand,
+// 3.9 N m s/rad on a twist inertia of 0.0003 kg m^2, would not be stable), a stiff joint does not
+// throw its light children, and it costs the constraint solver nothing: it only sees the ground
+// contacts. Joint limits are a stiff one-sided spring outside the limit, critically damped
+// there. Stiffnesses are capped so that no joint's own oscillation is faster than the substep can
+// follow.
 //
 // Everything runs at a fixed substep (SimulationSettings::substep_rate) whatever the frame rate,
 // single-threaded, so the same inputs give the same output bit for bit. A body that blows up (a
@@ -163,6 +165,7 @@ class Simulation {
   void place_bases(double s);
   void substep();
   void check_island(Island& island);
+  void damp(Island& island, double h);
   double bone_stiffness(uint32_t bone) const;
 
   CharacterBody body_;

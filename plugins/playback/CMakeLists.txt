@@ -5,6 +5,10 @@ add_library(live_playback_player STATIC playback_player.cpp)
 target_include_directories(live_playback_player PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(live_playback_player PUBLIC LiveSDK::sdk glm::glm)
 target_compile_features(live_playback_player PUBLIC cxx_std_20)
+# The batched sampler's loops vectorise only when the square root need not set errno (it never
+# takes a negative argument) and the selects need not keep floating-point exception flags (nothing
+# reads them); neither changes a result.
+target_compile_options(live_playback_player PRIVATE -fno-math-errno -fno-trapping-math)
 # Linked into a shared module, so position independent, and hidden like the module's own code.
 set_target_properties(live_playback_player PROPERTIES
   POSITION_INDEPENDENT_CODE ON

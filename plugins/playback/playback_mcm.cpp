@@ -147,8 +147,6 @@ class PlaybackMcm final : public live::sdk::Mcm {
 
   live_status validate(const live_task_info&, const live::sdk::Params& params,
                        live::sdk::Error& error) override {
-    live_clip_view clip{};
-    if (live_status refused = find_clip(params, clip, error)) return refused;
     if (params.number("speed") == 0.0) {
       return error.invalid_parameter("speed",
                                      "expected a speed other than 0 (negative plays "
@@ -161,7 +159,10 @@ class PlaybackMcm final : public live::sdk::Mcm {
           "heading_object",
           "expected an object of the scene (" + object_names() + "), found " + quoted(object));
     }
-    return LIVE_OK;
+    // Last: a clip that an earlier task of the run records is not in the library yet, and the
+    // host accepts a refusal of this parameter alone for it (LIVE_PARAM_HINT_NEW_CLIP).
+    live_clip_view clip{};
+    return find_clip(params, clip, error);
   }
 
   std::unique_ptr<live::sdk::Task> start(const live_task_info& task,

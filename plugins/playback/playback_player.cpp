@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <set>
 
 namespace live::playback {
@@ -71,6 +72,118 @@ inline bool locate(const live_track_view& track, float time, TrackCursor& cursor
   const bool moved = i != cursor.interval;
   cursor.interval = i;
   return moved;
+}
+
+// sin(x) / x for x in [0, pi/2], the series of small_sine() divided by x: the batch's slerp
+// weight sin(s a) / sin(a) is s sine_ratio(s a) / sine_ratio(a), which at a = 0 is the lerp's s,
+// so no branch is needed for tiny angles.
+inline float sine_ratio(float x) {
+  const float x2 = x * x;
+  return 1.0f +
+         x2 * (-1.0f / 6.0f +
+               x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f +
+                                           x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f)))));
+}
+
+// acos(c) for c in [0, 1]: sqrt(1 - c) times a polynomial (Abramowitz and Stegun 4.4.46),
+// within 2e-8 rad. Near c = 1 the float 1 - c is coarse, but there the slerp weights hardly
+// depend on the angle (their ratio is that of the lerp to within angle^2 / 6).
+inline float unit_acos(float c) {
+  const float p =
+      1.5707963050f +
+      c * (-0.2145988016f +
+           c * (0.0889789874f +
+                c * (-0.0501743046f +
+                     c * (0.0308918810f +
+                          c * (-0.0170881256f + c * (0.0066700901f + c * -0.0012624911f))))));
+  return std::sqrt(1.0f - c) * p;
+}
+
+// A group's reloaded keys: each b turned onto its a's side of the 4-sphere (the shortest arc),
+// and the angle between them. Straight-line code over arrays, so that it vectorises (the
+// pointers are parameters because GCC only trusts __restrict there; the library is built with
+// -fno-math-errno -fno-trapping-math so that the square root and the selects vectorise).
+void align_lanes(const LaneKey* __restrict a, LaneKey* __restrict b, float* __restrict angle,
+                 uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const float d = a[i].x * b[i].x + a[i].y * b[i].y + a[i].z * b[i].z + a[i].w * b[i].w;
+    const float sign = d < 0.0f ? -1.0f : 1.0f;
+    b[i].x *= sign;
+    b[i].y *= sign;
+    b[i].z *= sign;
+    b[i].w *= sign;
+    const float norms = (a[i].x * a[i].x + a[i].y * a[i].y + a[i].z * a[i].z + a[i].w * a[i].w) *
+                        (b[i].x * b[i].x + b[i].y * b[i].y + b[i].z * b[i].z + b[i].w * b[i].w);
+    // Keys of zero length give no direction: take them as equal (the result is then the
+    // identity, as normalized() makes it).
+    const bool usable = norms > 1e-30f;
+    const float cosine = d * sign / std::sqrt(usable ? norms : 1.0f);
+    const float clamped = cosine < 1.0f ? cosine : 1.0f;
+    angle[i] = unit_acos(usable ? clamped : 1.0f);
+  }
+}
+
+// A group's reloaded keys, with their interval's angles read from the table: b turned onto a's
+// side where the angle's sign says so.
+void apply_angles(const float* __restrict row, LaneKey* __restrict b, float* __restrict angle,
+                  uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const float sign = std::copysign(1.0f, row[i]);
+    b[i].x *= sign;
+    b[i].y *= sign;
+    b[i].z *= sign;
+    b[i].w *= sign;
+    angle[i] = std::fabs(row[i]);
+  }
+}
+
+// A group's reloaded keys made unit (a key of zero length becomes the identity), for the
+// groups whose tracks have keys that are not unit to float rounding.
+void normalize_keys(LaneKey* __restrict a, LaneKey* __restrict b, uint32_t count) {
+  for (uint32_t i = 0; i < 2 * count; ++i) {
+    LaneKey& k = i < count ? a[i] : b[i - count];
+    const float length_squared = k.x * k.x + k.y * k.y + k.z * k.z + k.w * k.w;
+    const bool usable = length_squared > 1e-24f;
+    const float inverse = 1.0f / std::sqrt(usable ? length_squared : 1.0f);
+    const float x = k.x * inverse, y = k.y * inverse, z = k.z * inverse, w = k.w * inverse;
+    k.x = usable ? x : 0.0f;
+    k.y = usable ? y : 0.0f;
+    k.z = usable ? z : 0.0f;
+    k.w = usable ? w : 1.0f;
+  }
+}
+
+// Each lane's 1 / sine_ratio(angle): with it the slerp weights below are the slerp's own, so that
+// the result of unit keys is unit without a square root per frame.
+void key_scales(const float* __restrict angle, float* __restrict scale, uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i)
+    scale[i] = 1.0f / sine_ratio(angle[i]);
+}
+
+// Whether every key of a rotation track is unit to float rounding (|q|^2 within 1e-6 of 1).
+bool unit_keys(const live_track_view& track) {
+  for (uint32_t k = 0; k < track.key_count; ++k) {
+    const float* q = track.values + 4 * k;
+    const float length_squared = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    if (!(std::fabs(length_squared - 1.0f) <= 1e-6f)) return false;
+  }
+  return true;
+}
+
+// The slerps of a group's lanes at s, sin((1 - s) a) / sin(a) and sin(s a) / sin(a) times the
+// unit keys: straight-line float code over arrays, which the compiler runs four lanes at a time.
+void slerp_lanes(const LaneKey* __restrict a, const LaneKey* __restrict b,
+                 const float* __restrict angle, const float* __restrict scale, float s,
+                 glm::quat* __restrict out, uint32_t count) {
+  const float r = 1.0f - s;
+  for (uint32_t i = 0; i < count; ++i) {
+    const float ca = r * sine_ratio(r * angle[i]) * scale[i];
+    const float cb = s * sine_ratio(s * angle[i]) * scale[i];
+    out[i].x = ca * a[i].x + cb * b[i].x;
+    out[i].y = ca * a[i].y + cb * b[i].y;
+    out[i].z = ca * a[i].z + cb * b[i].z;
+    out[i].w = ca * a[i].w + cb * b[i].w;
+  }
 }
 
 template <int N>
@@ -224,6 +337,81 @@ ClipPlayer::ClipPlayer(const PlayerSettings& settings)
   }
   scratch_.resize(bone_count_);
 
+  // The batch: every LINEAR rotation track of two keys or more (fewer is a constant), grouped
+  // by key times, each group's lanes together.
+  std::vector<std::vector<uint32_t>> grouped;  // bindings, per group
+  std::vector<const live_track_view*> group_tracks;
+  size_t batched = 0;
+  for (uint32_t i = 0; i < bone_count_; ++i) {
+    Binding& binding = bindings_[i];
+    const live_track_view* track = binding.track;
+    binding.batched = track != nullptr && track->interpolation == LIVE_INTERPOLATION_LINEAR &&
+                      track->key_count >= 2;
+    if (!binding.batched) {
+      unbatched_.push_back(i);
+      continue;
+    }
+    ++batched;
+    size_t g = 0;
+    for (; g < group_tracks.size(); ++g) {
+      const live_track_view& other = *group_tracks[g];
+      if (other.key_count == track->key_count &&
+          std::equal(track->times, track->times + track->key_count, other.times))
+        break;
+    }
+    if (g == group_tracks.size()) {
+      group_tracks.push_back(track);
+      grouped.emplace_back();
+    }
+    grouped[g].push_back(i);
+  }
+  lanes_.resize(batched);
+  scattered_.resize(batched);
+  uint32_t lane = 0;
+  for (size_t g = 0; g < grouped.size(); ++g) {
+    Group group;
+    group.begin = lane;
+    group.track = group_tracks[g];
+    group.unit_keys = true;
+    for (uint32_t i : grouped[g]) {
+      group.unit_keys = group.unit_keys && unit_keys(*bindings_[i].track);
+      lanes_.binding[lane] = i;
+      lanes_.values[lane] = bindings_[i].track->values;
+      ++lane;
+    }
+    group.end = lane;
+    const size_t table =
+        static_cast<size_t>(group.track->key_count - 1) * (group.end - group.begin);
+    if (lanes_.angles.size() + table <= kAngleTableLimit) {
+      group.angles = static_cast<uint32_t>(lanes_.angles.size());
+      lanes_.angles.resize(lanes_.angles.size() + table);
+    }
+    const uint32_t first = lanes_.binding[group.begin];
+    if (lanes_.binding[group.end - 1] - first == group.end - 1 - group.begin)
+      group.first_binding = first;  // bindings ascend, so they are consecutive
+    lanes_.groups.push_back(group);
+  }
+
+  // The groups' interval angles, by the same arithmetic as refresh_group() would use, the
+  // sign telling whether the end key is negated.
+  for (const Group& group : lanes_.groups) {
+    if (group.angles == UINT32_MAX) continue;
+    const uint32_t count = group.end - group.begin;
+    for (uint32_t k = 0; k + 1 < group.track->key_count; ++k) {
+      load_keys(group, k, k + 1);
+      float* row = lanes_.angles.data() + group.angles + k * count;
+      align_lanes(lanes_.a.data() + group.begin, lanes_.b.data() + group.begin, row, count);
+      for (uint32_t j = 0; j < count; ++j) {
+        const Key& b = lanes_.b[group.begin + j];
+        const float* raw = lanes_.values[group.begin + j] + 4 * (k + 1);
+        // b differs from the stored key exactly when align_lanes() negated it (a zero key
+        // aside, which is the same negated or not).
+        const bool negated = b.x != raw[0] || b.y != raw[1] || b.z != raw[2] || b.w != raw[3];
+        row[j] = negated ? -row[j] : row[j];
+      }
+    }
+  }
+
   // One frame interval: the clip's rate, else the spacing of its densest track.
   if (clip.frame_rate > 0.0f) {
     h_ = 1.0f / clip.frame_rate;
@@ -288,7 +476,97 @@ Phase ClipPlayer::phase(double clip_time) const {
   return p;
 }
 
+void ClipPlayer::Lanes::resize(size_t count) {
+  binding.resize(count);
+  values.resize(count);
+  a.assign(count, Key{0.0f, 0.0f, 0.0f, 1.0f});
+  b.assign(count, Key{0.0f, 0.0f, 0.0f, 1.0f});
+  angle.assign(count, 0.0f);
+  scale.assign(count, 1.0f);
+}
+
+void ClipPlayer::refresh_group(Group& group, float time) {
+  const live_track_view& track = *group.track;
+  const float* times = track.times;
+  const uint32_t n = track.key_count;
+  constexpr float kInfinity = HUGE_VALF;
+  // The same cases as sample_rotation(): the first key up to and at its time, the last from its
+  // time on, else the interval holding the time.
+  uint32_t k0, k1;
+  if (!(time > times[0])) {
+    k0 = k1 = 0;
+    group.lo = -kInfinity;
+    group.hi = std::nextafter(times[0], kInfinity);
+    group.t0 = group.inverse_dt = 0.0f;
+  } else if (time >= times[n - 1]) {
+    k0 = k1 = n - 1;
+    group.lo = times[n - 1];
+    group.hi = kInfinity;
+    group.t0 = group.inverse_dt = 0.0f;
+  } else {
+    locate(track, time, group.cursor);
+    k0 = group.cursor.interval;
+    k1 = k0 + 1;
+    group.t0 = times[k0];
+    group.inverse_dt = 1.0f / (times[k1] - times[k0]);
+    group.lo = k0 == 0 ? std::nextafter(times[0], kInfinity) : times[k0];
+    group.hi = times[k1];
+  }
+  load_keys(group, k0, k1);
+  const uint32_t begin = group.begin, count = group.end - group.begin;
+  if (group.angles != UINT32_MAX && k1 == k0 + 1) {
+    apply_angles(lanes_.angles.data() + group.angles + k0 * count, lanes_.b.data() + begin,
+                 lanes_.angle.data() + begin, count);
+  } else {
+    align_lanes(lanes_.a.data() + begin, lanes_.b.data() + begin, lanes_.angle.data() + begin,
+                count);
+  }
+  if (!group.unit_keys) normalize_keys(lanes_.a.data() + begin, lanes_.b.data() + begin, count);
+  key_scales(lanes_.angle.data() + begin, lanes_.scale.data() + begin, count);
+}
+
+void ClipPlayer::load_keys(const Group& group, uint32_t k0, uint32_t k1) {
+  Key* a = lanes_.a.data();
+  Key* b = lanes_.b.data();
+  const float* const* values = lanes_.values.data();
+  for (uint32_t j = group.begin; j < group.end; ++j) {
+    std::memcpy(&a[j], values[j] + 4 * k0, sizeof(Key));
+    std::memcpy(&b[j], values[j] + 4 * k1, sizeof(Key));
+  }
+}
+
+void ClipPlayer::sample_lanes(float time, glm::quat* rotations) {
+  for (Group& group : lanes_.groups) {
+    // Written so that a NaN time reloads (and clamps to the first key) like sample_rotation().
+    if (!(group.lo <= time && time < group.hi)) refresh_group(group, time);
+    const uint32_t b = group.begin;
+    const float s = (time - group.t0) * group.inverse_dt;
+    glm::quat* out =
+        group.first_binding != UINT32_MAX ? rotations + group.first_binding : scattered_.data();
+    slerp_lanes(lanes_.a.data() + b, lanes_.b.data() + b, lanes_.angle.data() + b,
+                lanes_.scale.data() + b, s, out, group.end - b);
+    if (group.first_binding != UINT32_MAX) continue;
+    for (uint32_t j = b; j < group.end; ++j)
+      rotations[lanes_.binding[j]] = scattered_[j - b];
+  }
+}
+
 void ClipPlayer::sample(double clip_time, glm::quat* rotations) {
+  const Phase p = phase(clip_time);
+  if (p.closing >= 0.0f) {
+    sample_per_bone(clip_time, rotations);
+    return;
+  }
+  for (uint32_t i : unbatched_) {
+    Binding& binding = bindings_[i];
+    rotations[i] = binding.track == nullptr
+                       ? binding.rest
+                       : sample_rotation(*binding.track, p.time, binding.cursor);
+  }
+  sample_lanes(p.time, rotations);
+}
+
+void ClipPlayer::sample_per_bone(double clip_time, glm::quat* rotations) {
   const Phase p = phase(clip_time);
   for (uint32_t i = 0; i < bone_count_; ++i) {
     Binding& binding = bindings_[i];

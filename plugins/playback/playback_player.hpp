@@ -24,6 +24,13 @@
 // Cost. Each track keeps a cursor on its current key interval, so forward playback finds keys in
 // amortised constant time (a few steps forward; a binary search after a jump or a wrap), and the
 // interval's slerp angle is computed once when the cursor enters it. sample() allocates nothing.
+// The LINEAR rotation tracks (nearly every track of a real clip) are sampled in a batch: tracks
+// with the same key times share one cursor; the player keeps each track's current interval in
+// arrays (its two keys, the end one on the shortest arc, and the slerp angle, taken from a table
+// of the intervals' angles made when the player is), reloads them only when the group's time
+// leaves the interval, and runs one branch-free loop over all the tracks that the compiler
+// vectorises; the other tracks go through sample_rotation() one by one. Both give the same
+// rotations to within 1e-6 rad: sample_per_bone() is the one-by-one path, kept as the reference.
 #ifndef LIVE_PLUGINS_PLAYBACK_PLAYBACK_PLAYER_HPP
 #define LIVE_PLUGINS_PLAYBACK_PLAYBACK_PLAYER_HPP
 
@@ -80,6 +87,11 @@ struct Phase {
   float closing = -1.0f;  // in [0, 1) inside the closing interval of an open cycle, else < 0
 };
 
+// A rotation key of the batched sampler, as a track stores it.
+struct LaneKey {
+  float x, y, z, w;
+};
+
 class ClipPlayer {
  public:
   // Binds the clip's tracks to the task's bones (a rotation track per bone; the root's
@@ -105,6 +117,10 @@ class ClipPlayer {
   // The clip's pose of the task's bones at an unwrapped clip time: `rotations[i]` for bones[i]
   // (the rest rotation where the clip has no rotation track). No allocation.
   void sample(double clip_time, glm::quat* rotations);
+  // The same through sample_rotation() on every bone (no batch): the reference of sample().
+  void sample_per_bone(double clip_time, glm::quat* rotations);
+  // How many of the task's bones sample() runs in its batch (their tracks are LINEAR).
+  uint32_t batched_count() const { return static_cast<uint32_t>(lanes_.binding.size()); }
 
   // The root's translation track in the clip, continued across cycles: within a cycle the track
   // (and the closing interval's lerp), plus the per-cycle horizontal displacement for every
@@ -129,7 +145,50 @@ class ClipPlayer {
     glm::quat first{1.0f, 0.0f, 0.0f, 0.0f};
     glm::quat last{1.0f, 0.0f, 0.0f, 0.0f};
     TrackCursor cursor;
+    bool batched = false;  // sampled by the batch (lanes_), not by sample_rotation()
   };
+
+  // The batch, one entry (lane) per LINEAR rotation track of at least two keys, in arrays over
+  // which the sampling loop runs four tracks at a time. Tracks with the same key times
+  // (all of them in a BVH clip, most in a glTF one) form a group, whose lanes are contiguous and
+  // share one cursor: the group finds its key interval once per frame, and reloads its lanes'
+  // keys only when the interval changes (the angles of a group's intervals are computed once,
+  // when the player is made, if they take at most kAngleTableLimit floats). Lane j holds the
+  // interval's keys made unit, a and b (turned onto a's side), and the slerp angle between
+  // them; the rotation is the slerp from a to b at the group's s = (time - t0) * inverse_dt. Before
+  // the first key and after the last, a = b = that key and inverse_dt = 0. A group's keys hold
+  // while lo <= time < hi.
+  struct Group {
+    uint32_t begin = 0, end = 0;  // its lanes
+    // The task bone of its first lane when its lanes' bones are consecutive (the rotations are
+    // then written straight into place), else UINT32_MAX (they are scattered).
+    uint32_t first_binding = UINT32_MAX;
+    const live_track_view* track = nullptr;  // one of its tracks: they share the times
+    TrackCursor cursor;                      // only its interval is used
+    float lo = 1.0f, hi = 0.0f;              // an empty range: loaded on the first sample
+    float t0 = 0.0f, inverse_dt = 0.0f;
+    // Where its intervals' angles start in Lanes::angles ([interval][lane], negative when the
+    // interval's end key is to be negated onto the shortest arc), or UINT32_MAX when they are
+    // computed as the group reaches each interval.
+    uint32_t angles = UINT32_MAX;
+    bool unit_keys = false;  // every key of its tracks is unit already: none is normalised
+  };
+  using Key = LaneKey;
+  struct Lanes {
+    void resize(size_t count);
+    std::vector<uint32_t> binding;     // the binding (task bone) each lane samples
+    std::vector<const float*> values;  // its track's values
+    // Quaternions whole rather than split by component, so that reloading one is two copies
+    // (the loops over them still vectorise, deinterleaving four at a time).
+    std::vector<Key> a, b;
+    std::vector<float> angle;
+    std::vector<float> scale;  // 1 / sine_ratio(angle), see key_scales()
+    std::vector<Group> groups;
+    std::vector<float> angles;  // the groups' interval angles, computed once (see Group)
+  };
+  void load_keys(const Group& group, uint32_t k0, uint32_t k1);
+  void refresh_group(Group& group, float time);
+  void sample_lanes(float time, glm::quat* rotations);
 
   uint32_t bone_count_ = 0;
   bool drives_root_ = false;
@@ -140,6 +199,12 @@ class ClipPlayer {
   double period_ = 0.0;
   bool closed_ = true;
   std::vector<Binding> bindings_;  // [bone_count]
+  Lanes lanes_;
+  // The most interval angles a player keeps (256 KiB): beyond, a long clip's are computed as
+  // playback reaches each interval.
+  static constexpr size_t kAngleTableLimit = 65536;
+  std::vector<uint32_t> unbatched_;   // the bindings sample_rotation() samples, or rest ones
+  std::vector<glm::quat> scattered_;  // a group's rotations before they are scattered
   const live_track_view* root_track_ = nullptr;
   TrackCursor root_cursor_;
   glm::vec3 root_first_{0.0f}, root_last_{0.0f};

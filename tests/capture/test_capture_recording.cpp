@@ -22,6 +22,20 @@ glm::dquat sampled_rotation(const Clip& clip, size_t track, double time) {
   return glm::dquat(q.w, q.x, q.y, q.z);
 }
 
+// A playback task "play" of `clip` on the hips.
+TaskSpec play_task(const PluginRegistry& plugins, const std::string& clip, double start,
+                   double end) {
+  TaskSpec play;
+  play.id = "play";
+  play.mcm = "playback";
+  play.bones = {"Hips"};
+  play.start = start;
+  play.end = end;
+  play.params = ParamSet::defaults(*plugins.find_mcm("playback").descriptor);
+  play.params.find("clip")->text = clip;
+  return play;
+}
+
 TEST_F(CaptureTest, ARecordedClipPlayedBackEqualsTheCapturedMotion) {
   start();
   TaskSpec spec = capture_task("mouse", {"Hips"}, 0, 4, "spacemouse_old_layout.replay");
@@ -54,15 +68,7 @@ TEST_F(CaptureTest, ARecordedClipPlayedBackEqualsTheCapturedMotion) {
   }
 
   // Usable by playback at once: a playback task added now plays it from 5 s.
-  TaskSpec play;
-  play.id = "play";
-  play.mcm = "playback";
-  play.bones = {"Hips"};
-  play.start = 5;
-  play.end = 10;
-  play.params = ParamSet::defaults(*plugins_.find_mcm("playback").descriptor);
-  play.params.find("clip")->text = "take";
-  add(play);
+  add(play_task(plugins_, "take", 5, 10));
   size_t compared = 0;
   run_until(5.0 + 3.9, [&] {
     const double t = session_->time() - 5.0;
@@ -84,6 +90,56 @@ TEST_F(CaptureTest, ARecordedClipPlayedBackEqualsTheCapturedMotion) {
   auto bvh = io::format_bvh(character, *clip);
   ASSERT_TRUE(bvh) << bvh.error().message;
   EXPECT_NE(bvh.value().find("Frames: 120"), std::string::npos);
+}
+
+// The same, planned as one run from the start (a task file, an order): the playback task is
+// added before the clip exists, since the capture task's `record` declares it
+// (LIVE_PARAM_HINT_NEW_CLIP), and finds it when it starts.
+TEST_F(CaptureTest, APlaybackTaskOfTheSameRunPlaysAClipRecordedBeforeItStarts) {
+  start();
+  TaskSpec spec = capture_task("mouse", {"Hips"}, 0, 2, "spacemouse_old_layout.replay");
+  spec.params.find("record")->text = "take";
+  add(spec);
+  add(play_task(plugins_, "take", 3, 6));
+  std::vector<Frame> captured;
+  size_t compared = 0;
+  run_until(4.9, [&] {
+    const double t = session_->time();
+    if (t < 2.0 - 1e-9) captured.push_back({t, rotation("Hips"), root()});
+    if (t < 3.0 - 1e-9) return;
+    const auto frame = std::min_element(captured.begin(), captured.end(), [&](auto& a, auto& b) {
+      return std::fabs(a.time - (t - 3.0)) < std::fabs(b.time - (t - 3.0));
+    });
+    ASSERT_LT(std::fabs(frame->time - (t - 3.0)), 1e-6) << "t = " << t;
+    EXPECT_LT(degrees_between(rotation("Hips"), frame->hips), 1e-3) << "t = " << t;
+    ++compared;
+  });
+  EXPECT_EQ(compared, 58u);  // 3 s to 4.9 s: clip times 0 to 1.9 s
+  // The capture did move the hips, so the comparison above compares motion.
+  EXPECT_GT(degrees_between(captured.front().hips, captured.back().hips), 1.0);
+}
+
+// A playback task that would start before the recording is in the library is refused when it
+// is added, with the recording task named; a clip that nothing records is refused as before.
+TEST_F(CaptureTest, APlaybackTaskStartingBeforeItsRecordingEndsIsRefused) {
+  start();
+  TaskSpec spec = capture_task("mouse", {"Hips"}, 0, 2, "spacemouse_old_layout.replay");
+  spec.params.find("record")->text = "take";
+  add(spec);
+  TaskSpec play = play_task(plugins_, "take", 2, 6);
+  auto early = session_->add_task(play);
+  ASSERT_FALSE(early);
+  EXPECT_EQ(early.error().where, "params.clip");
+  EXPECT_EQ(early.error().message,
+            "clip 'take' is recorded by task 'mouse' until 2 s; a task that plays it must start "
+            "after that, found a start at 2 s");
+  play.start = 3;
+  play.params.find("clip")->text = "other take";
+  auto unknown = session_->add_task(play);
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().where, "params.clip");
+  EXPECT_NE(unknown.error().message.find("found \"other take\""), std::string::npos)
+      << unknown.error().message;
 }
 
 TEST_F(CaptureTest, ARecordButtonMakesOneClipPerTake) {

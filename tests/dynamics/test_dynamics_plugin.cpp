@@ -150,6 +150,70 @@ TEST_F(DynamicsSession, TheSameRunGivesTheSameBits) {
         << "frame " << f;
 }
 
+// `target: animated` follows the motion under the task (live.host.underlying-pose/1): the walk
+// clip keys the right arm at medium priority (the arm hanging and swinging 18 degrees either way,
+// the elbow folding between 12 and 28 degrees, once every 1.1 s) and a stiff dynamics task holds
+// the same bones at high priority, so what is drawn is the dynamic arm, pulled towards the keys
+// beneath it. (Not the wave: its forearm turns 25 to 75 degrees about Z, where the humanoid's
+// elbow allows 5, so a dynamic forearm cannot follow it.)
+TEST_F(DynamicsSession, AnAnimatedTargetFollowsTheKeyframedMotionUnderTheTask) {
+  const std::shared_ptr<const Skeleton> skeleton = builtin_humanoid();
+  const std::vector<std::string> bones = {"RightArm", "RightForeArm", "RightHand"};
+  const uint32_t upper = *skeleton->find_bone("RightArm");
+  const uint32_t forearm = *skeleton->find_bone("RightForeArm");
+  TaskSpec keys;
+  keys.id = "keys";
+  keys.mcm = "playback";
+  keys.bones = bones;
+  keys.priority = LIVE_PRIORITY_MEDIUM;
+  keys.params = ParamSet::defaults(*plugins_.find_mcm("playback").descriptor);
+  keys.params.find("clip")->text = "walk";
+  keys.params.find("cyclic")->number = 1;
+  TaskSpec held = dynamics_task(plugins_, bones);
+  held.params.find("stiffness")->number = 100;
+  // No gravity: what is left between the dynamic arm and the keys is how the muscles track them.
+  held.params.find("gravity")->numbers = {0, 0, 0};
+  const int frames = 150;  // 5 s at 30 frames per second
+  const Frames keyed = run(plugins_, {keys}, frames);
+  const Frames animated = run(plugins_, {keys, held}, frames);
+  held.params.find("target")->text = "rest";
+  const Frames rest = run(plugins_, {keys, held}, frames);
+  // From 1 s on, when the start (the arm taken at the rest pose, pulled to the keys') is over.
+  const size_t settled = 30;
+  double farthest = 0.0, keyed_swing = 0.0, swing = 0.0, rest_swing = 0.0, rest_nearest = 10.0;
+  for (size_t f = settled; f < keyed.rotations.size(); ++f) {
+    for (uint32_t bone : {upper, forearm})
+      farthest =
+          std::max(farthest, angle_between(animated.rotations[f][bone], keyed.rotations[f][bone]));
+    keyed_swing = std::max(
+        keyed_swing, angle_between(keyed.rotations[f][upper], keyed.rotations[settled][upper]));
+    swing = std::max(
+        swing, angle_between(animated.rotations[f][upper], animated.rotations[settled][upper]));
+    rest_swing = std::max(rest_swing,
+                          angle_between(rest.rotations[f][upper], rest.rotations[settled][upper]));
+    rest_nearest =
+        std::min(rest_nearest, angle_between(rest.rotations[f][upper], keyed.rotations[f][upper]));
+  }
+  const double degree = 3.14159265358979323846 / 180.0;
+  ASSERT_GT(keyed_swing, 25.0 * degree) << "the keys swing the arm (36 degrees end to end)";
+  // Following: the target is the previous frame's keys (the arm turns at most 18 deg x 2 pi /
+  // 1.1 s = 103 deg/s, 3.4 degrees a frame behind), and the shoulder's spring (capped at
+  // 105 N m/rad at 240 Hz) on the arm (some 0.3 kg m^2 about the shoulder: omega_n = 19 rad/s,
+  // damping ratio 0.4) lags the 0.9 Hz swing (0.3 of omega_n) by about 0.25 rad of phase, at most
+  // 4.5 degrees of the 18: within 8 degrees in all (3.7 measured).
+  EXPECT_LT(farthest, 8.0 * degree)
+      << "the dynamic arm strays " << farthest / degree << " degrees from the keys";
+  // ... and moving as the keys do: not a pose taken once and held.
+  EXPECT_GT(swing, 0.8 * keyed_swing) << "the dynamic arm swings " << swing / degree
+                                      << " degrees, the keys " << keyed_swing / degree;
+  // With `target: rest` the same muscles hold the T-pose: the arm stays far from the keys (which
+  // hang it down) and does not swing.
+  EXPECT_GT(rest_nearest, 45.0 * degree)
+      << "the rest-held arm comes within " << rest_nearest / degree << " degrees of the keys";
+  EXPECT_LT(rest_swing, 2.0 * degree)
+      << "the rest-held arm swings " << rest_swing / degree << " degrees";
+}
+
 TEST_F(CliTest, DynamicsArmOnAWalkingBodyRunsThroughLive) {
   live_ok({"run", "-q", "--tasks", dynamics_fixture("arm_on_walking_body.json"), "--duration", "3",
            "--fps", "30", "--dump-poses", "with.csv", "-o", "with"});

@@ -182,6 +182,69 @@ TEST_F(CliTest, IkTwoBoneReachesAboveASceneObjectWithTheElbowDown) {
   }
 }
 
+// A scene object that moves (a "path" in the scene file) is read by the IK every frame: the
+// wrist is on the ball at every frame, wherever the looping path has taken it.
+TEST_F(CliTest, IkFollowsASceneObjectThatMovesAlongItsPath) {
+  live_ok({"run", "-q", "--scene", ik_fixture("scene_moving_ball.json"), "--tasks",
+           ik_fixture("follow_ball.json"), "--duration", "5", "--fps", "30", "--dump-poses",
+           "poses.csv", "-o", "out"});
+  const PoseTable poses = read_poses(work() / "poses.csv");
+  // The path of scene_moving_ball.json, linear between its keys, looping every 2 s.
+  const glm::dvec3 keys[3] = {{-0.25, 1.15, 0.38}, {-0.1, 1.3, 0.4}, {-0.35, 1.0, 0.3}};
+  const auto ball = [&](double t) {
+    t = std::fmod(t, 2.0);
+    return t < 1.0 ? glm::mix(keys[0], keys[1], t) : glm::mix(keys[1], keys[2], t - 1.0);
+  };
+  double travelled = 0.0, ball_travelled = 0.0;
+  for (long frame = 0; frame <= 150; ++frame) {
+    const glm::dvec3 wrist = poses.at(frame, "RightHand").p;
+    EXPECT_LE(glm::length(wrist - ball(frame / 30.0)), kThreshold) << "frame " << frame;
+    if (frame == 0) continue;
+    travelled += glm::length(wrist - poses.at(frame - 1, "RightHand").p);
+    ball_travelled += glm::length(ball(frame / 30.0) - ball((frame - 1) / 30.0));
+  }
+  // The wrist went the ball's way, 2.5 loops of it (1.8 m), not just near its start.
+  EXPECT_GT(ball_travelled, 1.7);
+  EXPECT_NEAR(travelled, ball_travelled, 0.02);
+}
+
+TEST_F(CliTest, SceneObjectPathErrorsNameTheKey) {
+  struct Case {
+    std::string objects;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {R"({"name": "ball", "path": []})", "objects[0].path: expected an array of 1 to 100000"},
+      {R"({"name": "ball", "path": [{"time": 1, "position": [0, 1, 0]}, {"time": 1, "position": [0, 1, 1]}]})",
+       "objects[0].path[1].time: expected a time after the previous key's, found 1"},
+      {R"({"name": "ball", "path": [{"time": 0}]})",
+       "objects[0].path[0]: a key needs a \"time\" and a \"position\""},
+      {R"({"name": "ball", "path": [{"time": 0, "position": [0, 1]}]})",
+       "objects[0].path[0].position: expected an array of 3 numbers"},
+      {R"({"name": "ball", "position": [0, 1, 0], "path": [{"time": 0, "position": [0, 1, 0]}]})",
+       "objects[0].path: an object has either a \"position\" or a \"path\", not both"},
+      {R"({"name": "ball", "path": [{"time": 0, "position": [0, 1, 0]}], "path_loop": true})",
+       "objects[0].path_loop: a loop needs a \"path\" of at least two keys"},
+      {R"({"name": "ball", "path": [{"time": -1, "position": [0, 1, 0]}]})",
+       "objects[0].path[0].time: expected a number in [0, 86400]"},
+  };
+  for (const Case& c : cases) {
+    const fs::path scene = work() / "bad_path_scene.json";
+    write_file(
+        scene,
+        R"({"characters": [{"name": "humanoid", "model": "builtin:humanoid"}], "objects": [)" +
+            c.objects + "]}");
+    const ProcessResult result =
+        live({"run", "-q", "--scene", scene, "--tasks", ik_fixture("follow_ball.json"),
+              "--duration", "1", "-o", "out"});
+    EXPECT_NE(result.exit_code, 0) << c.objects;
+    EXPECT_TRUE(contains(result.stderr_text, "bad_path_scene.json")) << result.stderr_text;
+    EXPECT_TRUE(contains(result.stderr_text, c.expected))
+        << "expected: " << c.expected << "\ngot: " << result.stderr_text;
+    EXPECT_FALSE(fs::exists(work() / "out" / "poses.csv"));
+  }
+}
+
 // The humanoid's joint limits as the host serves them (live.host.character/1), in the solver's
 // terms; the check itself is the solver library's within_limit().
 live::ik::JointLimit solver_limit(const JointLimit& limit) {

@@ -51,8 +51,11 @@ TEST(PlaybackNoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
   c.skeleton = c.character->skeleton;
   c.rest_root_translation = c.character->rest_root_translation;
   scene.characters.push_back(c);
-  scene.objects.push_back(SceneObject{"red box", LIVE_SHAPE_BOX, glm::vec3(0.2f), glm::vec4(1.0f),
-                                      glm::vec3(3, 0, 1), glm::quat(1, 0, 0, 0)});
+  SceneObject box;
+  box.name = "red box";
+  box.size = glm::vec3(0.2f);
+  box.position = glm::vec3(3, 0, 1);
+  scene.objects.push_back(box);
   Session session(std::move(scene), plugins, SessionSettings{},
                   [](live_log_level, const std::string&) {});
   TaskSpec walk = playback(plugins, "walk", "Walk", 0, 9, LIVE_PRIORITY_LOW);

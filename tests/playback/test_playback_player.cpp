@@ -189,6 +189,51 @@ TEST(PlaybackSampling, TheCursorGivesWhatAFreshSearchGives) {
   }
 }
 
+TEST(PlaybackSampling, TheBatchGivesWhatThePerBoneSamplerGives) {
+  // sample() runs the LINEAR rotation tracks in a batch; sample_per_bone() through
+  // sample_rotation(). Forward (across every key, before the first and after the last), then
+  // backward and jumping times, one-shot and cyclic (the closing interval of an open cycle too),
+  // on every fixture clip: within 1e-6 rad for every bone.
+  struct Case {
+    const char* file;
+    const char* clip;
+  };
+  const Case cases[] = {{"gltf/Fox.glb", "Walk"},
+                        {"gltf/Fox.glb", "Run"},
+                        {"gltf/CesiumMan.glb", "animation_0"},
+                        {"gltf/RiggedSimple.glb", "animation_0"},
+                        {"gltf/SimpleSkin.gltf", "animation_0"},
+                        {"bvh/makehuman_walk1.bvh", "makehuman_walk1"},
+                        {"bvh/cmu_131_01_walk.bvh", "cmu_131_01_walk"}};
+  bool scattered = false;
+  for (const Case& c : cases) {
+    Fixture fixture(c.file);
+    for (bool cyclic : {false, true}) {
+      SCOPED_TRACE(std::string(c.clip) + (cyclic ? " cyclic" : " one-shot"));
+      auto batched = fixture.player(c.clip, cyclic);
+      auto reference = fixture.player(c.clip, cyclic);
+      ASSERT_GT(batched->batched_count(), 0u);
+      scattered = scattered || batched->batched_count() < batched->bone_count();
+      const double span = batched->end() - batched->start();
+      std::vector<glm::quat> a(batched->bone_count()), b(batched->bone_count());
+      std::mt19937 random(5);
+      std::uniform_real_distribution<double> jump(batched->start() - 0.5, batched->end() + 2.0);
+      for (int k = 0; k < 600; ++k) {
+        const double time = k < 400 ? batched->start() - 0.2 + (span + 1.5) * k / 400.0
+                                    : (k < 450 ? batched->end() - 0.01 * (k - 400) : jump(random));
+        batched->sample(time, a.data());
+        reference->sample_per_bone(time, b.data());
+        for (uint32_t i = 0; i < a.size(); ++i) {
+          ASSERT_LT(angle(a[i], b[i]), 1e-6) << "bone " << i << " at " << time;
+          ASSERT_NEAR(glm::dot(a[i], a[i]), 1.0f, 1e-6f) << "bone " << i << " at " << time;
+        }
+      }
+    }
+  }
+  // Some fixture leaves bones to the one-by-one path, so both paths meet in one pose.
+  EXPECT_TRUE(scattered);
+}
+
 TEST(PlaybackSampling, BonesTheClipDoesNotAnimateKeepTheirRestRotation) {
   // RiggedSimple's clip animates Bone.001 only; Bone keeps its rest rotation.
   Fixture rigged("gltf/RiggedSimple.glb");

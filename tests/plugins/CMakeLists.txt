@@ -78,6 +78,8 @@ live_add_test_plugin(bad_param_default_out_of_bounds SOURCES ${_libs}/bad_param.
   DEFINITIONS BAD_PARAM_NAME="bad_param_default_out_of_bounds" BAD_PARAM_DEFAULT_OUT_OF_BOUNDS)
 live_add_test_plugin(bad_param_choice_without_choices SOURCES ${_libs}/bad_param.cpp
   DEFINITIONS BAD_PARAM_NAME="bad_param_choice_without_choices" BAD_PARAM_CHOICE_WITHOUT_CHOICES)
+live_add_test_plugin(bad_param_required_without_hint SOURCES ${_libs}/bad_param.cpp
+  DEFINITIONS BAD_PARAM_NAME="bad_param_required_without_hint" BAD_PARAM_REQUIRED_WITHOUT_HINT)
 live_add_test_plugin(crash_in_evaluate SOURCES ${_libs}/crash_in_evaluate.cpp)
 live_add_test_plugin(nan_in_evaluate SOURCES ${_libs}/nan_in_evaluate.cpp)
 live_add_test_plugin(hang_in_start SOURCES ${_libs}/hang_in_start.cpp)

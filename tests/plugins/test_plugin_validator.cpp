@@ -104,6 +104,17 @@ TEST(PluginValidator, PassesTheGoodPluginWrittenInPlainC) {
   }
 }
 
+// Playback (a required clip) and IK (a required chain of bones, and one of three goals) are run
+// too, with their required values filled from the validator's scene by what each one names.
+TEST(PluginValidator, RunsTheMcmsWithRequiredParametersOnValuesFromTheScene) {
+  for (const char* name : {"playback", "ik"}) {
+    const ProcessResult result =
+        validate(live::test::plugin_dir() / (std::string(name) + ".so"), {"--verbose"});
+    EXPECT_TRUE(has_line(result.stdout_text, std::string("  PASS ") + name + ": required-examples"))
+        << result.describe();
+  }
+}
+
 TEST(PluginValidator, PassesEachOfTwoPluginsThatOnlyClashWithEachOther) {
   // A duplicate id is a conflict between libraries, not a fault of either: each passes alone.
   expect_passes(test_plugin("duplicate_plugin_id"));
@@ -170,6 +181,10 @@ INSTANTIATE_TEST_SUITE_P(
                     {{"  FAIL mcm-descriptors: MCM 'bad_param_default_out_of_bounds': parameter "
                       "'speed': its default is refused (expected a value in [0, 10] m/s, found "
                       "20)"}}},
+        FailingCase{"bad_param_required_without_hint",
+                    {{"  FAIL bad_param_required_without_hint: required-examples: a required "
+                      "parameter has no hint (clip, object, bone) the validator could fill, so "
+                      "evaluate() cannot be exercised; declare one"}}},
         FailingCase{"bad_param_choice_without_choices",
                     {{"  FAIL mcm-descriptors: MCM 'bad_param_choice_without_choices': parameter "
                       "'style': is a choice without choices"}}}),

@@ -30,9 +30,11 @@ std::vector<std::string> section(const std::vector<std::string>& lines, const st
   return body;
 }
 
-size_t find_line(const std::vector<std::string>& lines, const std::string& line) {
+// The first line equal to `line` (or, with `prefix`, starting with it), or lines.size().
+size_t find_line(const std::vector<std::string>& lines, const std::string& line,
+                 bool prefix = false) {
   for (size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i] == line) return i;
+    if (prefix ? lines[i].rfind(line, 0) == 0 : lines[i] == line) return i;
   }
   return lines.size();
 }
@@ -162,6 +164,11 @@ TEST(PluginsCommandPaths, ListsTheRealPluginsByDefault) {
             lines.size())
       << result.describe();
   EXPECT_NE(find_line(lines, "Skipped (0):"), lines.size()) << result.describe();
+  // The capture plugin also reads devices, through hidapi.
+  const size_t devices = find_line(lines, "    devices: through hidapi ", true);
+  ASSERT_NE(devices, lines.size()) << result.describe();
+  EXPECT_NE(lines[devices].find("(`live devices` lists them)"), std::string::npos)
+      << lines[devices];
   // Test plugins never land where `live` looks by itself.
   EXPECT_EQ(result.stdout_text.find(live::test::test_plugin_dir().string()), std::string::npos)
       << result.describe();

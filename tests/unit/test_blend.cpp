@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "live/host/blend.hpp"
 #include "live_test.hpp"
@@ -25,6 +26,7 @@ struct Fixture {
   std::vector<live_quat> out = std::vector<live_quat>(kBones);
   glm::vec3 root{};
   BlendScratch scratch{kBones};
+  bool without_runs = false;  // blend every bone one by one, as if the map had no runs
 
   // Adds a task holding all its bones at `rotation`.
   size_t add(std::vector<uint32_t> task_bones, live_priority priority, live_quat rotation,
@@ -49,6 +51,7 @@ struct Fixture {
       priorities.push_back(frames[i].priority);
     }
     map = BoneTaskMap::build(kBones, bones, priorities);
+    if (without_runs) map.runs.clear();
     drives.assign(frames.size(), 7);
     ResolveJob resolve;
     resolve.map = &map;
@@ -224,6 +227,136 @@ TEST(BlendJob, ManyInputsAreTheNormalisedWeightedSumWhateverTheirOrder) {
     f.run();
     EXPECT_LT(test::angle_between(f.out[1], expected), 2e-6) << "order " << order;
   }
+}
+
+TEST(BoneTaskMap, RunsAreTheBonesOfThreeOrMoreTasksOfOnePriorityInStep) {
+  const std::vector<std::vector<uint32_t>> all = {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}};
+  const std::vector<uint8_t> medium = {1, 1, 1};
+  const BoneTaskMap map = BoneTaskMap::build(kBones, all, medium);
+  ASSERT_EQ(map.runs.size(), 1u);  // bone 0 is left out: it also averages the root
+  EXPECT_EQ(map.runs[0].begin, 1u);
+  EXPECT_EQ(map.runs[0].end, 3u);
+  // Two tasks, or mixed priorities, or slots out of step: no run.
+  EXPECT_TRUE(BoneTaskMap::build(kBones, std::vector<std::vector<uint32_t>>(2, {0, 1, 2}),
+                                 std::vector<uint8_t>{1, 1})
+                  .runs.empty());
+  EXPECT_TRUE(BoneTaskMap::build(kBones, all, std::vector<uint8_t>{1, 2, 1}).runs.empty());
+  const BoneTaskMap shifted = BoneTaskMap::build(
+      kBones, std::vector<std::vector<uint32_t>>{{0, 1, 2}, {1, 2}, {1, 2}}, medium);
+  // Bones 1 and 2 hold slots 1, 2 of task 0 and 0, 1 of the others: still in step.
+  ASSERT_EQ(shifted.runs.size(), 1u);
+  EXPECT_EQ(shifted.runs[0].begin, 1u);
+  EXPECT_EQ(shifted.runs[0].end, 3u);
+  const BoneTaskMap split =
+      BoneTaskMap::build(kBones, std::vector<std::vector<uint32_t>>{{1, 2}, {1}, {1, 2}, {2}},
+                         std::vector<uint8_t>{1, 1, 1, 1});
+  // Bone 1: tasks 0, 1, 2; bone 2: tasks 0, 2, 3: two runs of one bone.
+  ASSERT_EQ(split.runs.size(), 2u);
+  EXPECT_EQ(split.runs[0].end, 2u);
+  EXPECT_EQ(split.runs[1].begin, 2u);
+}
+
+TEST(BlendJob, ARunGivesWhatTheBoneByBoneBlendGives) {
+  // Three and four same-priority tasks on every bone, inputs in both hemispheres, with and
+  // without weights: blending whole runs gives the same floats as blending bone by bone, and
+  // the normalised weighted sum.
+  for (int tasks : {3, 4}) {
+    for (bool zero_weights : {false, true}) {
+      SCOPED_TRACE(std::to_string(tasks) + " tasks" + (zero_weights ? ", zero weights" : ""));
+      Fixture with, without;
+      without.without_runs = true;
+      for (Fixture* f : {&with, &without}) {
+        for (int t = 0; t < tasks; ++t) {
+          const size_t i = f->add({0, 1, 2}, LIVE_PRIORITY_MEDIUM, kIdentityQuat,
+                                  zero_weights ? 0.0f : 0.2f + 0.3f * t);
+          for (uint32_t b = 0; b < kBones; ++b) {
+            live_quat q = test::from_degrees(10.0 * t + 5 * b, -20.0 * b + 3 * t, 15.0 * t);
+            if ((t + b) % 2 == 1) q = live_quat{-q.x, -q.y, -q.z, -q.w};
+            f->buffers[i][b] = q;
+          }
+        }
+        f->run();
+      }
+      ASSERT_FALSE(with.map.runs.empty());
+      for (uint32_t b = 0; b < kBones; ++b) {
+        EXPECT_EQ(with.out[b].x, without.out[b].x) << "bone " << b;
+        EXPECT_EQ(with.out[b].y, without.out[b].y) << "bone " << b;
+        EXPECT_EQ(with.out[b].z, without.out[b].z) << "bone " << b;
+        EXPECT_EQ(with.out[b].w, without.out[b].w) << "bone " << b;
+        EXPECT_EQ(with.floors[b], without.floors[b]) << "bone " << b;
+        glm::dquat sum(0, 0, 0, 0);
+        const live_quat& r = with.buffers[0][b];
+        for (int t = 0; t < tasks; ++t) {
+          const live_quat& q = with.buffers[t][b];
+          glm::dquat g(q.w, q.x, q.y, q.z);
+          if (glm::dot(g, glm::dquat(r.w, r.x, r.y, r.z)) < 0) g = -g;
+          sum = sum + g * static_cast<double>(zero_weights ? 1.0f : with.frames[t].weight);
+        }
+        sum = glm::normalize(sum);
+        EXPECT_LT(test::angle_between(
+                      with.out[b], live_quat{static_cast<float>(sum.x), static_cast<float>(sum.y),
+                                             static_cast<float>(sum.z), static_cast<float>(sum.w)}),
+                  2e-6)
+            << "bone " << b;
+      }
+      EXPECT_EQ(with.drives, without.drives);
+    }
+  }
+}
+
+TEST(BlendJob, ARunWithATaskFadingInIsBlendedBoneByBone) {
+  // One of three tasks half faded in: not a run this frame; the fading task counts by its fade.
+  Fixture f;
+  f.add({0, 1, 2}, LIVE_PRIORITY_LOW, test::from_degrees(0, 0, 0));
+  f.add({0, 1, 2}, LIVE_PRIORITY_LOW, test::from_degrees(0, 0, 0));
+  f.add({0, 1, 2}, LIVE_PRIORITY_LOW, test::from_degrees(0, 90, 0), 1.0f, 0.5f);
+  f.run();
+  ASSERT_FALSE(f.map.runs.empty());
+  // The sum of two identities and half of 90 degrees about Y: the angle whose tangent of the
+  // half is 0.5 sin(45) / (2 + 0.5 cos(45)).
+  const double half = std::atan2(0.5 * std::sin(M_PI / 4), 2.0 + 0.5 * std::cos(M_PI / 4));
+  EXPECT_NEAR(test::to_degrees(f.out[1]).y, 2.0 * half * 180.0 / M_PI, 1e-3);
+}
+
+TEST(BlendJob, NormalisedSumsEqualNormalize) {
+  // Seven sums: four through the four-wide path, three one by one, a zero one among them.
+  BlendScratch scratch(7);
+  std::vector<live_quat> out(7), expected(7);
+  for (uint32_t i = 0; i < 7; ++i) {
+    const live_quat q = i == 5 ? live_quat{0, 0, 0, 0}
+                               : live_quat{0.1f * i - 0.3f, 1.5f - 0.2f * i, 0.7f, 0.25f * i};
+    scratch.sum_bones[i] = 6 - i;
+    scratch.sum[0][i] = q.x;
+    scratch.sum[1][i] = q.y;
+    scratch.sum[2][i] = q.z;
+    scratch.sum[3][i] = q.w;
+    expected[6 - i] = normalize(q);
+  }
+  normalize_sums(scratch, 7, out);
+  for (uint32_t b = 0; b < 7; ++b) {
+    EXPECT_EQ(out[b].x, expected[b].x) << b;
+    EXPECT_EQ(out[b].y, expected[b].y) << b;
+    EXPECT_EQ(out[b].z, expected[b].z) << b;
+    EXPECT_EQ(out[b].w, expected[b].w) << b;
+  }
+  EXPECT_EQ(out[1].w, 1.0f);  // the zero sum: the identity
+}
+
+TEST(NormalizeRotations, KeepsUnitRotationsNormalisesOthersAndFindsTheUnusable) {
+  const live_quat unit = normalize(live_quat{0.1f, 0.2f, 0.3f, 0.9f});
+  std::vector<live_quat> rotations(9, unit);
+  EXPECT_EQ(normalize_rotations(rotations), rotations.size());
+  EXPECT_EQ(rotations[3].x, unit.x);  // untouched
+  rotations[6] = live_quat{0.0f, 2.0f, 0.0f, 0.0f};
+  EXPECT_EQ(normalize_rotations(rotations), rotations.size());
+  EXPECT_EQ(rotations[6].y, 1.0f);
+  rotations[7] = live_quat{0.0f, 0.0f, 0.0f, 0.0f};
+  EXPECT_EQ(normalize_rotations(rotations), 7u);
+  rotations[7] = unit;
+  rotations[2].z = std::nanf("");
+  EXPECT_EQ(normalize_rotations(rotations), 2u);
+  rotations[2] = live_quat{1e30f, 0.0f, 0.0f, 0.0f};  // its square overflows
+  EXPECT_EQ(normalize_rotations(rotations), 2u);
 }
 
 TEST(BlendJob, ZeroWeightsShareEqually) {

@@ -61,6 +61,32 @@ TEST(LocalToWorldJob, AParentRotationCarriesItsChildren) {
   EXPECT_NEAR(buffers.world_matrices[hand].m[1], 1.0f, 1e-5f);
 }
 
+TEST(LocalToWorldJob, EveryMatrixIsItsBonesWorldRotationAndPosition) {
+  // The matrices are written four bones at a time after the walk down the hierarchy, the last
+  // (bone_count % 4) one by one: every one of them must be the bone's own transform.
+  const auto humanoid = builtin_humanoid();
+  const uint32_t n = humanoid->bone_count();
+  ASSERT_NE(n % 4, 0u) << "the humanoid no longer exercises the one-by-one tail";
+  Buffers buffers(n);
+  for (uint32_t b = 0; b < n; ++b)
+    buffers.local[b] = test::from_degrees(7.0 * b, -3.0 * b + 20, 11.0 * (b % 5));
+  ASSERT_TRUE(buffers.job(*humanoid, {0.3f, 0.95f, -0.2f}).run());
+  for (uint32_t b = 0; b < n; ++b) {
+    SCOPED_TRACE("bone " + std::to_string(b));
+    const glm::mat3 r = glm::mat3_cast(buffers.world_rotations[b]);
+    const float* m = buffers.world_matrices[b].m;
+    for (int c = 0; c < 3; ++c) {
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(m[4 * c + k], r[c][k]) << "column " << c << " row " << k;
+      EXPECT_EQ(m[4 * c + 3], 0.0f);
+    }
+    EXPECT_EQ(m[12], buffers.world_positions[b].x);
+    EXPECT_EQ(m[13], buffers.world_positions[b].y);
+    EXPECT_EQ(m[14], buffers.world_positions[b].z);
+    EXPECT_EQ(m[15], 1.0f);
+  }
+}
+
 TEST(LocalToWorldJob, ValidateRefusesShortBuffers) {
   const auto humanoid = builtin_humanoid();
   Buffers buffers(humanoid->bone_count() - 1);

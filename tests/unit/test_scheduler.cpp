@@ -403,5 +403,67 @@ TEST_F(SchedulerTest, HostServicesShowThePreviousFramesPose) {
   EXPECT_EQ(clock.fps, 10.0);
 }
 
+// live.host.underlying-pose/1: a task that tracks its underlying pose gets, one frame late, the
+// blend of every other task on its bones, as if it did not exist, through the host extension.
+TEST_F(SchedulerTest, UnderlyingPoseIsTheBlendOfTheOtherTasks) {
+  start(BlendMode::euler);
+  const TaskRef low =
+      add(pose("low", {"RightForeArm", "RightHand"}, 0, 10, LIVE_PRIORITY_LOW, {0, 40, 0}));
+  add(pose("medium", {"RightForeArm"}, 2, 10, LIVE_PRIORITY_MEDIUM, {0, 80, 0}, 2));
+  add(pose("medium-2", {"RightForeArm"}, 4, 10, LIVE_PRIORITY_MEDIUM, {30, 20, 0}, 3));
+  const TaskRef top =
+      add(pose("top", {"RightForeArm", "RightHand"}, 1, 10, LIVE_PRIORITY_HIGH, {10, 0, 0}));
+  const auto* extension = static_cast<const live_host_underlying_pose*>(
+      session_->host()->get_extension(session_->host(), LIVE_HOST_UNDERLYING_POSE_ID));
+  ASSERT_NE(extension, nullptr);
+  live_quat rotations[2];
+  EXPECT_EQ(extension->get(session_->host(), "top", rotations, 2, nullptr), LIVE_ERROR_NOT_FOUND)
+      << "a task that does not track has no underlying pose";
+  ASSERT_EQ(extension->track(session_->host(), "top"), LIVE_OK);
+  EXPECT_EQ(extension->track(session_->host(), "nobody"), LIVE_ERROR_NOT_FOUND);
+  EXPECT_EQ(extension->get(session_->host(), "top", rotations, 3, nullptr),
+            LIVE_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(extension->get(session_->host(), "top", nullptr, 2, nullptr),
+            LIVE_ERROR_INVALID_ARGUMENT);
+
+  int checked = 0;
+  run_until(9.0, [&] {
+    const double t = session_->time();
+    ASSERT_EQ(extension->get(session_->host(), "top", rotations, 2, nullptr), LIVE_OK);
+    // What the character shows: the high task wins both bones from 1 s on.
+    if (t >= 1.0) {
+      const glm::dvec3 shown = test::to_degrees(rotation("RightForeArm"));
+      EXPECT_NEAR(shown.x, 10.0, 1e-4) << "t = " << t;
+    }
+    if (t < 1.5) return;
+    // Under it, the other tasks' blend of this frame: the low task alone, then the medium
+    // one, then the medium pair averaged by weight (the paper's Euler formula).
+    glm::dvec3 expected(0, 40, 0);
+    if (t >= 2.0) expected = glm::dvec3(0, 80, 0);
+    if (t >= 4.0) expected = (2.0 * glm::dvec3(0, 80, 0) + 3.0 * glm::dvec3(30, 20, 0)) / 5.0;
+    const glm::dvec3 under = test::to_degrees(rotations[0]);
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(under[k], expected[k], 1e-4) << "t = " << t;
+    const glm::dvec3 hand = test::to_degrees(rotations[1]);
+    EXPECT_NEAR(hand.y, 40.0, 1e-4) << "the hand's underlying pose is the low task's";
+    // The low task is hidden by the high one on both its bones, but feeds the underlying pose
+    // of the hand: it keeps running.
+    EXPECT_EQ(state(low), LIVE_TASK_RUN) << "t = " << t;
+    ++checked;
+  });
+  EXPECT_GT(checked, 70);
+  EXPECT_EQ(state(top), LIVE_TASK_RUN);
+}
+
+// Without a tracking task the same set-up puts the hidden low task in STANDBY, as before.
+TEST_F(SchedulerTest, AHiddenTaskWaitsInStandbyWhenNoTaskTracksItsBones) {
+  start(BlendMode::euler);
+  const TaskRef low =
+      add(pose("low", {"RightForeArm", "RightHand"}, 0, 10, LIVE_PRIORITY_LOW, {0, 40, 0}));
+  add(pose("top", {"RightForeArm", "RightHand"}, 1, 10, LIVE_PRIORITY_HIGH, {10, 0, 0}));
+  run_until(3.0);
+  EXPECT_EQ(state(low), LIVE_TASK_STANDBY);
+}
+
 }  // namespace
 }  // namespace live

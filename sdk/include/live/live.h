@@ -31,6 +31,7 @@
 #include "skeleton.h"
 #include "status.h"
 #include "task.h"
+#include "underlying.h"
 #include "version.h"
 
 #endif /* LIVE_LIVE_H */

@@ -32,7 +32,13 @@ typedef enum live_param_hint {
   LIVE_PARAM_HINT_CLIP = 1,   /* a clip of the character's library */
   LIVE_PARAM_HINT_OBJECT = 2, /* a scene object */
   LIVE_PARAM_HINT_BONE = 3,   /* a bone or group of the character */
-  LIVE_PARAM_HINT_FILE = 4    /* a file path, read by the host on the plugin's behalf */
+  LIVE_PARAM_HINT_FILE = 4,   /* a file path, read by the host on the plugin's behalf */
+  /* The name of a clip the task adds to the character's library by the time it ends (a
+   * recording). A later task of the same run may name that clip in a LIVE_PARAM_HINT_CLIP
+   * parameter although the library does not hold it yet: when validate() refuses only that
+   * parameter (so check clip names last), the host accepts a task that starts after the
+   * recording task's end, and the generator finds the clip at start(). */
+  LIVE_PARAM_HINT_NEW_CLIP = 5
 } live_param_hint;
 
 enum {

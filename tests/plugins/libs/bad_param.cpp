@@ -3,7 +3,9 @@
 //
 //   BAD_PARAM_MIN_ABOVE_MAX            a number whose minimum is above its maximum;
 //   BAD_PARAM_DEFAULT_OUT_OF_BOUNDS    a number whose default lies outside its bounds;
-//   BAD_PARAM_CHOICE_WITHOUT_CHOICES   a choice with nothing to choose from.
+//   BAD_PARAM_CHOICE_WITHOUT_CHOICES   a choice with nothing to choose from;
+//   BAD_PARAM_REQUIRED_WITHOUT_HINT    a required text that says nothing of what it names, so
+//                                      the validator cannot fill it to run evaluate().
 //
 // BAD_PARAM_NAME (a string) names the build: it is the MCM's id and part of the plugin's.
 #include "identity_mcm.hpp"
@@ -21,6 +23,8 @@ constexpr live_param_info kParams[] = {
     live::sdk::param::number("speed", "Speed", "How fast.", 0, 10, 20, "m/s"),
 #elif defined(BAD_PARAM_CHOICE_WITHOUT_CHOICES)
     live::sdk::param::choice("style", "Style", "How it looks.", nullptr, 0, "calm"),
+#elif defined(BAD_PARAM_REQUIRED_WITHOUT_HINT)
+    live::sdk::param::required(live::sdk::param::text("label", "Label", "A label.", "")),
 #else
 #error "define one of the BAD_PARAM_* faults listed above"
 #endif

@@ -52,6 +52,15 @@ struct BoneTaskMap {
   std::vector<Entry> entries;
   uint32_t task_count = 0;  // the tasks it was built for: entries refer to [0, task_count)
 
+  // Runs of consecutive bones, from bone 1 on (bone 0 also averages the root), that the same
+  // three or more tasks of one priority drive, in the same order, each holding the run's bones
+  // at consecutive slots: the tasks and first slots are the entries of bone `begin`. When all of
+  // them are fully faded in, BlendJob blends a whole run in one pass over its bones.
+  struct Run {
+    uint32_t begin = 0, end = 0;  // bones [begin, end)
+  };
+  std::vector<Run> runs;
+
   // `task_bones[t]` lists the bones of task t (ascending); `priorities[t]` its priority.
   static BoneTaskMap build(uint32_t bone_count, std::span<const std::vector<uint32_t>> task_bones,
                            std::span<const uint8_t> priorities);
@@ -75,7 +84,8 @@ struct ResolveJob {
 
 // Caller-owned working memory of a BlendJob, for up to `bone_count` bones. The bones contested
 // by exactly two tasks (the common case of concurrency) are gathered here and slerped together,
-// in a loop the compiler vectorises.
+// in a loop the compiler vectorises; the bones contested by three or more fully faded-in tasks
+// keep their weighted sums here, normalised together four at a time.
 struct BlendScratch {
   explicit BlendScratch(uint32_t bone_count = 0) { resize(bone_count); }
   void resize(uint32_t bone_count);
@@ -86,6 +96,8 @@ struct BlendScratch {
   std::vector<float> to[4];                 // of the second
   std::vector<float> t;                     // the second's share of the weight
   std::vector<float> from_share, to_share;  // the slerp's coefficients
+  std::vector<uint32_t> sum_bones;
+  std::vector<float> sum[4];  // x, y, z, w of each sign-aligned weighted sum
 };
 
 struct BlendJob {
@@ -104,6 +116,11 @@ struct BlendJob {
 
   bool validate() const;
   bool run() const;
+
+ private:
+  // Blends a run of the map (its sums go to the scratch at sum_count, which moves on) when all
+  // its tasks are fully faded in; false, doing nothing, otherwise.
+  bool blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const;
 };
 
 // The slerps of `count` pairs gathered in `scratch`, written to rotations[scratch.bones[i]].
@@ -111,6 +128,18 @@ struct BlendJob {
 // branch and no trigonometry, so that it runs four pairs at a time; within 1e-6 rad of a
 // double-precision slerp.
 void slerp_pairs(BlendScratch& scratch, uint32_t count, std::span<live_quat> rotations);
+
+// The `count` sums gathered in `scratch`, normalised (a zero sum gives the identity, as
+// normalize() does) and written to rotations[scratch.sum_bones[i]]; the same values as
+// normalize(), four at a time.
+void normalize_sums(BlendScratch& scratch, uint32_t count, std::span<live_quat> rotations);
+
+// A generator's output made ready to blend: a rotation already of unit length to float rounding
+// (|q|^2 within 1e-6 of 1, as any normalised quaternion is) is kept as it is, any other is
+// normalised. Returns the index of the first rotation that is not finite or too short to have a
+// direction (|q|^2 < 1e-12), or rotations.size() when every one is usable. The common case, all
+// already unit, is one check per rotation in a loop the compiler vectorises.
+size_t normalize_rotations(std::span<live_quat> rotations);
 
 }  // namespace live
 

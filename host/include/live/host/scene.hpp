@@ -26,8 +26,14 @@ struct SceneCharacter {
   // recording adds to this character's library alone.
   std::shared_ptr<Character> character;
   std::shared_ptr<const Skeleton> skeleton;  // character->skeleton
-  glm::vec3 position{0.0f};               // where it stands on the ground
-  glm::vec3 rest_root_translation{0.0f};  // where its bone 0 stands at rest, in the world
+  glm::vec3 position{0.0f};                  // where it stands on the ground
+  glm::vec3 rest_root_translation{0.0f};     // where its bone 0 stands at rest, in the world
+};
+
+// A key of an object's path: where its centre is at `time` (seconds of the session's clock).
+struct ObjectKey {
+  double time = 0.0;
+  glm::vec3 position{0.0f};
 };
 
 struct SceneObject {
@@ -35,8 +41,16 @@ struct SceneObject {
   live_shape shape = LIVE_SHAPE_BOX;
   glm::vec3 size{1.0f};
   glm::vec4 color{1.0f};
-  glm::vec3 position{0.0f};
+  glm::vec3 position{0.0f};  // where it stands when it has no path
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  // A moving object (a ball to follow, a door handle that swings): keys in ascending time,
+  // interpolated linearly, held before the first and after the last unless `path_loop`, which
+  // repeats the path from its first key's time with the period last - first.
+  std::vector<ObjectKey> path;
+  bool path_loop = false;
+
+  // Its centre at `time`: `position` without a path. Does not allocate.
+  glm::vec3 position_at(double time) const;
 };
 
 struct Scene {

@@ -90,6 +90,8 @@ class Scheduler {
   // Why the task failed, or empty.
   const std::string& task_error(uint32_t task) const { return tasks_[task].error; }
   const TaskFrame& task_frame(uint32_t task) const { return frames_[task]; }
+  // The bones the task drives, resolved and ascending.
+  std::span<const uint32_t> task_bones(uint32_t task) const { return tasks_[task].bones; }
 
   // The state changes of the last step() (and of end_all() after it), in order.
   std::span<const TaskEvent> events() const { return events_; }
@@ -100,6 +102,18 @@ class Scheduler {
 
   // The tasks that drove `bone` in the last step, ascending.
   void bone_winners(uint32_t bone, std::vector<uint32_t>& out) const;
+
+  // The underlying pose of a task (live.host.underlying-pose/1): from the next blend on, the
+  // scheduler also blends every task but `task` on the character, and keeps the result for the
+  // task's bones. Allocates; call it when the task starts. A task whose output feeds such a blend
+  // is evaluated (and in RUN) even where the tracking task hides it on every bone. False for an
+  // unknown task.
+  bool track_underlying(uint32_t task);
+  // The last underlying pose of `task`'s bones, in its bone order (the previous pose until the
+  // first blend). False when the task does not track it or `rotations` has the wrong size.
+  // Does not allocate.
+  bool underlying_pose(uint32_t task, std::span<live_quat> rotations,
+                       glm::vec3* root_translation) const;
 
  private:
   struct Slot {
@@ -117,6 +131,10 @@ class Scheduler {
     double kill_time = kOpenEnd;  // the earliest kill command
     double end_time = kOpenEnd;   // when it ends: its end, or a kill plus its fade-out
     std::string error;
+    bool tracks_underlying = false;
+    bool underlying_ready = false;
+    std::vector<live_quat> underlying;  // the blend of the other tasks, one rotation per bone
+    glm::vec3 underlying_root{0.0f};
   };
 
   live_task_info task_info(const Slot& slot) const;
@@ -128,6 +146,15 @@ class Scheduler {
   void update_states(uint64_t frame, double time, double dt);
   void evaluate_tasks(uint64_t frame, double time, double dt);
   void refresh_frame_pointers();
+  // The blending layer's two jobs on this character's map. `root_translation` is the root's
+  // fallback on entry and the blended root on return.
+  void resolve(std::span<const TaskFrame> frames, std::span<int8_t> floor_levels,
+               std::span<uint8_t> drives) const;
+  void blend(std::span<const TaskFrame> frames, std::span<const int8_t> floor_levels,
+             std::span<live_quat> rotations, glm::vec3& root_translation);
+  // Blends every task but `task` into underlying_rotations_ (its resolve in underlying_drives_).
+  void resolve_without(uint32_t task);
+  void blend_without(uint32_t task, const Pose& previous);
 
   Settings settings_;
   std::vector<Slot> tasks_;
@@ -139,6 +166,12 @@ class Scheduler {
   // What a bone no task drives takes: its rest rotation, except the root, which keeps its last
   // pose (rotation and translation) so a character stays where a walk left it.
   std::vector<live_quat> fallback_rotations_;
+  // Working memory of the underlying-pose blends, sized by the first track_underlying().
+  uint32_t tracking_count_ = 0;
+  std::vector<TaskFrame> underlying_frames_;
+  std::vector<int8_t> underlying_floor_;
+  std::vector<uint8_t> underlying_drives_;
+  std::vector<live_quat> underlying_rotations_;
   std::vector<TaskEvent> events_;
   Pose poses_[2];
   int current_ = 0;

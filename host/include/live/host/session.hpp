@@ -8,6 +8,7 @@
 #include <live/recording.h>
 #include <live/scene.h>
 #include <live/status.h>
+#include <live/underlying.h>
 
 #include <functional>
 #include <map>
@@ -116,6 +117,19 @@ class Session {
   static live_status host_find_clip(const live_host*, uint32_t, const char*, live_clip_view*);
   live_status clip_view(uint32_t character, const Clip& clip, live_clip_view* out);
 
+  // The host extension live.host.underlying-pose/1 (scene_extension.cpp).
+  static const live_host_underlying_pose* underlying_pose_extension();
+  static live_status host_track_underlying(const live_host*, const char*);
+  static live_status host_get_underlying(const live_host*, const char*, live_quat*, uint32_t,
+                                         live_vec3*);
+  // Whether the parameter `refused` of a task names a clip (LIVE_PARAM_HINT_CLIP) that an
+  // earlier task of its character records (LIVE_PARAM_HINT_NEW_CLIP) before the task starts;
+  // an error when it is recorded too late.
+  Result<bool> pending_clip(uint32_t character, const TaskSpec& spec,
+                            const live_mcm_descriptor& descriptor, const char* refused) const;
+  // The scheduler and index of the task called `task_id`, or {nullptr, 0}.
+  std::pair<Scheduler*, uint32_t> find_task(const char* task_id) const;
+
   // The host extension live.host.task-status/1 (scene_extension.cpp).
   static const live_host_task_status* task_status_extension();
   static live_status host_set_task_status(const live_host*, const char*, const char*);
@@ -156,6 +170,7 @@ class Session {
   std::map<std::pair<uint32_t, std::string>, const live_mcm*> instances_;
   uint64_t next_frame_ = 0;
   uint64_t clock_frame_ = 0;  // the frame being computed, for host_get_clock
+  double clock_time() const { return static_cast<double>(clock_frame_) / settings_.fps; }
   live_host_character character_extension_{};
   // The track views handed to plugins, built on first request; clips never move (ClipLibrary).
   std::map<const Clip*, std::vector<live_track_view>> clip_views_;
