@@ -304,6 +304,7 @@ void Document::rebuild() {
   refs_ = std::move(run.refs);
   refusals_ = std::move(run.refusals);
   timeline_ = std::make_unique<TimelineRecorder>(*session_);
+  ++run_generation_;
   do {
     session_->step();
     timeline_->record();
@@ -374,28 +375,6 @@ std::vector<std::string> Document::decision_units() const {
   return units;
 }
 
-namespace {
-
-// The time a kill command reached `task`, when its KILL state (event `event`) came from one:
-// before the end and the planned kill of its spec, and not by a failure. A task killed before it
-// started goes to KILL at the first frame at or after the kill; a running one fades out over its
-// fade_out first, so the kill was that long before (to within a frame).
-std::optional<double> kill_time(const Scheduler& scheduler, const TaskEvent& event) {
-  if (event.to != LIVE_TASK_KILL || !scheduler.task_error(event.task).empty()) return std::nullopt;
-  const TaskSpec& spec = scheduler.task_spec(event.task);
-  // Slack for the rounding of frame times (states change on frames).
-  constexpr double kSlack = 1e-6;
-  if (event.from == LIVE_TASK_WAIT) {
-    if (event.time >= spec.kill_at - kSlack) return std::nullopt;
-    return event.time;
-  }
-  const double planned = std::min(spec.end, spec.kill_at + spec.fade_out);
-  if (event.time >= planned - kSlack) return std::nullopt;
-  return std::max(spec.start, event.time - spec.fade_out);
-}
-
-}  // namespace
-
 Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order) const {
   if (normalize_order(order).empty()) return Error{"the order is empty"};
   Run run = build_run(file_.tasks, false);
@@ -414,50 +393,30 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
   queue.push(order);
   auto next_time = [&] { return static_cast<double>(session.frame() + 1) / fps_; };
   const double give_up = next_time() + kMaxOrderRun;
-  // The kills the scripts sent, by task id; they show as tasks ending early.
-  std::vector<OrderResult::Kill> kills;
-  auto collect_kills = [&] {
-    for (uint32_t c = 0; c < session.character_count(); ++c) {
-      const Scheduler& scheduler = session.scheduler(c);
-      for (const TaskEvent& event : scheduler.events()) {
-        if (const std::optional<double> time = kill_time(scheduler, event))
-          kills.push_back({scheduler.task_spec(event.task).id, *time});
-      }
-    }
-  };
   // The orders after the first start when the one before is over: run the copy until then.
   while (true) {
     auto started = queue.update(next_time());
     if (!started) return started.error();
     if (queue.done() || next_time() > give_up) break;
     session.step();
-    collect_kills();
-  }
-  // A running task goes to KILL only after its fade-out: run on for the longest one, so that
-  // the kills sent while the orders ran all show.
-  double longest_fade = 0.0;
-  for (uint32_t c = 0; c < session.character_count(); ++c) {
-    const Scheduler& scheduler = session.scheduler(c);
-    for (uint32_t t = 0; t < scheduler.task_count(); ++t)
-      longest_fade = std::max(longest_fade, scheduler.task_spec(t).fade_out);
-  }
-  const double fades_over = session.time() + longest_fade + session.dt();
-  while (session.time() < fades_over) {
-    session.step();
-    collect_kills();
   }
   OrderResult result;
   for (const OrderOutcome& outcome : queue.history())
     for (const TaskSpec& task : outcome.tasks)
       result.tasks.push_back(task);
   if (result.tasks.empty()) return Error{"the order \"" + order + "\" made no task"};
-  for (const OrderResult::Kill& kill : kills) {
-    auto own = std::find_if(result.tasks.begin(), result.tasks.end(),
-                            [&](const TaskSpec& task) { return task.id == kill.task_id; });
-    if (own != result.tasks.end()) {
-      own->kill_at = std::min(own->kill_at, kill.time);
-    } else if (index_of(kill.task_id) >= 0) {
-      result.kills.push_back(kill);
+  // The kills the scripts sent, as the host reports them (by the session's task id, at their
+  // exact time): on the order's own tasks they go into their kill_at; on tasks of the list
+  // they are part of the edit.
+  for (const OrderOutcome& outcome : queue.history()) {
+    for (const OrderKill& kill : outcome.kills) {
+      auto own = std::find_if(result.tasks.begin(), result.tasks.end(),
+                              [&](const TaskSpec& task) { return task.id == kill.task; });
+      if (own != result.tasks.end()) {
+        own->kill_at = std::min(own->kill_at, kill.time);
+      } else if (index_of(kill.task) >= 0) {
+        result.kills.push_back({kill.task, kill.time});
+      }
     }
   }
   return result;

@@ -111,6 +111,8 @@ class Document : public QObject {
   void seek(double time);
   // Rebuilds the session from the list and replays it to the current time.
   void rebuild();
+  // Counts rebuilds: within one generation the recorded intervals only grow.
+  uint64_t run_generation() const { return run_generation_; }
 
   // Per task of the list: where it runs, or nothing when the session refused it (then why).
   std::optional<TaskRef> task_ref(size_t index) const { return refs_[index]; }
@@ -128,9 +130,8 @@ class Document : public QObject {
   std::vector<std::string> decision_units() const;
   // Runs `order` (split at " and " / ", then " as `live run` does) with the unit at the current
   // time on a copy of the run, and returns the tasks it made, ready to add. Nothing is changed.
-  // Kills the scripts sent are found from the copy's state changes (a task ending before its
-  // end and its kill_at say, and not by failing), so only those that took effect while the copy
-  // ran are seen; see OrderResult.
+  // The kills the scripts sent are those the host reports in each OrderOutcome, at their exact
+  // times; see OrderResult.
   Result<OrderResult> run_order(const std::string& unit, const std::string& order) const;
   // Order scripts loaded into every decision unit after its own (as `live run --script`).
   void set_order_scripts(std::vector<std::filesystem::path> scripts) {
@@ -171,6 +172,7 @@ class Document : public QObject {
   std::vector<std::optional<TaskRef>> refs_;
   std::vector<std::string> refusals_;
   std::vector<int> timeline_rows_;
+  uint64_t run_generation_ = 0;
   std::vector<std::filesystem::path> order_scripts_;
 };
 

@@ -1,6 +1,8 @@
 #include "timeline_widget.hpp"
 
+#include <QEvent>
 #include <QMouseEvent>
+#include <QPaintEvent>
 #include <QPainter>
 #include <QWheelEvent>
 
@@ -39,7 +41,7 @@ TimelineWidget::TimelineWidget(Document& document, QWidget* parent)
     if (selected_ >= static_cast<int>(document_.tasks().size())) selected_ = -1;
     relayout();
   });
-  connect(&document_, &Document::time_changed, this, qOverload<>(&QWidget::update));
+  connect(&document_, &Document::time_changed, this, &TimelineWidget::on_time_changed);
   relayout();
 }
 
@@ -119,11 +121,87 @@ void TimelineWidget::set_bone_filter(int character, int bone) {
 
 void TimelineWidget::set_selected(int task) {
   selected_ = task;
-  update();
+  invalidate_cache();
 }
 
 void TimelineWidget::resizeEvent(QResizeEvent*) {
   place_bars();
+}
+
+void TimelineWidget::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::PaletteChange || event->type() == QEvent::FontChange)
+    invalidate_cache();
+  QWidget::changeEvent(event);
+}
+
+void TimelineWidget::invalidate_cache() {
+  cache_dirty_ = true;
+  update();
+}
+
+uint64_t TimelineWidget::cache_signature() {
+  // FNV-1a over a few numbers: no allocation, a handful of operations per frame.
+  uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](uint64_t value) {
+    hash ^= value;
+    hash *= 1099511628211ull;
+  };
+  mix(document_.run_generation());
+  const auto& rows = document_.timeline().tasks();
+  mix(rows.size());
+  if (filter_bone_ >= 0 &&
+      static_cast<uint32_t>(filter_character_) < document_.session().character_count()) {
+    // A change of winners closes the open interval: the set of the open one tells.
+    document_.session()
+        .scheduler(static_cast<uint32_t>(filter_character_))
+        .bone_winners(static_cast<uint32_t>(filter_bone_), winners_scratch_);
+    mix(winners_scratch_.size());
+    for (uint32_t winner : winners_scratch_)
+      mix(winner);
+  }
+  return hash;
+}
+
+size_t TimelineWidget::state_count(const Bar& bar) const {
+  const int row = document_.timeline_row(bar.task);
+  return row < 0 ? 0 : document_.timeline().tasks()[static_cast<size_t>(row)].states.size();
+}
+
+bool TimelineWidget::refresh_changed_bars() {
+  if (bar_state_counts_.size() != bars_.size()) return false;
+  const QRectF bars_area(kLabelWidth, kAxisHeight, width() - kLabelWidth, height());
+  for (size_t b = 0; b < bars_.size(); ++b) {
+    const size_t count = state_count(bars_[b]);
+    if (count == bar_state_counts_[b]) continue;
+    // A state closed and one opened: only this bar's colours change (its curve, name and
+    // outline are on the layer above), so only they are drawn again, on both sides.
+    bar_state_counts_[b] = count;
+    for (const bool past : {false, true}) {
+      QPainter painter(past ? &past_ : &future_);
+      painter.setRenderHint(QPainter::Antialiasing, false);
+      painter.setClipRect(bars_area);
+      paint_bar(painter, bars_[b], past);
+    }
+    update(bars_[b].rect.toAlignedRect().adjusted(-1, -1, 1, 1));
+  }
+  return true;
+}
+
+void TimelineWidget::on_time_changed() {
+  const uint64_t key = cache_signature();
+  if (cache_dirty_ || key != cache_key_ || !refresh_changed_bars()) {
+    cache_dirty_ = true;
+    update();
+    return;
+  }
+  // Only the strip between the cursor as painted and as it is now changes: the running states
+  // grow over it and the cursor moves.
+  const double x = time_to_x(document_.time());
+  const double from = painted_cursor_x_ < 0.0 ? x : std::min(painted_cursor_x_, x);
+  const double to = painted_cursor_x_ < 0.0 ? x : std::max(painted_cursor_x_, x);
+  const int left = std::max(0, static_cast<int>(std::floor(from)) - 3);
+  const int right = std::min(width(), static_cast<int>(std::ceil(to)) + 3);
+  if (right > left) update(QRect(left, 0, right - left, height()));
 }
 
 void TimelineWidget::relayout() {
@@ -173,6 +251,7 @@ void TimelineWidget::relayout() {
 }
 
 void TimelineWidget::place_bars() {
+  invalidate_cache();
   const auto& tasks = document_.tasks();
   for (Bar& bar : bars_) {
     if (bar.task >= tasks.size()) continue;
@@ -186,28 +265,37 @@ void TimelineWidget::place_bars() {
   }
 }
 
-void TimelineWidget::paint_bar(QPainter& painter, const Bar& bar, double max_weight) {
-  const TaskSpec& spec = document_.tasks()[bar.task];
+void TimelineWidget::paint_bar(QPainter& painter, const Bar& bar, bool past) {
   const QRectF rect = bar.rect;
   painter.fillRect(rect, lane_color(bar.lane));
   painter.save();
   painter.setClipRect(rect);
   const int row = document_.timeline_row(bar.task);
-  const double now = document_.time();
   if (row >= 0) {
     const TaskTimeline& timeline = document_.timeline().tasks()[static_cast<size_t>(row)];
     for (size_t s = 0; s < timeline.states.size(); ++s) {
       const StateInterval& state = timeline.states[s];
-      // The state still running lasts until now.
-      const double to = s + 1 == timeline.states.size() ? now : state.to;
+      // The state still running lasts until now: in the past picture to the bar's end (the
+      // cursor cuts it), in the future one not at all.
+      const bool running = s + 1 == timeline.states.size();
+      if (running && !past) continue;
       const double x0 = time_to_x(state.from);
-      const double x1 = std::max(time_to_x(to), x0 + 1.0);
+      const double x1 = running ? std::max(rect.right() + 1.0, x0 + 1.0)
+                                : std::max(time_to_x(state.to), x0 + 1.0);
       painter.fillRect(QRectF(x0, rect.top(), x1 - x0, rect.height()), state_color(state.state));
     }
   } else {
     // Refused by the session: hatched.
     painter.fillRect(rect, QBrush(QColor(200, 60, 60), Qt::BDiagPattern));
   }
+  painter.restore();
+}
+
+void TimelineWidget::paint_bar_marks(QPainter& painter, const Bar& bar, double max_weight) {
+  const TaskSpec& spec = document_.tasks()[bar.task];
+  const QRectF rect = bar.rect;
+  painter.save();
+  painter.setClipRect(rect);
   // The weight function times the fades, on the task's own time, scaled to the heaviest task.
   // A constant weight without fades is a straight line: two points do.
   const double end = std::isfinite(spec.end) ? spec.end : bar_end(spec);
@@ -238,7 +326,7 @@ void TimelineWidget::paint_bar(QPainter& painter, const Bar& bar, double max_wei
   painter.drawRect(rect);
 }
 
-void TimelineWidget::paint_winners(QPainter& painter, int top) {
+void TimelineWidget::paint_winners(QPainter& painter, int top, bool past) {
   const QRectF strip(kLabelWidth, top, width() - kLabelWidth - 8, kRowHeight - 4);
   painter.fillRect(QRectF(0, top, kLabelWidth - 4, kRowHeight - 4), palette().window());
   painter.setPen(Qt::black);
@@ -273,18 +361,18 @@ void TimelineWidget::paint_winners(QPainter& painter, int top) {
     std::vector<uint32_t> winners;
     const Scheduler& scheduler = session.scheduler(static_cast<uint32_t>(filter_character_));
     scheduler.bone_winners(static_cast<uint32_t>(filter_bone_), winners);
-    if (!winners.empty()) {
+    if (!winners.empty() && past) {
       std::vector<std::string> ids;
       for (uint32_t w : winners)
         ids.push_back(scheduler.task_spec(w).id);
-      draw(closed_until, document_.time(), ids);
+      // To the strip's end: the cursor cuts it.
+      draw(closed_until, x_to_time(strip.right() + 1.0), ids);
     }
   }
   painter.restore();
 }
 
-void TimelineWidget::paintEvent(QPaintEvent*) {
-  QPainter painter(this);
+void TimelineWidget::paint_background(QPainter& painter) {
   painter.fillRect(rect(), palette().base());
   painter.setRenderHint(QPainter::Antialiasing, false);
   // Lanes.
@@ -315,26 +403,88 @@ void TimelineWidget::paintEvent(QPaintEvent*) {
     painter.drawLine(QPointF(x, kAxisHeight), QPointF(x, height()));
     painter.setPen(QColor(80, 80, 80));
   }
+}
+
+void TimelineWidget::rebuild_cache() {
+  cache_key_ = cache_signature();
+  cache_dirty_ = false;
+  // Allocated on a rebuild only, which a change of the list or the view makes.
+  bar_state_counts_.resize(bars_.size());
+  for (size_t b = 0; b < bars_.size(); ++b)
+    bar_state_counts_[b] = state_count(bars_[b]);
+  const qreal ratio = devicePixelRatioF();
+  const QSize pixels = (QSizeF(size()) * ratio).toSize().expandedTo(QSize(1, 1));
+  // Reallocated only when the size changes.
+  for (QPixmap* pixmap : {&past_, &future_}) {
+    if (pixmap->size() != pixels) *pixmap = QPixmap(pixels);
+    pixmap->setDevicePixelRatio(ratio);
+  }
+  if (marks_.size() != pixels) marks_ = QImage(pixels, QImage::Format_ARGB32_Premultiplied);
+  marks_.setDevicePixelRatio(ratio);
+  marks_.fill(Qt::transparent);
+  {
+    QPainter painter(&future_);
+    paint_background(painter);
+  }
+  {
+    // The background is the same for both: copied, not drawn again.
+    QPainter painter(&past_);
+    painter.setCompositionMode(QPainter::CompositionMode_Source);
+    painter.drawPixmap(0, 0, future_);
+  }
+  const QRectF bars_area(kLabelWidth, kAxisHeight, width() - kLabelWidth, height());
+  for (const bool past : {false, true}) {
+    QPainter painter(past ? &past_ : &future_);
+    painter.setRenderHint(QPainter::Antialiasing, false);
+    painter.save();
+    painter.setClipRect(bars_area);
+    for (const Bar& bar : bars_)
+      paint_bar(painter, bar, past);
+    painter.restore();
+    if (filter_bone_ >= 0 &&
+        static_cast<size_t>(filter_character_) < document_.scene().characters.size())
+      paint_winners(painter, kAxisHeight + rows_ * kRowHeight + 4, past);
+  }
+  // The curves, names and outlines are the same on both sides: drawn once, on a layer of
+  // their own that goes over either.
   double max_weight = 1.0;
   for (const TaskSpec& spec : document_.tasks()) {
     max_weight = std::max<double>(max_weight, spec.weight.value);
     for (const auto& key : spec.weight.keys)
       max_weight = std::max(max_weight, key.second);
   }
-  painter.save();
-  painter.setClipRect(QRectF(kLabelWidth, kAxisHeight, width() - kLabelWidth, height()));
+  QPainter painter(&marks_);
+  painter.setRenderHint(QPainter::Antialiasing, false);
+  painter.setClipRect(bars_area);
   for (const Bar& bar : bars_)
-    paint_bar(painter, bar, max_weight);
-  painter.restore();
-  if (filter_bone_ >= 0 &&
-      static_cast<size_t>(filter_character_) < document_.scene().characters.size())
-    paint_winners(painter, kAxisHeight + rows_ * kRowHeight + 4);
-  // The current time.
+    paint_bar_marks(painter, bar, max_weight);
+}
+
+void TimelineWidget::paintEvent(QPaintEvent* event) {
+  if (cache_dirty_ || cache_signature() != cache_key_ || !refresh_changed_bars()) rebuild_cache();
+  QPainter painter(this);
+  // Left of the cursor the past picture, right of it the future one.
   const double x = time_to_x(document_.time());
+  const int cut = std::clamp(static_cast<int>(std::lround(x)), 0, width());
+  const qreal ratio = past_.devicePixelRatio();
+  for (const bool past : {true, false}) {
+    const QRect side = past ? QRect(0, 0, cut, height()) : QRect(cut, 0, width() - cut, height());
+    const QRect target = side.intersected(event->rect());
+    if (target.isEmpty()) continue;
+    const QRectF source(target.x() * ratio, target.y() * ratio, target.width() * ratio,
+                        target.height() * ratio);
+    painter.drawPixmap(QRectF(target), past ? past_ : future_, source);
+  }
+  const QRect target = event->rect().intersected(rect());
+  painter.drawImage(QRectF(target), marks_,
+                    QRectF(target.x() * ratio, target.y() * ratio, target.width() * ratio,
+                           target.height() * ratio));
+  // The current time.
   if (x >= kLabelWidth) {
     painter.setPen(QPen(QColor(220, 0, 0), 2));
     painter.drawLine(QPointF(x, 0), QPointF(x, height()));
   }
+  painted_cursor_x_ = x;
 }
 
 void TimelineWidget::mousePressEvent(QMouseEvent* event) {
@@ -355,12 +505,12 @@ void TimelineWidget::mousePressEvent(QMouseEvent* event) {
                  std::isfinite(document_.tasks()[bar->task].end)) {
         drag_ = Drag::end;
       } else {
-        update();
+        invalidate_cache();
         return;
       }
       drag_task_ = static_cast<int>(bar->task);
       drag_value_ = x_to_time(point.x());
-      update();
+      invalidate_cache();
       return;
     }
   }

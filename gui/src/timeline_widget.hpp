@@ -7,6 +7,8 @@
 #define LIVE_STUDIO_TIMELINE_WIDGET_HPP
 
 #include <QColor>
+#include <QImage>
+#include <QPixmap>
 #include <QPointF>
 #include <QVector>
 #include <QWidget>
@@ -70,13 +72,34 @@ class TimelineWidget : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
+  void changeEvent(QEvent* event) override;
 
  private:
   void relayout();
   void place_bars();
   double bar_end(const TaskSpec& spec) const;
-  void paint_bar(class QPainter& painter, const Bar& bar, double max_weight);
-  void paint_winners(class QPainter& painter, int top);
+  // The picture as of now, for the part left of the cursor (`past`: the states still running
+  // reach the bar's end) or right of it (they are not drawn).
+  void paint_bar(class QPainter& painter, const Bar& bar, bool past);
+  // A bar's weight curve, name and outline: the same either side of the cursor.
+  void paint_bar_marks(class QPainter& painter, const Bar& bar, double max_weight);
+  void paint_winners(class QPainter& painter, int top, bool past);
+  void paint_background(class QPainter& painter);
+  // Everything but the cursor changes only with the list, the view, the size, the selection or
+  // the recorded intervals, so it is drawn into two pixmaps (past, future) that each paint cuts
+  // at the cursor, with a transparent layer of what both share (curves, names, outlines) drawn
+  // once and put over them. A frame then costs a few blits of the strip the cursor moved over.
+  void invalidate_cache();
+  void rebuild_cache();
+  // Changes when the pixmaps must be drawn again whole: a new run (a rebuild, a seek back), a
+  // task more in the recorder, the filtered bone's current winners. Within a run the recorded
+  // states only grow, so a bar's count of states says when its colours change.
+  uint64_t cache_signature();
+  size_t state_count(const Bar& bar) const;
+  // Draws again the colours of the bars that gained a state; false when the cache does not
+  // know the bars (then it must be rebuilt).
+  bool refresh_changed_bars();
+  void on_time_changed();
 
   enum class Drag { none, scrub, pan, start, end };
 
@@ -96,6 +119,13 @@ class TimelineWidget : public QWidget {
   double pan_anchor_time_ = 0.0;
   bool view_fitted_ = false;
   QVector<QPointF> curve_;  // scratch for the weight curves, reused every paint
+  QPixmap past_, future_;
+  QImage marks_;
+  bool cache_dirty_ = true;
+  uint64_t cache_key_ = 0;
+  double painted_cursor_x_ = -1.0;  // where the last paint drew the cursor
+  std::vector<uint32_t> winners_scratch_;
+  std::vector<size_t> bar_state_counts_;  // per bar, its states when last drawn
 };
 
 }  // namespace live::studio

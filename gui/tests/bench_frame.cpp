@@ -89,6 +89,15 @@ int main(int argc, char** argv) {
     QOpenGLContext::currentContext()->functions()->glFinish();
     frame_ms.push_back(timer.nsecsElapsed() / 1e6);
   }
+  // The timeline redrawn whole, as after a state change, a selection or a zoom: its cached
+  // picture rebuilt (a selection change is the cheapest way to ask for that).
+  std::vector<double> timeline_rebuild_ms;
+  for (int r = 0; r < 30; ++r) {
+    window.timeline()->set_selected(r % 2 == 0 ? 0 : -1);
+    timer.start();
+    window.timeline()->render(&canvas);
+    timeline_rebuild_ms.push_back(timer.nsecsElapsed() / 1e6);
+  }
   // An edit: the session rebuilt from the list and replayed to the current time (10 s).
   std::vector<double> rebuild_ms;
   for (int r = 0; r < 5; ++r) {
@@ -100,6 +109,7 @@ int main(int argc, char** argv) {
               window.document().tasks().size(), 2 * kFrames);
   for (const auto& [name, values] :
        {std::pair{"host step", &step_ms}, std::pair{"timeline paint", &timeline_ms},
+        std::pair{"timeline rebuilt+paint", &timeline_rebuild_ms},
         std::pair{"3D view paintGL (CPU)", &paint_gl_ms},
         std::pair{"3D view paint+finish", &view_ms}, std::pair{"whole window frame", &frame_ms},
         std::pair{"rebuild+replay to 10 s", &rebuild_ms}}) {

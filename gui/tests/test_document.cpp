@@ -147,6 +147,17 @@ class TestDocument : public QObject {
     // Not reached yet: the lane's planned colour, not a state's.
     QVERIFY(color_at(now + 3.0) != TimelineWidget::state_color(LIVE_TASK_STANDBY));
     QVERIFY(color_at(now + 3.0) != TimelineWidget::state_color(LIVE_TASK_RUN));
+
+    // Played on without an edit (the timeline keeps its picture between frames): the running
+    // state now reaches the new time, and what comes after it is still the planned colour.
+    doc().seek(now + 4.0);
+    const QImage later = window().timeline()->grab().toImage();
+    auto later_at = [&](double t) {
+      return later.pixelColor(static_cast<int>(std::lround(timeline.time_to_x(t))), y);
+    };
+    QCOMPARE(later_at(now + 3.0), TimelineWidget::state_color(LIVE_TASK_STANDBY));
+    QCOMPARE(later_at(11.0), TimelineWidget::state_color(LIVE_TASK_STANDBY));
+    QVERIFY(later_at(now + 7.0) != TimelineWidget::state_color(LIVE_TASK_STANDBY));
   }
 
   void adds_edits_kills_and_removes_through_the_actions_with_undo() {
@@ -486,6 +497,31 @@ class TestDocument : public QObject {
     QCOMPARE(doc().index_of("hold"), -1);
     doc().seek(12.0);
     QCOMPARE(doc().task_state(size_t(doc().index_of("lean"))), LIVE_TASK_STANDBY);
+  }
+
+  // A kill the script sends for later than the copy of the run goes (its own task is open, so
+  // the copy stops at once) is kept too, at its exact time: the host reports it.
+  void a_kill_long_after_the_order_is_kept_at_its_time() {
+    const std::filesystem::path script = dir_.filePath("late_kill.live").toStdString();
+    write_file(script,
+               "order \"stop leaning later\"\n"
+               "  task steady: pose  bones head  start 0  end open\n"
+               "  kill lean at 20\n"
+               "end\n");
+    doc().set_order_scripts({script});
+    doc().seek(2.0);
+    const size_t lean = size_t(doc().index_of("lean"));
+    QVERIFY(std::isinf(doc().tasks()[lean].kill_at));
+    QVERIFY2(window().send_order("livescript", "stop leaning later"),
+             errors_.isEmpty() ? "" : qPrintable(errors_.front()));
+    // The order starts on the next frame after 2 s.
+    const double frame = 1.0 / doc().fps();
+    QVERIFY2(std::abs(doc().tasks()[lean].kill_at - (22.0 + frame)) <= 1e-9,
+             qPrintable(QString::number(doc().tasks()[lean].kill_at, 'g', 12)));
+    window().undo_stack().undo();
+    QVERIFY(std::isinf(doc().tasks()[lean].kill_at));
+    QCOMPARE(doc().index_of("steady"), -1);
+    doc().set_order_scripts({});
   }
 
   void an_order_adds_its_tasks_in_one_undo_step() {

@@ -442,26 +442,79 @@ bool BlendJob::blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const
   // As the per-bone path (level_quaternion()): the same floats in the same order.
   const bool use_fades = weight_sum <= 0.0f;
   const uint32_t length = run.end - run.begin;
+  const live_quat* reference = tasks[e[0].task].rotations + e[0].slot;
+  const float w0 = Level::weight_of(tasks[e[0].task], use_fades);
+  uint32_t j = 0;
+#if defined(__SSE2__)
+  // Four bones at a time from the tasks' buffers straight to the output: the sums, their
+  // normalisation (normalize_sums()'s arithmetic) and the store in one pass, without the
+  // scratch's round trip.
+  const __m128 zero = _mm_setzero_ps(), sign_bit = _mm_set1_ps(-0.0f);
+  const __m128 tiny = _mm_set1_ps(1e-24f), one = _mm_set1_ps(1.0f);
+  for (; j + 4 <= length; j += 4) {
+    __m128 rx = _mm_loadu_ps(&reference[j].x), ry = _mm_loadu_ps(&reference[j + 1].x);
+    __m128 rz = _mm_loadu_ps(&reference[j + 2].x), rw = _mm_loadu_ps(&reference[j + 3].x);
+    _MM_TRANSPOSE4_PS(rx, ry, rz, rw);
+    const __m128 first = _mm_set1_ps(w0);
+    __m128 x = _mm_mul_ps(first, rx), y = _mm_mul_ps(first, ry);
+    __m128 z = _mm_mul_ps(first, rz), w = _mm_mul_ps(first, rw);
+    for (uint32_t k = 1; k < count; ++k) {
+      const TaskFrame& task = tasks[e[k].task];
+      const live_quat* q = task.rotations + e[k].slot + j;
+      __m128 qx = _mm_loadu_ps(&q[0].x), qy = _mm_loadu_ps(&q[1].x);
+      __m128 qz = _mm_loadu_ps(&q[2].x), qw = _mm_loadu_ps(&q[3].x);
+      _MM_TRANSPOSE4_PS(qx, qy, qz, qw);
+      const __m128 d = _mm_add_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(rx, qx), _mm_mul_ps(ry, qy)), _mm_mul_ps(rz, qz)),
+          _mm_mul_ps(rw, qw));
+      // -w where q is on the other side of the reference (a NaN compares false, as d < 0 does).
+      const __m128 signed_w = _mm_xor_ps(_mm_set1_ps(Level::weight_of(task, use_fades)),
+                                         _mm_and_ps(_mm_cmplt_ps(d, zero), sign_bit));
+      x = _mm_add_ps(x, _mm_mul_ps(signed_w, qx));
+      y = _mm_add_ps(y, _mm_mul_ps(signed_w, qy));
+      z = _mm_add_ps(z, _mm_mul_ps(signed_w, qz));
+      w = _mm_add_ps(w, _mm_mul_ps(signed_w, qw));
+    }
+    const __m128 length_squared =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)),
+                   _mm_mul_ps(w, w));
+    const __m128 usable = _mm_cmpgt_ps(length_squared, tiny);
+    const __m128 safe = _mm_or_ps(_mm_and_ps(usable, length_squared), _mm_andnot_ps(usable, one));
+    const __m128 inverse = _mm_div_ps(one, _mm_sqrt_ps(safe));
+    x = _mm_and_ps(usable, _mm_mul_ps(x, inverse));
+    y = _mm_and_ps(usable, _mm_mul_ps(y, inverse));
+    z = _mm_and_ps(usable, _mm_mul_ps(z, inverse));
+    w = _mm_or_ps(_mm_and_ps(usable, _mm_mul_ps(w, inverse)), _mm_andnot_ps(usable, one));
+    _MM_TRANSPOSE4_PS(x, y, z, w);  // now x = bone j's quaternion, ...
+    live_quat* out = &rotations[run.begin + j];
+    _mm_storeu_ps(&out[0].x, x);
+    _mm_storeu_ps(&out[1].x, y);
+    _mm_storeu_ps(&out[2].x, z);
+    _mm_storeu_ps(&out[3].x, w);
+  }
+#endif
+  // The rest of the run: sums to the scratch, normalised with the others at the end.
+  const uint32_t rest = length - j;
+  if (rest == 0) return true;
   BlendScratch& out = *scratch;
   float* x = out.sum[0].data() + sum_count;
   float* y = out.sum[1].data() + sum_count;
   float* z = out.sum[2].data() + sum_count;
   float* w = out.sum[3].data() + sum_count;
-  const live_quat* reference = tasks[e[0].task].rotations + e[0].slot;
-  const float w0 = Level::weight_of(tasks[e[0].task], use_fades);
-  for (uint32_t j = 0; j < length; ++j) {
-    x[j] = w0 * reference[j].x;
-    y[j] = w0 * reference[j].y;
-    z[j] = w0 * reference[j].z;
-    w[j] = w0 * reference[j].w;
-    out.sum_bones[sum_count + j] = run.begin + j;
+  reference += j;
+  for (uint32_t i = 0; i < rest; ++i) {
+    x[i] = w0 * reference[i].x;
+    y[i] = w0 * reference[i].y;
+    z[i] = w0 * reference[i].z;
+    w[i] = w0 * reference[i].w;
+    out.sum_bones[sum_count + i] = run.begin + j + i;
   }
   for (uint32_t k = 1; k < count; ++k) {
     const TaskFrame& task = tasks[e[k].task];
-    accumulate_aligned(task.rotations + e[k].slot, reference, Level::weight_of(task, use_fades), x,
-                       y, z, w, length);
+    accumulate_aligned(task.rotations + e[k].slot + j, reference, Level::weight_of(task, use_fades),
+                       x, y, z, w, rest);
   }
-  sum_count += length;
+  sum_count += rest;
   return true;
 }
 

@@ -59,9 +59,10 @@ static_assert(sizeof(glm::quat) == 16 && offsetof(glm::quat, x) == 0 &&
                   offsetof(glm::quat, w) == 12,
               "write_matrices4 loads a glm::quat as x, y, z, w");
 
-// write_matrix() for four bones at once: the same operations in the same order (so the same
-// floats), on four lanes. Independent of each other, unlike the walk down the hierarchy.
-inline void write_matrices4(const glm::quat* q, const glm::vec3* p, live_mat4* out) {
+// write_matrix()'s rotation columns for four bones at once: the same operations in the same
+// order (so the same floats), on four lanes. Independent of each other, unlike the walk down the
+// hierarchy. The fourth column (the position) is left to the positions' pass.
+inline void write_rotations4(const glm::quat* q, live_mat4* out) {
   __m128 x = _mm_loadu_ps(&q[0].x), y = _mm_loadu_ps(&q[1].x);
   __m128 z = _mm_loadu_ps(&q[2].x), w = _mm_loadu_ps(&q[3].x);
   _MM_TRANSPOSE4_PS(x, y, z, w);  // now x = the four x, ...
@@ -91,8 +92,49 @@ inline void write_matrices4(const glm::quat* q, const glm::vec3* p, live_mat4* o
     _mm_storeu_ps(m, first[i]);
     _mm_storeu_ps(m + 4, second[i]);
     _mm_storeu_ps(m + 8, third[i]);
-    _mm_storeu_ps(m + 12, _mm_set_ps(1.0f, p[i].z, p[i].y, p[i].x));
   }
+}
+
+static_assert(sizeof(live_quat) == 16 && offsetof(live_quat, x) == 0 &&
+                  offsetof(live_quat, w) == 12,
+              "multiply4 loads a live_quat as x, y, z, w");
+
+// multiply() on one register: p * q as the sum of p's four components times q's components
+// shuffled and signed. Only the broadcasts of p, a product and two additions wait for the
+// parent's rotation; the shuffles of q (the local rotation) do not, and it takes a third of the
+// scalar form's instructions, which is what limits the walk.
+inline __m128 multiply4(__m128 p, const live_quat& local) {
+  const __m128 q = _mm_loadu_ps(&local.x);
+  const __m128 qb = _mm_xor_ps(_mm_shuffle_ps(q, q, _MM_SHUFFLE(0, 1, 2, 3)),
+                               _mm_set_ps(-0.0f, 0.0f, -0.0f, 0.0f));  // (w, -z, y, -x)
+  const __m128 qc = _mm_xor_ps(_mm_shuffle_ps(q, q, _MM_SHUFFLE(1, 0, 3, 2)),
+                               _mm_set_ps(-0.0f, -0.0f, 0.0f, 0.0f));  // (z, w, -x, -y)
+  const __m128 qd = _mm_xor_ps(_mm_shuffle_ps(q, q, _MM_SHUFFLE(2, 3, 0, 1)),
+                               _mm_set_ps(-0.0f, 0.0f, 0.0f, -0.0f));  // (-y, x, w, -z)
+  const __m128 a = _mm_mul_ps(_mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 3)), q);
+  const __m128 b = _mm_mul_ps(_mm_shuffle_ps(p, p, _MM_SHUFFLE(0, 0, 0, 0)), qb);
+  const __m128 c = _mm_mul_ps(_mm_shuffle_ps(p, p, _MM_SHUFFLE(1, 1, 1, 1)), qc);
+  const __m128 d = _mm_mul_ps(_mm_shuffle_ps(p, p, _MM_SHUFFLE(2, 2, 2, 2)), qd);
+  return _mm_add_ps(_mm_add_ps(a, b), _mm_add_ps(c, d));
+}
+
+// A bone's position column, (x, y, z, 1): its parent's plus the parent's rotation columns times
+// the bone's offset (their w is 0, so the 1 stays exact). Only the last addition waits for the
+// parent's position.
+inline __m128 position_column(const live_mat4& parent, __m128 parent_position,
+                              const live_vec3& offset) {
+  const __m128 turned =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(parent.m), _mm_set1_ps(offset.x)),
+                            _mm_mul_ps(_mm_loadu_ps(parent.m + 4), _mm_set1_ps(offset.y))),
+                 _mm_mul_ps(_mm_loadu_ps(parent.m + 8), _mm_set1_ps(offset.z)));
+  return _mm_add_ps(parent_position, turned);
+}
+
+inline void store_position(__m128 column, live_mat4& matrix, glm::vec3& position) {
+  _mm_storeu_ps(matrix.m + 12, column);
+  alignas(16) float v[4];
+  _mm_store_ps(v, column);
+  position = glm::vec3(v[0], v[1], v[2]);
 }
 #endif
 
@@ -110,8 +152,38 @@ bool LocalToWorldJob::run() const {
   const uint32_t n = skeleton->bone_count();
   const std::span<const int32_t> parents = skeleton->parents();
   const std::span<const live_vec3> offsets = skeleton->rest_offsets();
-  // Two passes: the walk down the hierarchy, where each bone waits for its parent, then the
-  // matrices, where no bone waits for another, four at a time.
+  if (n == 0) return true;
+#if defined(__SSE2__)
+  // Three passes. The walk down the hierarchy for the rotations, where each bone waits for its
+  // parent; then the matrices' rotation columns, where no bone waits for another, four at a
+  // time; then the positions, each its parent's plus the parent's columns times its offset, where
+  // a bone waits for its parent's position by one addition only. While a bone is the child of
+  // the one before (down a limb), its parent's rotation and position stay in registers instead
+  // of a round trip through memory. (Doing the matrices and positions within the walk, to fill
+  // its waits, measured no faster.)
+  world_rotations[0] = to_glm(local_rotations[0]);
+  __m128 rotation = _mm_loadu_ps(&world_rotations[0].x);
+  for (uint32_t bone = 1; bone < n; ++bone) {
+    const uint32_t parent = static_cast<uint32_t>(parents[bone]);
+    if (parent != bone - 1) rotation = _mm_loadu_ps(&world_rotations[parent].x);
+    rotation = multiply4(rotation, local_rotations[bone]);
+    _mm_storeu_ps(&world_rotations[bone].x, rotation);
+  }
+  uint32_t bone = 0;
+  for (; bone + 4 <= n; bone += 4)
+    write_rotations4(&world_rotations[bone], &world_matrices[bone]);
+  for (; bone < n; ++bone)
+    write_matrix(world_rotations[bone], glm::vec3(0.0f), world_matrices[bone]);
+  __m128 position = _mm_set_ps(1.0f, root_translation.z, root_translation.y, root_translation.x);
+  store_position(position, world_matrices[0], world_positions[0]);
+  for (uint32_t b = 1; b < n; ++b) {
+    const uint32_t parent = static_cast<uint32_t>(parents[b]);
+    if (parent != b - 1) position = _mm_loadu_ps(world_matrices[parent].m + 12);
+    position = position_column(world_matrices[parent], position, offsets[b]);
+    store_position(position, world_matrices[b], world_positions[b]);
+  }
+#else
+  // The walk down the hierarchy, where each bone waits for its parent, then the matrices.
   world_rotations[0] = to_glm(local_rotations[0]);
   world_positions[0] = root_translation;
   for (uint32_t bone = 1; bone < n; ++bone) {
@@ -120,14 +192,9 @@ bool LocalToWorldJob::run() const {
     world_positions[bone] =
         world_positions[parent] + rotate(world_rotations[parent], offsets[bone]);
   }
-  uint32_t bone = 0;
-#if defined(__SSE2__)
-  for (; bone + 4 <= n; bone += 4) {
-    write_matrices4(&world_rotations[bone], &world_positions[bone], &world_matrices[bone]);
-  }
-#endif
-  for (; bone < n; ++bone)
+  for (uint32_t bone = 0; bone < n; ++bone)
     write_matrix(world_rotations[bone], world_positions[bone], world_matrices[bone]);
+#endif
   return true;
 }
 

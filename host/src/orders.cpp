@@ -298,7 +298,10 @@ struct DecisionUnit::Sink {
       copy_message(error, std::string("kill: no task named '") + task_id + "'");
       return LIVE_ERROR_NOT_FOUND;
     }
-    self.self->session_.kill(*ref, self.now + time);
+    const double at = self.now + time;
+    self.self->session_.kill(*ref, at);
+    // Kills can only come while an order runs (a script being loaded has no sink outcome).
+    if (self.outcome != nullptr) self.outcome->kills.push_back(OrderKill{spec->id, *ref, at});
     return LIVE_OK;
   }
 

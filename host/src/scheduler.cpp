@@ -218,9 +218,16 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
     Slot& slot = tasks_[i];
     if (!frames_[i].active || !drives_[i]) continue;
     // The view starts as the current pose of the task's bones: what a generator leaves alone
-    // stays where it is.
-    for (size_t k = 0; k < slot.bones.size(); ++k) {
-      slot.buffer[k] = previous.local_rotations[slot.bones[k]];
+    // stays where it is. Bones ascend without repeats (add_task()), so when the last is as far
+    // from the first as their count allows they are consecutive (a whole body, a limb): the copy
+    // is then one block.
+    const size_t count = slot.bones.size();
+    if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
+      std::memcpy(slot.buffer.data(), previous.local_rotations.data() + slot.bones[0],
+                  count * sizeof(live_quat));
+    } else {
+      for (size_t k = 0; k < count; ++k)
+        slot.buffer[k] = previous.local_rotations[slot.bones[k]];
     }
     slot.root = previous.root_translation;
     live_vec3 root = to_live(slot.root);

@@ -97,17 +97,18 @@ class PlaybackTask final : public live::sdk::Task {
                           " bones, the task " + std::to_string(player_->bone_count()));
     }
     const double clip_time = player_->clip_time(context.task_time);
-    player_->sample(clip_time, sampled_.data());
     const bool turn_root = settings_.root_motion && settings_.drives_root;
-    if (turn_root) sampled_[0] = settings_.yaw * sampled_[0];
     const double init = settings_.init_time;
     if (init > 0.0 && context.task_time < init) {
+      player_->sample(clip_time, sampled_.data());
+      if (turn_root) sampled_[0] = settings_.yaw * sampled_[0];
       const float w = live::playback::smooth_ramp(static_cast<float>(context.task_time / init));
       for (uint32_t i = 0; i < pose.bone_count; ++i)
         pose.rotations[i] = to_live(live::playback::slerp(start_pose_[i], sampled_[i], w));
     } else {
-      for (uint32_t i = 0; i < pose.bone_count; ++i)
-        pose.rotations[i] = to_live(sampled_[i]);
+      // Straight into the view: no copy of the pose on the way.
+      player_->sample(clip_time, pose.rotations);
+      if (turn_root) pose.rotations[0] = to_live(settings_.yaw * to_glm(pose.rotations[0]));
     }
     if (turn_root && pose.root_translation != nullptr && player_->has_root_translation()) {
       const glm::vec3 moved =

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <set>
+#include <type_traits>
 
 namespace live::playback {
 namespace {
@@ -172,9 +174,11 @@ bool unit_keys(const live_track_view& track) {
 
 // The slerps of a group's lanes at s, sin((1 - s) a) / sin(a) and sin(s a) / sin(a) times the
 // unit keys: straight-line float code over arrays, which the compiler runs four lanes at a time.
+// Out is glm::quat or live_quat (x, y, z, w either way): the pose view is written in place.
+template <class Out>
 void slerp_lanes(const LaneKey* __restrict a, const LaneKey* __restrict b,
                  const float* __restrict angle, const float* __restrict scale, float s,
-                 glm::quat* __restrict out, uint32_t count) {
+                 Out* __restrict out, uint32_t count) {
   const float r = 1.0f - s;
   for (uint32_t i = 0; i < count; ++i) {
     const float ca = r * sine_ratio(r * angle[i]) * scale[i];
@@ -184,6 +188,13 @@ void slerp_lanes(const LaneKey* __restrict a, const LaneKey* __restrict b,
     out[i].z = ca * a[i].z + cb * b[i].z;
     out[i].w = ca * a[i].w + cb * b[i].w;
   }
+}
+
+inline void assign(glm::quat& out, const glm::quat& q) {
+  out = q;
+}
+inline void assign(live_quat& out, const glm::quat& q) {
+  out = live_quat{q.x, q.y, q.z, q.w};
 }
 
 template <int N>
@@ -288,6 +299,122 @@ float heading_yaw(const glm::vec3& travel, float heading) {
   return heading - travel_angle;
 }
 
+struct IntervalTable {
+  uint32_t lanes = 0, rows = 0;
+  std::vector<LaneKey> a, b;
+  std::vector<float> angle, scale;
+  // What it was made from, so that a table is shared only by groups of the very same keys (a
+  // hash alone could collide): the key times, then each lane's values.
+  uint64_t hash = 0;
+  std::vector<float> times, values;
+};
+
+namespace {
+
+// FNV-1a over the floats' bits: only the cache's first test, the contents decide.
+uint64_t hash_floats(uint64_t h, const float* v, size_t count) {
+  for (size_t i = 0; i < count; ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+  }
+  return h;
+}
+
+// The process-wide cache of the shared tables. It holds them weakly: a table lives as long as a
+// player uses it, and a clip that is unloaded leaves nothing behind once its tasks are gone.
+struct TableCache {
+  std::mutex mutex;
+  std::vector<std::weak_ptr<const IntervalTable>> tables;
+};
+
+TableCache& table_cache() {
+  static TableCache cache;
+  return cache;
+}
+
+// The rows by the arithmetic of ClipPlayer::refresh_group()'s reload (load, align, normalise when
+// a key is not unit, scale), so that the shared table and the reload give the same floats.
+std::shared_ptr<IntervalTable> make_table(const float* times, uint32_t key_count,
+                                          const float* const* values, uint32_t lanes, bool unit) {
+  auto table = std::make_shared<IntervalTable>();
+  table->lanes = lanes;
+  table->rows = key_count + 1;
+  const size_t size = static_cast<size_t>(table->rows) * lanes;
+  table->a.resize(size);
+  table->b.resize(size);
+  table->angle.resize(size);
+  table->scale.resize(size);
+  for (uint32_t r = 0; r < table->rows; ++r) {
+    const uint32_t k0 = r == 0 ? 0 : (r == key_count ? key_count - 1 : r - 1);
+    const uint32_t k1 = r == 0 ? 0 : (r == key_count ? key_count - 1 : r);
+    LaneKey* a = table->a.data() + static_cast<size_t>(r) * lanes;
+    LaneKey* b = table->b.data() + static_cast<size_t>(r) * lanes;
+    float* angle = table->angle.data() + static_cast<size_t>(r) * lanes;
+    for (uint32_t j = 0; j < lanes; ++j) {
+      std::memcpy(&a[j], values[j] + 4 * k0, sizeof(LaneKey));
+      std::memcpy(&b[j], values[j] + 4 * k1, sizeof(LaneKey));
+    }
+    align_lanes(a, b, angle, lanes);
+    if (!unit) normalize_keys(a, b, lanes);
+    key_scales(angle, table->scale.data() + static_cast<size_t>(r) * lanes, lanes);
+  }
+  table->times.assign(times, times + key_count);
+  table->values.reserve(static_cast<size_t>(lanes) * 4 * key_count);
+  for (uint32_t j = 0; j < lanes; ++j)
+    table->values.insert(table->values.end(), values[j], values[j] + 4 * key_count);
+  return table;
+}
+
+bool made_from(const IntervalTable& table, const float* times, uint32_t key_count,
+               const float* const* values, uint32_t lanes) {
+  if (table.lanes != lanes || table.times.size() != key_count) return false;
+  if (std::memcmp(table.times.data(), times, sizeof(float) * key_count) != 0) return false;
+  for (uint32_t j = 0; j < lanes; ++j) {
+    const float* stored = table.values.data() + static_cast<size_t>(j) * 4 * key_count;
+    if (std::memcmp(stored, values[j], sizeof(float) * 4 * key_count) != 0) return false;
+  }
+  return true;
+}
+
+// The table of these keys: one already made for the same keys, else a new one.
+std::shared_ptr<const IntervalTable> shared_table(const float* times, uint32_t key_count,
+                                                  const float* const* values, uint32_t lanes,
+                                                  bool unit) {
+  uint64_t hash = hash_floats(14695981039346656037ull, times, key_count);
+  for (uint32_t j = 0; j < lanes; ++j)
+    hash = hash_floats(hash, values[j], 4 * static_cast<size_t>(key_count));
+  TableCache& cache = table_cache();
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  std::erase_if(cache.tables, [](const auto& weak) { return weak.expired(); });
+  for (const auto& weak : cache.tables) {
+    std::shared_ptr<const IntervalTable> table = weak.lock();
+    if (table != nullptr && table->hash == hash &&
+        made_from(*table, times, key_count, values, lanes))
+      return table;
+  }
+  std::shared_ptr<IntervalTable> table = make_table(times, key_count, values, lanes, unit);
+  table->hash = hash;
+  cache.tables.push_back(table);
+  return table;
+}
+
+}  // namespace
+
+size_t ClipPlayer::shared_table_count() {
+  TableCache& cache = table_cache();
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  std::erase_if(cache.tables, [](const auto& weak) { return weak.expired(); });
+  return cache.tables.size();
+}
+
+uint32_t ClipPlayer::shared_group_count() const {
+  uint32_t count = 0;
+  for (const Group& group : lanes_.groups)
+    count += group.table != nullptr;
+  return count;
+}
+
 ClipPlayer::ClipPlayer(const PlayerSettings& settings)
     : bone_count_(settings.bone_count),
       cyclic_(settings.cyclic),
@@ -380,9 +507,14 @@ ClipPlayer::ClipPlayer(const PlayerSettings& settings)
       ++lane;
     }
     group.end = lane;
-    const size_t table =
-        static_cast<size_t>(group.track->key_count - 1) * (group.end - group.begin);
-    if (lanes_.angles.size() + table <= kAngleTableLimit) {
+    const uint32_t count = group.end - group.begin;
+    const uint32_t key_count = group.track->key_count;
+    if (settings.share_tables && static_cast<size_t>(key_count + 1) * count <= kSharedTableLimit) {
+      group.table = shared_table(group.track->times, key_count, lanes_.values.data() + group.begin,
+                                 count, group.unit_keys);
+    }
+    const size_t table = static_cast<size_t>(key_count - 1) * count;
+    if (group.table == nullptr && lanes_.angles.size() + table <= kAngleTableLimit) {
       group.angles = static_cast<uint32_t>(lanes_.angles.size());
       lanes_.angles.resize(lanes_.angles.size() + table);
     }
@@ -485,14 +617,13 @@ void ClipPlayer::Lanes::resize(size_t count) {
   scale.assign(count, 1.0f);
 }
 
-void ClipPlayer::refresh_group(Group& group, float time) {
+void ClipPlayer::place_group(Group& group, float time, uint32_t& k0, uint32_t& k1) {
   const live_track_view& track = *group.track;
   const float* times = track.times;
   const uint32_t n = track.key_count;
   constexpr float kInfinity = HUGE_VALF;
   // The same cases as sample_rotation(): the first key up to and at its time, the last from its
   // time on, else the interval holding the time.
-  uint32_t k0, k1;
   if (!(time > times[0])) {
     k0 = k1 = 0;
     group.lo = -kInfinity;
@@ -511,6 +642,16 @@ void ClipPlayer::refresh_group(Group& group, float time) {
     group.inverse_dt = 1.0f / (times[k1] - times[k0]);
     group.lo = k0 == 0 ? std::nextafter(times[0], kInfinity) : times[k0];
     group.hi = times[k1];
+  }
+}
+
+void ClipPlayer::refresh_group(Group& group, float time) {
+  uint32_t k0 = 0, k1 = 0;
+  place_group(group, time, k0, k1);
+  if (group.table != nullptr) {
+    // The table's rows: the first key, the intervals, the last key (see IntervalTable).
+    group.row = k1 == k0 + 1 ? k1 : (k0 == 0 ? 0 : group.track->key_count);
+    return;
   }
   load_keys(group, k0, k1);
   const uint32_t begin = group.begin, count = group.end - group.begin;
@@ -535,35 +676,65 @@ void ClipPlayer::load_keys(const Group& group, uint32_t k0, uint32_t k1) {
   }
 }
 
-void ClipPlayer::sample_lanes(float time, glm::quat* rotations) {
+template <class Quat>
+void ClipPlayer::sample_lanes(float time, Quat* rotations) {
   for (Group& group : lanes_.groups) {
     // Written so that a NaN time reloads (and clamps to the first key) like sample_rotation().
     if (!(group.lo <= time && time < group.hi)) refresh_group(group, time);
-    const uint32_t b = group.begin;
+    const uint32_t begin = group.begin, count = group.end - group.begin;
     const float s = (time - group.t0) * group.inverse_dt;
-    glm::quat* out =
-        group.first_binding != UINT32_MAX ? rotations + group.first_binding : scattered_.data();
-    slerp_lanes(lanes_.a.data() + b, lanes_.b.data() + b, lanes_.angle.data() + b,
-                lanes_.scale.data() + b, s, out, group.end - b);
-    if (group.first_binding != UINT32_MAX) continue;
-    for (uint32_t j = b; j < group.end; ++j)
-      rotations[lanes_.binding[j]] = scattered_[j - b];
+    const Key *a, *b;
+    const float *angle, *scale;
+    if (group.table != nullptr) {
+      const size_t row = static_cast<size_t>(group.row) * count;
+      a = group.table->a.data() + row;
+      b = group.table->b.data() + row;
+      angle = group.table->angle.data() + row;
+      scale = group.table->scale.data() + row;
+    } else {
+      a = lanes_.a.data() + begin;
+      b = lanes_.b.data() + begin;
+      angle = lanes_.angle.data() + begin;
+      scale = lanes_.scale.data() + begin;
+    }
+    if (group.first_binding != UINT32_MAX) {
+      slerp_lanes(a, b, angle, scale, s, rotations + group.first_binding, count);
+      continue;
+    }
+    slerp_lanes(a, b, angle, scale, s, scattered_.data(), count);
+    for (uint32_t j = begin; j < group.end; ++j)
+      assign(rotations[lanes_.binding[j]], scattered_[j - begin]);
   }
 }
 
-void ClipPlayer::sample(double clip_time, glm::quat* rotations) {
+template <class Quat>
+void ClipPlayer::sample_into(double clip_time, Quat* rotations) {
   const Phase p = phase(clip_time);
   if (p.closing >= 0.0f) {
-    sample_per_bone(clip_time, rotations);
+    if constexpr (std::is_same_v<Quat, glm::quat>) {
+      sample_per_bone(clip_time, rotations);
+    } else {
+      sample_per_bone(clip_time, scratch_.data());
+      for (uint32_t i = 0; i < bone_count_; ++i)
+        assign(rotations[i], scratch_[i]);
+    }
     return;
   }
   for (uint32_t i : unbatched_) {
     Binding& binding = bindings_[i];
-    rotations[i] = binding.track == nullptr
-                       ? binding.rest
-                       : sample_rotation(*binding.track, p.time, binding.cursor);
+    assign(rotations[i], binding.track == nullptr
+                             ? binding.rest
+                             : sample_rotation(*binding.track, p.time, binding.cursor));
   }
   sample_lanes(p.time, rotations);
+}
+
+void ClipPlayer::sample(double clip_time, glm::quat* rotations) {
+  sample_into(clip_time, rotations);
+}
+
+void ClipPlayer::sample(double clip_time, live_quat* rotations) {
+  sample_into(clip_time, rotations);
 }
 
 void ClipPlayer::sample_per_bone(double clip_time, glm::quat* rotations) {

@@ -31,6 +31,16 @@
 // leaves the interval, and runs one branch-free loop over all the tracks that the compiler
 // vectorises; the other tracks go through sample_rotation() one by one. Both give the same
 // rotations to within 1e-6 rad: sample_per_bone() is the one-by-one path, kept as the reference.
+//
+// Sharing. What a group's keys give each interval (its two keys made unit and on one arc, the
+// slerp angle and its scale) depends on the keys alone, so it is prepared once, when a player is
+// made, into an immutable table that every player of the same keys shares: the tasks of one
+// character and of every character that plays the clip (a process-wide cache, keyed by the keys'
+// contents, holds each table while a player uses it). A frame then reads the interval's row of
+// the table in place: nothing is reloaded when the time leaves an interval, and N characters
+// playing a clip read one table instead of N copies. The rows are made by the same arithmetic as
+// the per-player reload, so both give the same floats; a group whose table would exceed
+// kSharedTableLimit rows x lanes keeps the per-player reload.
 #ifndef LIVE_PLUGINS_PLAYBACK_PLAYBACK_PLAYER_HPP
 #define LIVE_PLUGINS_PLAYBACK_PLAYBACK_PLAYER_HPP
 
@@ -38,6 +48,7 @@
 #include <live/skeleton.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,7 +89,14 @@ struct PlayerSettings {
   bool cyclic = false;
   double speed = 1.0;   // not 0; negative plays backwards
   double offset = 0.0;  // seconds of clip time at task time 0
+  // Use the shared interval tables (see "Sharing" above); false keeps every group on the
+  // per-player reload, the reference the tests compare the shared tables with.
+  bool share_tables = true;
 };
+
+// A group's intervals prepared once (see "Sharing" above), [row][lane]: row 0 holds the first key
+// (before and at its time), row k + 1 the interval [k, k + 1], row key_count the last key.
+struct IntervalTable;
 
 // Where a cyclic clip time falls: its cycle, and the time within the cycle's key span.
 struct Phase {
@@ -117,10 +135,16 @@ class ClipPlayer {
   // The clip's pose of the task's bones at an unwrapped clip time: `rotations[i]` for bones[i]
   // (the rest rotation where the clip has no rotation track). No allocation.
   void sample(double clip_time, glm::quat* rotations);
+  // The same written straight into a pose view's rotations (the same floats).
+  void sample(double clip_time, live_quat* rotations);
   // The same through sample_rotation() on every bone (no batch): the reference of sample().
   void sample_per_bone(double clip_time, glm::quat* rotations);
   // How many of the task's bones sample() runs in its batch (their tracks are LINEAR).
   uint32_t batched_count() const { return static_cast<uint32_t>(lanes_.binding.size()); }
+  // How many of its batch groups read a shared table (the others reload per player).
+  uint32_t shared_group_count() const;
+  // The shared tables alive in this process (held by at least one player).
+  static size_t shared_table_count();
 
   // The root's translation track in the clip, continued across cycles: within a cycle the track
   // (and the closing interval's lerp), plus the per-cycle horizontal displacement for every
@@ -172,6 +196,10 @@ class ClipPlayer {
     // computed as the group reaches each interval.
     uint32_t angles = UINT32_MAX;
     bool unit_keys = false;  // every key of its tracks is unit already: none is normalised
+    // The shared table of its intervals, or null when it reloads its lanes itself; `row` is the
+    // table's row at the current time.
+    std::shared_ptr<const IntervalTable> table;
+    uint32_t row = 0;
   };
   using Key = LaneKey;
   struct Lanes {
@@ -187,8 +215,13 @@ class ClipPlayer {
     std::vector<float> angles;  // the groups' interval angles, computed once (see Group)
   };
   void load_keys(const Group& group, uint32_t k0, uint32_t k1);
+  // Finds the group's interval at `time` (its range, t0 and inverse_dt); returns its keys.
+  void place_group(Group& group, float time, uint32_t& k0, uint32_t& k1);
   void refresh_group(Group& group, float time);
-  void sample_lanes(float time, glm::quat* rotations);
+  template <class Quat>
+  void sample_lanes(float time, Quat* rotations);
+  template <class Quat>
+  void sample_into(double clip_time, Quat* rotations);
 
   uint32_t bone_count_ = 0;
   bool drives_root_ = false;
@@ -203,6 +236,8 @@ class ClipPlayer {
   // The most interval angles a player keeps (256 KiB): beyond, a long clip's are computed as
   // playback reaches each interval.
   static constexpr size_t kAngleTableLimit = 65536;
+  // The largest shared table, in rows x lanes (40 bytes each, 40 MiB): a longer clip reloads.
+  static constexpr size_t kSharedTableLimit = size_t{1} << 20;
   std::vector<uint32_t> unbatched_;   // the bindings sample_rotation() samples, or rest ones
   std::vector<glm::quat> scattered_;  // a group's rotations before they are scattered
   const live_track_view* root_track_ = nullptr;

@@ -1,6 +1,6 @@
-// The host side of the decision unit that needs no script: order text normalised and split, the
-// scene extension scripts plan with, the built-in humanoid's clips, and the root that stays where
-// a walk left it.
+// The host side of the decision unit: order text normalised and split, the scene extension
+// scripts plan with, the built-in humanoid's clips, the root that stays where a walk left it, and
+// the kills an order's script sends, as the outcome reports them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -139,6 +139,77 @@ TEST_F(SceneExtensionTest, AfterAWalkTheRootStaysWhereItWasLeftAndTheHeadingFoll
   EXPECT_EQ(c.position.y, 0.0f);
   // The walk's hips sway by a few degrees about the heading.
   EXPECT_NEAR(c.heading_deg, 90.0, 8.0);
+}
+
+// A kill an order's script sends is in its outcome, with the task's session id and ref and the
+// absolute time (the order's time plus the script's offset), for a task of the session and one
+// of the order's own; and the session did take it.
+TEST(OrderKills, AnOrderThatKillsATaskListsTheKillWithItsExactTime) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  ASSERT_NE(plugins.find_mcm("pose").descriptor, nullptr);
+  Session session(default_scene(), plugins, SessionSettings{});
+  TaskSpec lean;
+  lean.id = "lean";
+  lean.mcm = "pose";
+  lean.bones = {"spine"};
+  lean.start = 0.0;
+  lean.end = HUGE_VAL;
+  lean.params = ParamSet::defaults(*plugins.find_mcm("pose").descriptor);
+  auto lean_ref = session.add_task(lean);
+  ASSERT_TRUE(lean_ref) << lean_ref.error().message;
+  while (session.time() < 1.0)
+    session.step();
+
+  auto created = DecisionUnit::create(session, plugins, "livescript");
+  ASSERT_TRUE(created) << created.error().message;
+  DecisionUnit& unit = *created.value();
+  ASSERT_TRUE(unit.load_script("kills.live",
+                               "order \"stop leaning\"\n"
+                               "  task hold: pose  bones head  start 0  end open\n"
+                               "  kill lean at 0.5\n"
+                               "  kill hold at 1.25\n"
+                               "end\n"));
+  // Not on a frame, so that a time rounded to frames would show.
+  const double now = 1.01;
+  auto outcome = unit.handle("Stop leaning.", now);
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  ASSERT_EQ(outcome.value().tasks.size(), 1u);
+  const std::vector<OrderKill>& kills = outcome.value().kills;
+  ASSERT_EQ(kills.size(), 2u);
+  EXPECT_EQ(kills[0].task, "lean");
+  EXPECT_EQ(kills[0].ref.character, lean_ref.value().character);
+  EXPECT_EQ(kills[0].ref.task, lean_ref.value().task);
+  EXPECT_DOUBLE_EQ(kills[0].time, now + 0.5);
+  EXPECT_EQ(kills[1].task, outcome.value().tasks[0].id);
+  EXPECT_EQ(kills[1].ref.task, outcome.value().refs[0].task);
+  EXPECT_DOUBLE_EQ(kills[1].time, now + 1.25);
+
+  // The session took them: lean runs until its kill, hold until its own.
+  const Scheduler& scheduler = session.scheduler(lean_ref.value().character);
+  while (session.time() < now + 0.4)
+    session.step();
+  EXPECT_EQ(scheduler.task_state(lean_ref.value().task), LIVE_TASK_RUN);
+  while (session.time() < now + 2.0)
+    session.step();
+  EXPECT_EQ(scheduler.task_state(lean_ref.value().task), LIVE_TASK_KILL);
+  EXPECT_EQ(scheduler.task_state(outcome.value().refs[0].task), LIVE_TASK_KILL);
+}
+
+// A kill of a task no one knows fails the order, naming the task, and reports no kill.
+TEST(OrderKills, AKillOfAnUnknownTaskFailsTheOrderNamingIt) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  Session session(default_scene(), plugins, SessionSettings{});
+  auto created = DecisionUnit::create(session, plugins, "livescript");
+  ASSERT_TRUE(created) << created.error().message;
+  ASSERT_TRUE(created.value()->load_script("kills.live",
+                                           "order \"stop nobody\"\n"
+                                           "  kill nobody at 0\n"
+                                           "end\n"));
+  auto outcome = created.value()->handle("stop nobody", 0.0);
+  ASSERT_FALSE(outcome);
+  EXPECT_NE(outcome.error().message.find("nobody"), std::string::npos) << outcome.error().message;
 }
 
 TEST(HumanoidClips, AreValidAndTheCyclesClose) {

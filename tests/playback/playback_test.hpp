@@ -70,10 +70,11 @@ class Fixture {
     return bones;
   }
 
-  // A player of `clip` over `bones` (every bone when empty).
+  // A player of `clip` over `bones` (every bone when empty); `share_tables` as PlayerSettings.
   std::unique_ptr<live::playback::ClipPlayer> player(const std::string& clip, bool cyclic,
                                                      std::vector<uint32_t> bones = {},
-                                                     double speed = 1.0, double offset = 0.0) {
+                                                     double speed = 1.0, double offset = 0.0,
+                                                     bool share_tables = true) {
     views_.push_back(std::make_unique<live_clip_view>(this->clip(clip)));
     bones_.push_back(bones.empty() ? all_bones() : std::move(bones));
     live::playback::PlayerSettings settings;
@@ -84,6 +85,7 @@ class Fixture {
     settings.cyclic = cyclic;
     settings.speed = speed;
     settings.offset = offset;
+    settings.share_tables = share_tables;
     return std::make_unique<live::playback::ClipPlayer>(settings);
   }
 

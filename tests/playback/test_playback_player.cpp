@@ -234,6 +234,88 @@ TEST(PlaybackSampling, TheBatchGivesWhatThePerBoneSamplerGives) {
   EXPECT_TRUE(scattered);
 }
 
+TEST(PlaybackSampling, SharedTablesGiveWhatThePerPlayerReloadGives) {
+  // A player reading the shared interval tables and one reloading its own lanes give the same
+  // floats, into glm quaternions and straight into a pose view's live_quat alike: forward over
+  // every key, backward, and jumping, one-shot and cyclic, on every fixture clip.
+  struct Case {
+    const char* file;
+    const char* clip;
+  };
+  const Case cases[] = {{"gltf/Fox.glb", "Walk"},
+                        {"gltf/CesiumMan.glb", "animation_0"},
+                        {"gltf/RiggedSimple.glb", "animation_0"},
+                        {"gltf/SimpleSkin.gltf", "animation_0"},
+                        {"bvh/makehuman_walk1.bvh", "makehuman_walk1"},
+                        {"bvh/cmu_131_01_walk.bvh", "cmu_131_01_walk"}};
+  for (const Case& c : cases) {
+    Fixture fixture(c.file);
+    for (bool cyclic : {false, true}) {
+      SCOPED_TRACE(std::string(c.clip) + (cyclic ? " cyclic" : " one-shot"));
+      auto shared = fixture.player(c.clip, cyclic);
+      auto own = fixture.player(c.clip, cyclic, {}, 1.0, 0.0, false);
+      ASSERT_GT(shared->shared_group_count(), 0u);
+      ASSERT_EQ(own->shared_group_count(), 0u);
+      const double span = shared->end() - shared->start();
+      std::vector<glm::quat> a(shared->bone_count()), b(shared->bone_count());
+      std::vector<live_quat> view(shared->bone_count());
+      std::mt19937 random(9);
+      std::uniform_real_distribution<double> jump(shared->start() - 0.5, shared->end() + 2.0);
+      for (int k = 0; k < 600; ++k) {
+        const double time = k < 400 ? shared->start() - 0.2 + (span + 1.5) * k / 400.0
+                                    : (k < 450 ? shared->end() - 0.01 * (k - 400) : jump(random));
+        shared->sample(time, a.data());
+        own->sample(time, b.data());
+        shared->sample(time, view.data());
+        for (uint32_t i = 0; i < a.size(); ++i) {
+          ASSERT_EQ(a[i], b[i]) << "bone " << i << " at " << time;
+          ASSERT_EQ(view[i].x, a[i].x) << "bone " << i << " at " << time;
+          ASSERT_EQ(view[i].y, a[i].y) << "bone " << i << " at " << time;
+          ASSERT_EQ(view[i].z, a[i].z) << "bone " << i << " at " << time;
+          ASSERT_EQ(view[i].w, a[i].w) << "bone " << i << " at " << time;
+        }
+      }
+    }
+  }
+}
+
+TEST(PlaybackSampling, PlayersOfTheSameKeysShareOneTable) {
+  // Two characters loaded from the same file (their clips in memory of their own) and the tasks
+  // of one character: players of the same keys share one table, and sample what a player of its
+  // own gives; other keys (another clip, other bones) get tables of their own, and the tables go
+  // when their players do.
+  const size_t before = ClipPlayer::shared_table_count();
+  {
+    Fixture first("gltf/Fox.glb"), second("gltf/Fox.glb");
+    auto a = first.player("Walk", true, {}, 1.0, 0.3);
+    const size_t one = ClipPlayer::shared_table_count();
+    ASSERT_GT(one, before);
+    auto b = first.player("Walk", true, {}, 1.0, 1.1);
+    auto c = second.player("Walk", true, {}, 1.0, 0.3);
+    EXPECT_EQ(ClipPlayer::shared_table_count(), one);
+    auto alone = second.player("Walk", true, {}, 1.0, 0.3, false);
+    std::vector<glm::quat> pa(a->bone_count()), pc(c->bone_count()), po(alone->bone_count());
+    for (int k = 0; k < 200; ++k) {
+      const double time = 0.013 * k;
+      a->sample(time, pa.data());
+      c->sample(time, pc.data());
+      alone->sample(time, po.data());
+      for (uint32_t i = 0; i < pa.size(); ++i) {
+        ASSERT_EQ(pa[i], pc[i]) << "bone " << i << " at " << time;
+        ASSERT_EQ(pa[i], po[i]) << "bone " << i << " at " << time;
+      }
+    }
+    auto run = first.player("Run", true);
+    const size_t two = ClipPlayer::shared_table_count();
+    EXPECT_GT(two, one);
+    std::vector<uint32_t> some = first.all_bones();
+    some.resize(some.size() / 2);
+    auto half = first.player("Walk", true, some);
+    EXPECT_GT(ClipPlayer::shared_table_count(), two);
+  }
+  EXPECT_EQ(ClipPlayer::shared_table_count(), before);
+}
+
 TEST(PlaybackSampling, BonesTheClipDoesNotAnimateKeepTheirRestRotation) {
   // RiggedSimple's clip animates Bone.001 only; Bone keeps its rest rotation.
   Fixture rigged("gltf/RiggedSimple.glb");

@@ -432,5 +432,73 @@ TEST(BlendMode, NamesParse) {
   EXPECT_FALSE(parse_blend_mode("Euler"));
 }
 
+TEST(BlendJob, ALongRunGivesWhatTheBoneByBoneBlendGives) {
+  // A run long enough for the four-at-a-time pass and its tail (bones 1 to 10: two blocks of four
+  // and two left over), three and four tasks, inputs in both hemispheres and a bone whose inputs
+  // are zero (a zero sum, which becomes the identity): the same floats as bone by bone.
+  constexpr uint32_t kLong = 11;
+  for (int tasks : {3, 4}) {
+    SCOPED_TRACE(std::to_string(tasks) + " tasks");
+    std::vector<std::vector<uint32_t>> bones(tasks);
+    std::vector<std::vector<live_quat>> buffers(tasks);
+    std::vector<uint8_t> priorities(tasks, LIVE_PRIORITY_MEDIUM);
+    std::vector<TaskFrame> frames(tasks);
+    std::vector<glm::vec3> roots(tasks, glm::vec3(0.0f));
+    for (int t = 0; t < tasks; ++t) {
+      for (uint32_t b = 0; b < kLong; ++b) {
+        bones[t].push_back(b);
+        live_quat q = test::from_degrees(10.0 * t + 7 * b, -13.0 * b + 3 * t, 15.0 * t - b);
+        if ((t + b) % 3 == 1) q = live_quat{-q.x, -q.y, -q.z, -q.w};
+        buffers[t].push_back(q);
+      }
+      frames[t].priority = LIVE_PRIORITY_MEDIUM;
+      frames[t].active = true;
+      frames[t].weight = 0.2f + 0.3f * t;
+    }
+    // Bone 6: zero inputs, so a zero sum.
+    for (int t = 0; t < tasks; ++t) {
+      buffers[t][6] = live_quat{0.0f, 0.0f, 0.0f, 0.0f};
+      frames[t].rotations = buffers[t].data();
+      frames[t].root_translation = &roots[t];
+    }
+    std::vector<live_quat> outputs[2];
+    for (int runs = 0; runs < 2; ++runs) {
+      BoneTaskMap map = BoneTaskMap::build(kLong, bones, priorities);
+      ASSERT_EQ(map.runs.size(), 1u);
+      ASSERT_EQ(map.runs[0].end - map.runs[0].begin, kLong - 1);
+      if (runs == 0) map.runs.clear();
+      std::vector<int8_t> floors(kLong);
+      std::vector<uint8_t> drives(frames.size());
+      ResolveJob resolve;
+      resolve.map = &map;
+      resolve.tasks = frames;
+      resolve.floor_levels = floors;
+      resolve.task_drives = drives;
+      ASSERT_TRUE(resolve.run());
+      std::vector<live_quat> rest(kLong, kIdentityQuat);
+      outputs[runs].assign(kLong, live_quat{});
+      BlendScratch scratch(kLong);
+      glm::vec3 root{};
+      BlendJob blend;
+      blend.map = &map;
+      blend.tasks = frames;
+      blend.floor_levels = floors;
+      blend.rest_rotations = rest;
+      blend.rotations = outputs[runs];
+      blend.root_translation = &root;
+      blend.scratch = &scratch;
+      ASSERT_TRUE(blend.run());
+    }
+    EXPECT_EQ(outputs[1][6].w, 1.0f);
+    for (uint32_t b = 0; b < kLong; ++b) {
+      EXPECT_EQ(outputs[1][b].x, outputs[0][b].x) << "bone " << b;
+      EXPECT_EQ(outputs[1][b].y, outputs[0][b].y) << "bone " << b;
+      EXPECT_EQ(outputs[1][b].z, outputs[0][b].z) << "bone " << b;
+      EXPECT_EQ(outputs[1][b].w, outputs[0][b].w) << "bone " << b;
+      EXPECT_NEAR(dot(outputs[1][b], outputs[1][b]), 1.0f, 1e-6f) << "bone " << b;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace live

@@ -87,6 +87,50 @@ TEST(LocalToWorldJob, EveryMatrixIsItsBonesWorldRotationAndPosition) {
   }
 }
 
+TEST(LocalToWorldJob, EqualsADoublePrecisionWalk) {
+  // The job walks limb by limb (a parent kept in registers while each bone is the child of the
+  // one before, reloaded where a branch starts) and places positions with the parents' matrices:
+  // on the humanoid, whose limbs branch from the spine, with every bone turned, each world
+  // rotation and position equals a plain walk in double precision.
+  const auto humanoid = builtin_humanoid();
+  const uint32_t n = humanoid->bone_count();
+  Buffers buffers(n);
+  for (uint32_t b = 0; b < n; ++b)
+    buffers.local[b] = test::from_degrees(13.0 * b + 5, -9.0 * b + 40, 17.0 * (b % 7) - 30);
+  const glm::vec3 root(0.3f, 0.95f, -0.2f);
+  ASSERT_TRUE(buffers.job(*humanoid, root).run());
+  std::vector<glm::dquat> rotations(n);
+  std::vector<glm::dvec3> positions(n);
+  bool branched = false;
+  for (uint32_t b = 0; b < n; ++b) {
+    const live_quat& l = buffers.local[b];
+    const glm::dquat local(l.w, l.x, l.y, l.z);
+    const int32_t parent = humanoid->parents()[b];
+    if (parent < 0) {
+      rotations[b] = local;
+      positions[b] = glm::dvec3(root);
+      continue;
+    }
+    branched = branched || parent != static_cast<int32_t>(b) - 1;
+    const live_vec3& o = humanoid->rest_offsets()[b];
+    rotations[b] = rotations[parent] * local;
+    positions[b] = positions[parent] + rotations[parent] * glm::dvec3(o.x, o.y, o.z);
+  }
+  ASSERT_TRUE(branched) << "the humanoid no longer branches";
+  for (uint32_t b = 0; b < n; ++b) {
+    SCOPED_TRACE("bone " + std::to_string(b));
+    const glm::quat& r = buffers.world_rotations[b];
+    const glm::dquat& e = rotations[b];
+    EXPECT_LT(test::angle_between(live_quat{r.x, r.y, r.z, r.w},
+                                  live_quat{static_cast<float>(e.x), static_cast<float>(e.y),
+                                            static_cast<float>(e.z), static_cast<float>(e.w)}),
+              1e-5);
+    EXPECT_NEAR(buffers.world_positions[b].x, positions[b].x, 1e-5);
+    EXPECT_NEAR(buffers.world_positions[b].y, positions[b].y, 1e-5);
+    EXPECT_NEAR(buffers.world_positions[b].z, positions[b].z, 1e-5);
+  }
+}
+
 TEST(LocalToWorldJob, ValidateRefusesShortBuffers) {
   const auto humanoid = builtin_humanoid();
   Buffers buffers(humanoid->bone_count() - 1);

@@ -118,8 +118,9 @@ struct BlendJob {
   bool run() const;
 
  private:
-  // Blends a run of the map (its sums go to the scratch at sum_count, which moves on) when all
-  // its tasks are fully faded in; false, doing nothing, otherwise.
+  // Blends a run of the map when all its tasks are fully faded in (four bones at a time straight
+  // into `rotations`; the last length % 4 bones' sums go to the scratch at sum_count, which moves
+  // on); false, doing nothing, otherwise.
   bool blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const;
 };
 

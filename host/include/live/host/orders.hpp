@@ -35,11 +35,22 @@ struct OrderDiagnostic {
   std::string text() const;
 };
 
+// A kill command an order's script sent, as the session took it.
+struct OrderKill {
+  std::string task;   // the killed task's id in the session (an order's own task by its unique id)
+  TaskRef ref;        // where it lives in the session
+  double time = 0.0;  // absolute seconds: the order's time plus the script's offset
+};
+
 // What one order gave.
 struct OrderOutcome {
   std::string order;            // normalised
   std::vector<TaskSpec> tasks;  // as added, with their unique ids and absolute times
   std::vector<TaskRef> refs;    // where they live in the session
+  // The kills its script sent, in the order sent (a task killed twice is listed twice). They
+  // are reported as sent, whether or not the task is still running by then, so that a caller
+  // keeping its own list (live-studio) can replay them without watching the run.
+  std::vector<OrderKill> kills;
   std::vector<OrderDiagnostic> diagnostics;
 };
 
