@@ -206,12 +206,13 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, double ti
   bool out_open = true, err_open = true, exited = false;
   int status = 0;
   while (!exited) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) {
       result.timed_out = true;
       break;
     }
+    // Rounded up: a deadline 0.4 ms away is not one already passed.
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - now);
     if (out_open || err_open) {
       // Short slices: the child is also checked for having exited, in case something it started
       // keeps the pipes open after it.
