@@ -88,11 +88,7 @@ live_status Session::host_set_task_status(const live_host* host, const char* tas
                                           const char* text) {
   if (host == nullptr || task_id == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
   Session& session = self(host);
-  bool known = false;
-  for (const auto& scheduler : session.schedulers_)
-    for (uint32_t t = 0; t < scheduler->task_count() && !known; ++t)
-      known = scheduler->task_spec(t).id == task_id;
-  if (!known) return LIVE_ERROR_NOT_FOUND;
+  if (session.find_task(task_id).first == nullptr) return LIVE_ERROR_NOT_FOUND;
   // One line: a status is shown in a bar of the timeline.
   std::string line = text != nullptr ? text : "";
   line = line.substr(0, std::min(line.find('\n'), size_t{200}));
