@@ -6,7 +6,6 @@
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCapsuleShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
-#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -21,20 +20,29 @@ namespace live::dynamics {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Collision groups: the bodies touch the ground, never each other (self-collision is off too).
-constexpr int kBodyGroup = 1 << 6;
-constexpr int kGroundGroup = 1 << 7;
-constexpr double kFriction = 0.8;
 // A joint's own oscillation (sqrt(k / I) for its solid alone) is kept within half a radian per
 // substep, well inside the semi-implicit Euler integrator's limit of 2.
 constexpr double kStiffnessCap = 0.25;
 // The base's acceleration is a finite difference of the kinematic pose: a pose that jumps would
 // give a spike that no body could take, so it is bounded (20 g).
 constexpr double kMaxBaseAcceleration = 200.0;
-// The dampers' conjugate gradient (Simulation::damp()): at most this many steps, fewer once the
-// residual's (preconditioned) square norm is this fraction of the first.
-constexpr int kDampingIterations = 8;
-constexpr double kDampingTolerance = 1e-6;
+// The dampers' conjugate gradient (Simulation::damp()): at most this many steps, fewer once every
+// damper's law holds to this speed (m/s along a contact, rad/s about a joint axis).
+constexpr int kDampingIterations = 6;
+constexpr double kDampingTolerance = 1e-3;
+// Passes of that solve that let go of points that would pull and bring friction back onto
+// Coulomb's cone (beyond it by more than this fraction).
+constexpr int kContactPasses = 2;
+constexpr double kFrictionSlack = 1e-3;
+// The ground (Simulation::gather_contacts()): each point of a bone of mass m that is in the ground
+// is a damper of kContactDamping m / h along the normal towards a target speed out of the ground:
+// kContactRecovery of its depth per substep, at most kMaxRecovery (slowly, so it leaves no speed
+// that would throw the body off the ground again). Along the ground, a viscous friction of
+// kFrictionDamping m / h, bounded by Coulomb's cone. A point only pushes, never pulls.
+constexpr double kContactDamping = 4.0;
+constexpr double kContactRecovery = 0.1;
+constexpr double kMaxRecovery = 0.2;  // m/s: the fastest a point is driven out of the ground
+constexpr double kFrictionDamping = 4.0;
 
 btVector3 bt(const glm::dvec3& v) {
   return btVector3(v.x, v.y, v.z);
@@ -152,30 +160,42 @@ glm::dvec3 bone_inertia(const BoneBody& bone) {
   return across * (glm::dvec3(1.0) - a * a) + along * a * a;
 }
 
-constexpr int kSolverIterations = 4;
+namespace {
+
+// Bullet's multibody world without collision detection and without its prediction of where each
+// body will be at the end of the step (which serves continuous collision detection). The bodies
+// touch nothing but the ground, a plane, and Simulation::gather_contacts() tests each solid's
+// corners against it directly: Bullet's plane manifolds keep one new point per pass and drop a
+// point once it has slid 2 cm, so a sliding box kept losing its corners and falling into the
+// ground between passes, and its constraint solver (three rows per point, each set up by a pass
+// over the whole body) cost five times the rest of the substep for a lying ragdoll.
+class MultiBodyWorld : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void performDiscreteCollisionDetection() override {}
+
+ protected:
+  void predictUnconstraintMotion(btScalar step) override {
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(step);
+  }
+};
+
+}  // namespace
 
 struct Simulation::World {
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
-  btStaticPlaneShape ground_shape;
-  btCollisionObject ground;
+  MultiBodyWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  btVector3 up{0, 1, 0};  // the ground: the plane up . p = height
+  double height = 0.0;
   btAlignedObjectArray<btQuaternion> scratch_rotations;
   btAlignedObjectArray<btVector3> scratch_origins;
 
-  explicit World(double ground_height) : ground_shape(btVector3(0, 1, 0), ground_height) {
+  explicit World(double ground_height) : height(ground_height) {
     world.setGravity(btVector3(0, 0, 0));  // each bone gets its own gravity (BoneDrive)
-    // Bullet's default of 10 solver sweeps per step costs most of the time; at 240 Hz the
-    // joints' dampers and the ground contacts converge in a few (tests/dynamics checks the
-    // pendulum, the settling arm and a minute of the whole body at this count).
-    world.getSolverInfo().m_numIterations = kSolverIterations;
-    ground.setCollisionShape(&ground_shape);
-    ground.setFriction(kFriction);
-    world.addCollisionObject(&ground, kGroundGroup, kBodyGroup);
   }
-  ~World() { world.removeCollisionObject(&ground); }
 };
 
 struct Simulation::Island {
@@ -191,12 +211,43 @@ struct Simulation::Island {
   std::vector<std::unique_ptr<btCompoundShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // links, then the base
   mutable std::vector<btVector3> scratch_omega, scratch_velocity;   // for energy()
-  // The dampers' implicit solve (Simulation::damp()), per degree of freedom: the damping (with
-  // the springs' h K) and its root, the preconditioner, the joint velocity, the conjugate
-  // gradient's vectors; `force` and `response` hold a generalised force and M^-1 of it (6 + dofs,
-  // the base's first). Sized when the island is built: a substep allocates nothing.
-  std::vector<double> damping, root_damping, preconditioner, velocity, solution, residual,
-      direction, product, preconditioned, torque;
+  // A point of a solid that may touch the ground: a corner of a box, or the centre of one of a
+  // capsule's end spheres with its radius, in its collider's frame; and the forces its contact's
+  // dampers last had (normal, tangents), which the next substep's solve starts from.
+  struct Feature {
+    int link = -1;
+    btVector3 local{0, 0, 0};
+    double radius = 0.0;
+    double mass = 0.0;  // its bone's
+    double force[3] = {0.0, 0.0, 0.0};
+  };
+  std::vector<Feature> features;  // of the solids that touch the ground
+  // A feature in the ground this substep.
+  struct Contact {
+    int link = -1;
+    btVector3 point{0, 0, 0};  // on the link's surface, world axes
+    btVector3 direction[3];    // the ground's normal, then two tangents
+    // Its Jacobian: the generalised velocities it depends on (the base's, its joint's and its
+    // ancestors'), `jacobian_index[c * (6 + dofs)]` on, the same for its three rows.
+    uint32_t entries = 0;
+    double sliding[2] = {0.0, 0.0};  // a sliding point's friction along the tangents, else 0
+    Feature* cache = nullptr;
+  };
+  std::vector<Contact> contacts;  // capacity: one per feature
+  size_t contact_count = 0;
+  // The dampers' implicit solve (Simulation::damp()), per row: first one per degree of freedom
+  // of the joints, then three per contact (its normal and tangents). Per row: the damping (with
+  // the springs' h K) and its root, its target speed, the preconditioner, the conjugate
+  // gradient's vectors. `torque` is per degree of freedom; `jacobian` holds each
+  // contact row's Jacobian (6 + dofs, the base's first, as Bullet's generalised vectors);
+  // `force`, `response` and `predicted` hold a generalised force, M^-1 of it and a velocity.
+  // Sized when the island is built: a substep allocates nothing.
+  std::vector<double> damping, root_damping, target, preconditioner, solution, residual, direction,
+      product, preconditioned, torque, jacobian, predicted;
+  std::vector<double> joint_damper;  // per dof: the dampers' torques of the last substep
+  std::vector<uint32_t> jacobian_index;
+  std::vector<double> generalized;  // 6 + dofs: the forces on the body as generalised forces
+  std::vector<btVector3> subtree_force, subtree_moment;  // per link, for damp()
   btAlignedObjectArray<btScalar> force, response, scratch_r;
   btAlignedObjectArray<btVector3> scratch_v;
   btAlignedObjectArray<btMatrix3x3> scratch_m;
@@ -434,44 +485,83 @@ void Simulation::set_active(std::span<const uint8_t> active, const KinematicPose
       mb.setJointPosMultiDof(i, position);
       mb.setJointVelMultiDof(i, velocity);
     }
-    world.addMultiBody(&mb, kBodyGroup, kGroundGroup);
+    world.addMultiBody(&mb);
     // Colliders: each link and a floating base touch the ground through one.
     auto add_collider = [&](int link, uint32_t b) {
       const BoneBody& bone = body_.bones[b];
-      std::unique_ptr<btCollisionShape> child;
-      glm::dquat turn(1.0, 0.0, 0.0, 0.0);
+      // The solid in the bone's frame, about its centre of mass; a capsule that lies along no
+      // axis of the bone is turned inside a compound shape (a compound costs Bullet an extra
+      // pass per collision test, so one along an axis is used as it is).
+      std::unique_ptr<btCollisionShape> solid;
+      std::unique_ptr<btCompoundShape> compound;
+      const glm::dvec3 axis = bone.shape_axis;
+      const double r = bone.shape_size.x, length = bone.shape_size.y;
       if (bone.shape == LIVE_SHAPE_BOX) {
-        child = std::make_unique<btBoxShape>(bt(0.5 * bone.shape_size));
+        solid = std::make_unique<btBoxShape>(bt(0.5 * bone.shape_size));
+      } else if (std::fabs(std::fabs(axis.y) - 1.0) < 1e-12) {
+        solid = std::make_unique<btCapsuleShape>(r, length);
+      } else if (std::fabs(std::fabs(axis.x) - 1.0) < 1e-12) {
+        solid = std::make_unique<btCapsuleShapeX>(r, length);
+      } else if (std::fabs(std::fabs(axis.z) - 1.0) < 1e-12) {
+        solid = std::make_unique<btCapsuleShapeZ>(r, length);
       } else {
-        child = std::make_unique<btCapsuleShape>(bone.shape_size.x, bone.shape_size.y);
-        turn = rotation_between(glm::dvec3(0, 1, 0), bone.shape_axis);
+        solid = std::make_unique<btCapsuleShape>(r, length);
+        compound = std::make_unique<btCompoundShape>(false, 1);
+        compound->addChildShape(
+            btTransform(bt(rotation_between(glm::dvec3(0, 1, 0), bone.shape_axis))), solid.get());
       }
-      auto compound = std::make_unique<btCompoundShape>(false, 1);
-      compound->addChildShape(btTransform(bt(turn)), child.get());
       auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, link);
-      collider->setCollisionShape(compound.get());
-      collider->setFriction(kFriction);
-      const int mask = drives_[b].ground ? kGroundGroup : 0;
-      world.addCollisionObject(collider.get(), kBodyGroup, mask);
+      collider->setCollisionShape(compound ? compound.get() : solid.get());
+      // In the world for Bullet's islands; it collides with nothing (see MultiBodyWorld).
+      world.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, 0);
+      if (drives_[b].ground) {
+        Island::Feature feature;
+        feature.link = link;
+        feature.mass = bone.mass;
+        if (bone.shape == LIVE_SHAPE_BOX) {
+          const glm::dvec3 half = 0.5 * bone.shape_size;
+          for (int corner = 0; corner < 8; ++corner) {
+            feature.local = btVector3(corner & 1 ? half.x : -half.x, corner & 2 ? half.y : -half.y,
+                                      corner & 4 ? half.z : -half.z);
+            island->features.push_back(feature);
+          }
+        } else {
+          feature.radius = r;
+          for (const double end : {-0.5, 0.5}) {
+            feature.local = bt(end * length * axis);
+            island->features.push_back(feature);
+          }
+        }
+      }
       if (link < 0) {
         mb.setBaseCollider(collider.get());
       } else {
         mb.getLink(link).m_collider = collider.get();
       }
-      island->child_shapes.push_back(std::move(child));
-      island->shapes.push_back(std::move(compound));
+      island->child_shapes.push_back(std::move(solid));
+      if (compound) island->shapes.push_back(std::move(compound));
       island->colliders.push_back(std::move(collider));
     };
     for (int i = 0; i < links; ++i)
       add_collider(i, island->link_bone[i]);
     if (floating) add_collider(-1, island->root);
     const size_t dofs = static_cast<size_t>(mb.getNumDofs());
-    for (std::vector<double>* v :
-         {&island->damping, &island->root_damping, &island->preconditioner, &island->velocity,
-          &island->solution, &island->residual, &island->direction, &island->product,
-          &island->preconditioned, &island->torque})
-      v->assign(dofs, 0.0);
+    const size_t most_contacts = island->features.size();
+    const size_t rows = dofs + 3 * most_contacts;
+    island->contacts.assign(most_contacts, Island::Contact{});
+    for (std::vector<double>* v : {&island->damping, &island->root_damping, &island->target,
+                                   &island->preconditioner, &island->solution, &island->residual,
+                                   &island->direction, &island->product, &island->preconditioned})
+      v->assign(rows, 0.0);
+    island->torque.assign(dofs, 0.0);
+    island->joint_damper.assign(dofs, 0.0);
+    island->jacobian.assign(3 * most_contacts * (6 + dofs), 0.0);
+    island->jacobian_index.assign(most_contacts * (6 + dofs), 0);
+    island->predicted.assign(6 + dofs, 0.0);
+    island->generalized.assign(6 + dofs, 0.0);
     island->link_force.assign(links, btVector3(0, 0, 0));
+    island->subtree_force.assign(links, btVector3(0, 0, 0));
+    island->subtree_moment.assign(links, btVector3(0, 0, 0));
     island->force.resize(static_cast<int>(6 + dofs), 0.0);
     island->response.resize(static_cast<int>(6 + dofs), 0.0);
     // The largest sizes Bullet gives its scratch space, so that a substep never allocates.
@@ -537,9 +627,7 @@ void Simulation::substep() {
       pending_impulse_[b] = glm::dvec3(0.0);
       if (!island->link_active[k]) continue;
       const btScalar* qp = mb.getJointPosMultiDof(i);
-      const btScalar* wp = mb.getJointVelMultiDof(i);
       const glm::dquat q = unit_or_identity(glm::dquat(qp[3], qp[0], qp[1], qp[2]));
-      const glm::dvec3 w(wp[0], wp[1], wp[2]);
       // The muscle: a spring towards the target, in the bone's frame (the joint's axes).
       const glm::dquat target = unit_or_identity(glm::conjugate(bone.rest_rotation) * drive.target);
       const glm::dvec3 stiffness =
@@ -561,12 +649,13 @@ void Simulation::substep() {
       const size_t dof = static_cast<size_t>(mb.getLink(i).m_dofOffset);
       for (int a = 0; a < 3; ++a) {
         island->damping[dof + a] = damping[a];
-        island->velocity[dof + a] = w[a];
+        island->target[dof + a] = 0.0;
         island->preconditioner[dof + a] =
             1.0 / (1.0 + damping[a] * h / island->joint_inertia[k][a]);
         island->torque[dof + a] = torque[a];
       }
     }
+    gather_contacts(*island, h);
     // The dampers' torques add to the springs'. Bullet's addJointTorqueMultiDof(link, array)
     // replaces the joint's torque rather than adding to it: one call per joint, with the sum.
     damp(*island, h);
@@ -575,106 +664,398 @@ void Simulation::substep() {
       const int i = static_cast<int>(k);
       mb.addJointTorqueMultiDof(i, &island->torque[static_cast<size_t>(mb.getLink(i).m_dofOffset)]);
     }
+    push_contacts(*island);
   }
   world_->world.stepSimulation(h, 0, h);
   for (const auto& island : islands_)
     if (!island->failed) check_island(*island);
 }
 
-void Simulation::damp(Island& island, double h) {
-  // The dampers, implicit and coupled: the torques tau = -C w' of the damping C (diagonal, per
-  // joint axis, with h K of the springs K added: "stable PD") at the end velocity of the substep
-  // w' = w + h M^-1 (springs + tau), for the whole body at once, so a damper much stiffer than its
-  // joint's inertia allows at this step (the hand's 3.9 N m s/rad on a twist inertia of
-  // 0.0003 kg m^2 is 50 times that at 240 Hz) stops the joint instead of reversing it, and the
-  // joints of a chain do not throw each other (a stiff shoulder whipping a light hand). With
-  // tau = S z, S = C^1/2, it is (1 + h S M^-1 S) z = -S w'': symmetric positive definite, solved
-  // by a few conjugate gradient steps (preconditioned by each joint's own inertia), each one
-  // product with M^-1 that Bullet computes in O(links) from the inertias of its last forward
-  // dynamics. Gravity and the contacts are left out of w' (the contacts come after, in the
-  // solver). This replaces a motor constraint per joint, whose three solver rows cost one such
-  // product each, plus the solver's sweeps.
+namespace {
+
+// The rows of the Jacobian that give the velocity of `point` (on link `link`, -1 for the base)
+// along each of three `directions` from the generalised velocity of a multibody (6 + dofs, the
+// base's angular then linear velocity in world axes, then each joint's), as `entries` indices of
+// the generalised velocities it depends on and, for each direction, their coefficients (`rows`,
+// `stride` apart). A spherical joint's velocity is the angular velocity of its link relative to
+// its parent, in the link's axes, so its coefficients are the moment arm (point - pivot) x
+// direction in those axes (the transpose of the moment a force has about the joint, as in
+// Simulation::damp()). A fixed base does not move: no entries.
+uint32_t contact_jacobian(const btMultiBody& mb, int link, const btVector3& point,
+                          const btVector3* directions, uint32_t* index, double* rows,
+                          size_t stride) {
+  uint32_t entries = 0;
+  if (!mb.hasFixedBase()) {
+    for (int k = 0; k < 3; ++k) {
+      const btVector3 arm = (point - mb.getBasePos()).cross(directions[k]);
+      for (int a = 0; a < 3; ++a) {
+        rows[k * stride + static_cast<size_t>(a)] = arm[a];
+        rows[k * stride + 3 + static_cast<size_t>(a)] = directions[k][a];
+      }
+    }
+    for (uint32_t a = 0; a < 6; ++a)
+      index[a] = a;
+    entries = 6;
+  }
+  for (int i = link; i >= 0; i = mb.getParent(i)) {
+    const btMultibodyLink& joint = mb.getLink(i);
+    if (joint.m_dofCount == 0) continue;
+    const btTransform& frame = joint.m_collider->getWorldTransform();
+    const btVector3 pivot = frame.getOrigin() - frame.getBasis() * joint.m_dVector;
+    for (int k = 0; k < 3; ++k) {
+      const btVector3 arm = frame.getBasis().transpose() * (point - pivot).cross(directions[k]);
+      for (int a = 0; a < joint.m_dofCount; ++a)
+        rows[k * stride + entries + static_cast<size_t>(a)] = arm[a];
+    }
+    for (int a = 0; a < joint.m_dofCount; ++a)
+      index[entries + static_cast<uint32_t>(a)] = static_cast<uint32_t>(6 + joint.m_dofOffset + a);
+    entries += static_cast<uint32_t>(joint.m_dofCount);
+  }
+  return entries;
+}
+
+// The velocities along a contact's three rows (coefficients `stride` apart): their
+// coefficients times the generalised vector's entries.
+void gather(const double* rows, const uint32_t* index, uint32_t entries, size_t stride,
+            const double* vector, double* along) {
+  double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+  for (uint32_t e = 0; e < entries; ++e) {
+    const double v = vector[index[e]];
+    a0 += rows[e] * v;
+    a1 += rows[stride + e] * v;
+    a2 += rows[2 * stride + e] * v;
+  }
+  along[0] = a0;
+  along[1] = a1;
+  along[2] = a2;
+}
+
+// Forces along a contact's three rows as a generalised force, added to `vector`.
+void scatter(const double* rows, const uint32_t* index, uint32_t entries, size_t stride,
+             const double* scale, double* vector) {
+  for (uint32_t e = 0; e < entries; ++e)
+    vector[index[e]] +=
+        scale[0] * rows[e] + scale[1] * rows[stride + e] + scale[2] * rows[2 * stride + e];
+}
+
+}  // namespace
+
+void Simulation::gather_contacts(Island& island, double h) {
+  island.contact_count = 0;
   btMultiBody& mb = *island.body;
-  const size_t n = island.damping.size();
+  const size_t dofs = island.torque.size();
+  const size_t width = 6 + dofs;
+  const btVector3& up = world_->up;
+  for (Island::Feature& feature : island.features) {
+    const btMultiBodyLinkCollider& collider =
+        feature.link >= 0 ? *mb.getLink(feature.link).m_collider : *mb.getBaseCollider();
+    // The feature's lowest point, and its height over the ground.
+    const btVector3 at = collider.getWorldTransform() * feature.local - feature.radius * up;
+    const double gap = up.dot(at) - world_->height;
+    // A point near the ground but not in it does nothing. (Letting it brake a body that would
+    // reach the ground within the substep, as speculative contacts do, made the humanoid's light
+    // joints blow up when its points came and went between substeps.)
+    if (!(gap < 0.0)) {
+      feature.force[0] = feature.force[1] = feature.force[2] = 0.0;
+      continue;
+    }
+    const size_t c = island.contact_count++;
+    Island::Contact& contact = island.contacts[c];
+    contact.link = feature.link;
+    contact.cache = &feature;
+    contact.point = at;
+    contact.direction[0] = up;
+    btPlaneSpace1(contact.direction[0], contact.direction[1], contact.direction[2]);
+    contact.entries =
+        contact_jacobian(mb, contact.link, contact.point, contact.direction,
+                         &island.jacobian_index[c * width], &island.jacobian[3 * c * width], width);
+    for (size_t k = 0; k < 3; ++k) {
+      const size_t row = dofs + 3 * c + k;
+      island.damping[row] = (k == 0 ? kContactDamping : kFrictionDamping) * feature.mass / h;
+      island.target[row] = k == 0 ? std::min(-kContactRecovery * gap / h, kMaxRecovery) : 0.0;
+      island.preconditioner[row] = 1.0 / (1.0 + island.damping[row] * h / feature.mass);
+    }
+  }
+}
+
+void Simulation::push_contacts(Island& island) {
+  // The contact forces damp() solved for, as pushes, never pulls, and a friction inside
+  // Coulomb's cone, given to the links at their points.
+  btMultiBody& mb = *island.body;
+  const size_t dofs = island.torque.size();
+  for (size_t c = 0; c < island.contact_count; ++c) {
+    const Island::Contact& contact = island.contacts[c];
+    const double* f = &island.solution[dofs + 3 * c];
+    const double normal = std::max(0.0, f[0]);
+    double t1 = f[1], t2 = f[2];
+    const double tangential = std::sqrt(t1 * t1 + t2 * t2),
+                 bound = settings_.ground_friction * normal;
+    if (tangential > bound) {
+      t1 *= bound / tangential;
+      t2 *= bound / tangential;
+    }
+    const btVector3 force =
+        normal * contact.direction[0] + t1 * contact.direction[1] + t2 * contact.direction[2];
+    if (contact.link < 0) {
+      mb.addBaseForce(force);
+      mb.addBaseTorque((contact.point - mb.getBasePos()).cross(force));
+    } else {
+      const btVector3 center = mb.getLink(contact.link).m_collider->getWorldTransform().getOrigin();
+      mb.addLinkForce(contact.link, force);
+      mb.addLinkTorque(contact.link, (contact.point - center).cross(force));
+    }
+  }
+}
+
+void Simulation::damp(Island& island, double h) {
+  // The dampers, implicit and coupled: the joints' (C, diagonal per joint axis, with h K of the
+  // springs K added: "stable PD") and the ground contacts' (along each contact's normal and
+  // tangents), at the end velocity of the substep v' = v + h M^-1 (springs + dampers), for the
+  // whole body at once, so a damper much stiffer than its joint's inertia allows at this step
+  // (the hand's 3.9 N m s/rad on a twist inertia of 0.0003 kg m^2 is 50 times that at 240 Hz)
+  // stops the joint instead of reversing it, the joints of a chain do not throw each other (a
+  // stiff shoulder whipping a light hand), and a body that lands on the ground stops without
+  // bouncing. Each damper is a row b_i of the generalised velocity (a joint axis, or a contact
+  // direction's Jacobian J_i) with damping c_i and a target speed t_i (zero for the joints; the
+  // speed out of the ground for a contact's normal): B = diag(sqrt c) [b_i]; the dampers' forces
+  // y (times sqrt c) solve (1 + h B M^-1 B^T) y = sqrt c (t - B' v'') with v'' = v + h M^-1
+  // (springs, gravity, pushes): symmetric positive definite, solved by a few conjugate gradient
+  // steps (preconditioned by each row's own inertia), each one product with M^-1 that Bullet
+  // computes in O(links) from the inertias of its last forward dynamics. This replaces Bullet's
+  // constraint rows (three per contact point, a motor's three per joint), each of which costs
+  // one such product to set up, plus the solver's sweeps. On return, `torque` holds the joints'
+  // torques and `solution` each contact row's force (push_contacts() bounds them).
+  btMultiBody& mb = *island.body;
+  const size_t dofs = island.torque.size();
+  const size_t rows = dofs + 3 * island.contact_count;
+  const size_t width = 6 + dofs;
   std::vector<double>& x = island.solution;
   std::vector<double>& r = island.residual;
   std::vector<double>& p = island.direction;
   std::vector<double>& ap = island.product;
   std::vector<double>& z = island.preconditioned;
+  std::vector<double>& root = island.root_damping;
+  const size_t contacts = island.contact_count;
+  // Contact c's rows are dofs + 3 c + k for its normal (k = 0) and tangents; their coefficients
+  // are `width` apart from island.jacobian[3 c width], on the entries of jacobian_index[c width].
+  auto coefficients = [&](size_t c) { return island.jacobian.data() + 3 * c * width; };
+  auto indices = [&](size_t c) { return island.jacobian_index.data() + c * width; };
+  double* force = &island.force[0];
+  const double* response = &island.response[0];
   // The velocity the springs and the forces on the links (gravity, pushes) would give at the end
   // of the substep: the forces as generalised forces (on each joint, the moment about it of the
   // forces on the links it carries, in its link's axes), so that a body held still by its springs
-  // against gravity feels no damping.
-  for (int d = 0; d < 6; ++d)
-    island.force[d] = 0.0;
-  for (size_t d = 0; d < n; ++d)
-    island.force[static_cast<int>(6 + d)] = island.torque[d];
+  // against gravity feels no damping. One pass from the leaves: each link's subtree's force and
+  // its moment about the base.
+  for (size_t d = 0; d < 6; ++d)
+    force[d] = 0.0;
+  for (size_t d = 0; d < dofs; ++d)
+    force[6 + d] = island.torque[d];
   const bool floating = island.base_bone < 0;
+  const btVector3 base = mb.getBasePos();
   btVector3 base_torque(0, 0, 0), base_force = floating ? island.base_force : btVector3(0, 0, 0);
   for (int j = 0; j < mb.getNumLinks(); ++j) {
     const btVector3& f = island.link_force[static_cast<size_t>(j)];
-    const btVector3 at = mb.getLink(j).m_collider->getWorldTransform().getOrigin();
-    for (int i = j; i >= 0; i = mb.getParent(i)) {
-      const btMultibodyLink& link = mb.getLink(i);
-      if (link.m_dofCount == 0) continue;
+    island.subtree_force[static_cast<size_t>(j)] = f;
+    island.subtree_moment[static_cast<size_t>(j)] =
+        (mb.getLink(j).m_collider->getWorldTransform().getOrigin() - base).cross(f);
+  }
+  for (int j = mb.getNumLinks() - 1; j >= 0; --j) {
+    const size_t k = static_cast<size_t>(j);
+    const btVector3& f = island.subtree_force[k];
+    const btVector3& m = island.subtree_moment[k];
+    const btMultibodyLink& link = mb.getLink(j);
+    if (link.m_dofCount > 0) {
       const btTransform& frame = link.m_collider->getWorldTransform();
       const btVector3 pivot = frame.getOrigin() - frame.getBasis() * link.m_dVector;
-      const btVector3 moment = frame.getBasis().transpose() * (at - pivot).cross(f);
+      const btVector3 moment = frame.getBasis().transpose() * (m - (pivot - base).cross(f));
       for (int a = 0; a < 3; ++a)
-        island.force[6 + link.m_dofOffset + a] += moment[a];
+        force[6 + link.m_dofOffset + a] += moment[a];
     }
-    if (floating) {
-      base_torque += (at - mb.getBasePos()).cross(f);
+    const int parent = mb.getParent(j);
+    if (parent >= 0) {
+      island.subtree_force[static_cast<size_t>(parent)] += f;
+      island.subtree_moment[static_cast<size_t>(parent)] += m;
+    } else {
+      base_torque += m;
       base_force += f;
     }
   }
   for (int a = 0; floating && a < 3; ++a) {
-    island.force[a] = base_torque[a];
-    island.force[3 + a] = base_force[a];
+    force[a] = base_torque[a];
+    force[3 + a] = base_force[a];
   }
-  mb.calcAccelerationDeltasMultiDof(&island.force[0], &island.response[0], island.scratch_r,
-                                    island.scratch_v);
-  double rz = 0.0, first = 0.0;
-  for (size_t d = 0; d < n; ++d) {
-    island.root_damping[d] = std::sqrt(island.damping[d]);
-    x[d] = 0.0;
-    r[d] = -island.root_damping[d] *
-           (island.velocity[d] + h * island.response[static_cast<int>(6 + d)]);
-    z[d] = island.preconditioner[d] * r[d];
-    p[d] = z[d];
-    rz += r[d] * z[d];
+  // The forces on the body, kept: each pass of the solve below starts from them.
+  for (size_t d = 0; d < width; ++d)
+    island.generalized[d] = force[d];
+  // The solve starts from the dampers' forces of the last substep (a body at rest, or moving
+  // smoothly, needs few steps from there): x0, and the residual b - A x0 =
+  // B (target - v - h M^-1 (forces + B^T x0)) - x0 costs the same one product with M^-1 as b.
+  for (size_t row = 0; row < rows; ++row)
+    root[row] = std::sqrt(island.damping[row]);
+  auto start_from = [&](size_t row, double last) {
+    x[row] = root[row] > 0.0 ? last / root[row] : 0.0;
+  };
+  for (size_t d = 0; d < dofs; ++d)
+    start_from(d, island.joint_damper[d]);
+  for (size_t c = 0; c < contacts; ++c) {
+    const Island::Contact& contact = island.contacts[c];
+    const size_t row = dofs + 3 * c;
+    for (size_t k = 0; k < 3; ++k)
+      start_from(row + k, contact.cache->force[k]);
   }
-  first = rz;
-  for (int iteration = 0;
-       iteration < kDampingIterations && rz > kDampingTolerance * first && rz > 1e-30;
-       ++iteration) {
-    for (int d = 0; d < 6; ++d)
-      island.force[d] = 0.0;
-    for (size_t d = 0; d < n; ++d)
-      island.force[static_cast<int>(6 + d)] = island.root_damping[d] * p[d];
-    mb.calcAccelerationDeltasMultiDof(&island.force[0], &island.response[0], island.scratch_r,
+  auto drop_contact = [&](size_t c) {
+    const size_t row = dofs + 3 * c;
+    island.contacts[c].entries = 0;
+    island.contacts[c].sliding[0] = island.contacts[c].sliding[1] = 0.0;
+    for (size_t k = 0; k < 3; ++k)
+      root[row + k] = x[row + k] = 0.0;
+  };
+  for (size_t c = 0; c < contacts; ++c)
+    island.contacts[c].sliding[0] = island.contacts[c].sliding[1] = 0.0;
+  // A row's residual over its root is the speed by which its damper's law fails.
+  auto converged = [&]() {
+    for (size_t row = 0; row < rows; ++row)
+      if (std::fabs(r[row]) > kDampingTolerance * root[row]) return false;
+    return true;
+  };
+  double scaled[3];
+  // The dampers are linear, the contacts are not: a point may only push, and its friction stays
+  // inside Coulomb's cone. Each pass solves the linear system; a point that would pull is then
+  // let go, a point whose friction would leave the cone slides (its friction becomes a given
+  // force on the cone, against the way the damper pulled), and the next pass solves again from
+  // there (a resting body takes one pass).
+  for (int pass = 0; pass < kContactPasses; ++pass) {
+    for (size_t d = 0; d < width; ++d)
+      force[d] = island.generalized[d];
+    for (size_t d = 0; d < dofs; ++d)
+      force[6 + d] += root[d] * x[d];
+    for (size_t c = 0; c < contacts; ++c) {
+      const Island::Contact& contact = island.contacts[c];
+      const size_t row = dofs + 3 * c;
+      for (size_t k = 0; k < 3; ++k)
+        scaled[k] = root[row + k] * x[row + k] + (k > 0 ? contact.sliding[k - 1] : 0.0);
+      scatter(coefficients(c), indices(c), contact.entries, width, scaled, force);
+    }
+    mb.calcAccelerationDeltasMultiDof(force, &island.response[0], island.scratch_r,
                                       island.scratch_v);
-    double pap = 0.0;
-    for (size_t d = 0; d < n; ++d) {
-      ap[d] = p[d] + h * island.root_damping[d] * island.response[static_cast<int>(6 + d)];
-      pap += p[d] * ap[d];
+    const btScalar* velocity = mb.getVelocityVector();
+    for (size_t d = 0; d < width; ++d)
+      island.predicted[d] = velocity[d] + h * response[d];
+    for (size_t d = 0; d < dofs; ++d)
+      r[d] = -root[d] * island.predicted[6 + d] - x[d];
+    for (size_t c = 0; c < contacts; ++c) {
+      double along[3];
+      gather(coefficients(c), indices(c), island.contacts[c].entries, width,
+             island.predicted.data(), along);
+      const size_t row = dofs + 3 * c;
+      if (pass == 0) {
+        // Friction, from the point's last normal force and the speed it would slide at: as
+        // sticky as its damper while that keeps inside the cone, else weaker, so that a sliding
+        // point gets Coulomb's friction from the linear solve without forces beyond the cone
+        // that would tip the body first. The force it starts from stays the same.
+        const double last_normal = island.contacts[c].cache->force[0];
+        const double speed = std::sqrt(along[1] * along[1] + along[2] * along[2]);
+        const double bound = settings_.ground_friction * last_normal;
+        if (last_normal > 0.0 && island.damping[row + 1] * speed > bound) {
+          const double weaker = std::sqrt(std::max(bound / speed, 1e-12));
+          for (size_t k = 1; k < 3; ++k) {
+            const double f = root[row + k] * x[row + k];
+            root[row + k] = weaker;
+            x[row + k] = f / weaker;
+          }
+        }
+      }
+      for (size_t k = 0; k < 3; ++k)
+        r[row + k] = root[row + k] * (island.target[row + k] - along[k]) - x[row + k];
     }
-    if (!(pap > 0.0)) break;
-    const double alpha = rz / pap;
-    double next = 0.0;
-    for (size_t d = 0; d < n; ++d) {
-      x[d] += alpha * p[d];
-      r[d] -= alpha * ap[d];
-      z[d] = island.preconditioner[d] * r[d];
-      next += r[d] * z[d];
+    double rz = 0.0;
+    for (size_t row = 0; row < rows; ++row) {
+      z[row] = island.preconditioner[row] * r[row];
+      p[row] = z[row];
+      rz += r[row] * z[row];
     }
-    const double beta = next / rz;
-    rz = next;
-    for (size_t d = 0; d < n; ++d)
-      p[d] = z[d] + beta * p[d];
+    for (int iteration = 0; iteration < kDampingIterations && rz > 1e-30 && !converged();
+         ++iteration) {
+      // A p = p + h B M^-1 B^T p.
+      for (size_t d = 0; d < 6; ++d)
+        force[d] = 0.0;
+      for (size_t d = 0; d < dofs; ++d)
+        force[6 + d] = root[d] * p[d];
+      for (size_t c = 0; c < contacts; ++c) {
+        for (size_t k = 0; k < 3; ++k)
+          scaled[k] = root[dofs + 3 * c + k] * p[dofs + 3 * c + k];
+        scatter(coefficients(c), indices(c), island.contacts[c].entries, width, scaled, force);
+      }
+      mb.calcAccelerationDeltasMultiDof(force, &island.response[0], island.scratch_r,
+                                        island.scratch_v);
+      for (size_t d = 0; d < dofs; ++d)
+        ap[d] = p[d] + h * root[d] * response[6 + d];
+      for (size_t c = 0; c < contacts; ++c) {
+        double along[3];
+        gather(coefficients(c), indices(c), island.contacts[c].entries, width, response, along);
+        for (size_t k = 0; k < 3; ++k) {
+          const size_t row = dofs + 3 * c + k;
+          ap[row] = p[row] + h * root[row] * along[k];
+        }
+      }
+      double pap = 0.0;
+      for (size_t row = 0; row < rows; ++row)
+        pap += p[row] * ap[row];
+      if (!(pap > 0.0)) break;
+      const double alpha = rz / pap;
+      double next = 0.0;
+      for (size_t row = 0; row < rows; ++row) {
+        x[row] += alpha * p[row];
+        r[row] -= alpha * ap[row];
+        z[row] = island.preconditioner[row] * r[row];
+        next += r[row] * z[row];
+      }
+      const double beta = next / rz;
+      rz = next;
+      for (size_t row = 0; row < rows; ++row)
+        p[row] = z[row] + beta * p[row];
+    }
+    // Friction first: a friction beyond the cone distorts the normal forces too, so a point is
+    // let go only by a pass whose frictions all kept inside it.
+    bool changed = false;
+    for (size_t c = 0; c < contacts; ++c) {
+      if (island.contacts[c].entries == 0) continue;
+      const size_t row = dofs + 3 * c;
+      const double normal = root[row] * x[row];
+      Island::Contact& contact = island.contacts[c];
+      const double t1 = root[row + 1] * x[row + 1] + contact.sliding[0];
+      const double t2 = root[row + 2] * x[row + 2] + contact.sliding[1];
+      const double friction = std::sqrt(t1 * t1 + t2 * t2);
+      const double bound = settings_.ground_friction * std::max(normal, 0.0);
+      if (friction > bound * (1.0 + kFrictionSlack)) {
+        contact.sliding[0] = t1 * bound / friction;
+        contact.sliding[1] = t2 * bound / friction;
+        root[row + 1] = root[row + 2] = x[row + 1] = x[row + 2] = 0.0;
+        changed = true;
+      }
+    }
+    const bool friction_changed = changed;
+    for (size_t c = 0; c < contacts && !friction_changed; ++c) {
+      if (island.contacts[c].entries != 0 && root[dofs + 3 * c] * x[dofs + 3 * c] < 0.0) {
+        drop_contact(c);
+        changed = true;
+      }
+    }
+    if (!changed) break;
   }
-  for (size_t d = 0; d < n; ++d)
-    island.torque[d] += island.root_damping[d] * x[d];
+  for (size_t d = 0; d < dofs; ++d) {
+    island.joint_damper[d] = root[d] * x[d];
+    island.torque[d] += island.joint_damper[d];
+  }
+  for (size_t c = 0; c < contacts; ++c) {
+    Island::Feature& cache = *island.contacts[c].cache;
+    const size_t row = dofs + 3 * c;
+    for (size_t k = 0; k < 3; ++k) {
+      x[row + k] = root[row + k] * x[row + k] + (k > 0 ? island.contacts[c].sliding[k - 1] : 0.0);
+      cache.force[k] = x[row + k];
+    }
+  }
 }
 
 void Simulation::check_island(Island& island) {

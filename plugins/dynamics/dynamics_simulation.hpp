@@ -21,11 +21,16 @@
 // -(C + h K) w' with w' the joint velocities at the end of the substep, solved for by a few
 // conjugate gradient steps on Bullet's own articulated inertia, so it can only slow a joint, never
 // reverse it, however light the bone (an explicit damping torque of the humanoid's hand,
-// 3.9 N m s/rad on a twist inertia of 0.0003 kg m^2, would not be stable), a stiff joint does not
-// throw its light children, and it costs the constraint solver nothing: it only sees the ground
-// contacts. Joint limits are a stiff one-sided spring outside the limit, critically damped
-// there. Stiffnesses are capped so that no joint's own oscillation is faster than the substep can
-// follow.
+// 3.9 N m s/rad on a twist inertia of 0.0003 kg m^2, would not be stable), and a stiff joint does
+// not throw its light children. Joint limits are a stiff one-sided spring outside the limit,
+// critically damped there. Stiffnesses are capped so that no joint's own oscillation is faster
+// than the substep can follow.
+//
+// The ground is a plane. Each solid's corners (a box's eight, a capsule's two end spheres) that
+// are in it push it out through dampers along the normal and a viscous friction bounded by
+// Coulomb's cone, solved in the same implicit system as the muscles' dampers (the joints and the
+// contacts of one body at once), so nothing reaches Bullet's constraint solver: Bullet integrates
+// the articulated bodies (btMultiBody's forward dynamics), the contacts are this file's.
 //
 // Everything runs at a fixed substep (SimulationSettings::substep_rate) whatever the frame rate,
 // single-threaded, so the same inputs give the same output bit for bit. A body that blows up (a
@@ -99,6 +104,7 @@ struct KinematicPose {
 struct SimulationSettings {
   double substep_rate = 240.0;     // Hz, the fixed step
   double ground_height = 0.0;      // the ground plane y = ground_height
+  double ground_friction = 0.8;    // Coulomb's coefficient between the bones and the ground
   double max_joint_speed = 200.0;  // rad/s: a joint faster than this has blown up
   double max_base_speed = 50.0;    // m/s: a floating base faster than this has blown up
   double max_step = 0.25;          // s: the most one step() simulates (a longer gap is skipped)
@@ -165,7 +171,9 @@ class Simulation {
   void place_bases(double s);
   void substep();
   void check_island(Island& island);
+  void gather_contacts(Island& island, double h);
   void damp(Island& island, double h);
+  void push_contacts(Island& island);
   double bone_stiffness(uint32_t bone) const;
 
   CharacterBody body_;

@@ -1,14 +1,16 @@
 // The dynamics core's real-time factor: simulated seconds per wall second for the built-in
 // humanoid (its bone properties as the host serves them) at 240 Hz substeps, with every bone
-// active (a ragdoll falling and lying on the ground) and with only the two arms active (hanging
-// from a kinematic body that sways). One iteration is one 60 Hz frame (4 substeps). Counter
-// `realtime_x`: the real-time factor (of CPU time). A body that blows up or a non-finite rotation
-// stops the benchmark with an error (the guard ctest checks).
+// active (a ragdoll falling and lying on the ground; and its first two seconds alone, the fall)
+// and with only the two arms active (hanging from a kinematic body that sways). One iteration is
+// one 60 Hz frame (4 substeps). Counter `realtime_x`: the real-time factor (of CPU time). A body
+// that blows up or a non-finite rotation stops the benchmark with an error (the guard ctest
+// checks).
 //
 //   build/release/bin/bench_dynamics --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "dynamics_simulation.hpp"
@@ -72,6 +74,36 @@ void BM_HumanoidAllBonesActive(benchmark::State& state) {
   run(state, all);
 }
 BENCHMARK(BM_HumanoidAllBonesActive)->Unit(benchmark::kMicrosecond);
+
+// The first two seconds only, again and again: the ragdoll falling from standing, landing and
+// coming to rest, where every contact comes and goes and the solver works hardest (in
+// BM_HumanoidAllBonesActive most of the time is the body lying still). Building the body is
+// left out of the time.
+void BM_HumanoidFallingAllBonesActive(benchmark::State& state) {
+  const CharacterBody body = humanoid_body();
+  std::vector<glm::dquat> pose;
+  for (const auto& bone : body.bones)
+    pose.push_back(bone.rest_rotation);
+  const std::vector<uint8_t> active(body.bone_count(), 1);
+  const glm::dvec3 root(0, 0.95, 0);
+  const double dt = 1.0 / 60.0;
+  const int frames = 120;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto simulation = std::make_unique<Simulation>(body, live::dynamics::SimulationSettings{});
+    simulation->set_active(active, KinematicPose{pose, root});
+    state.ResumeTiming();
+    for (int frame = 0; frame < frames; ++frame)
+      simulation->step(dt, KinematicPose{pose, root});
+    if (!simulation->failure().empty()) {
+      state.SkipWithError(simulation->failure().c_str());
+      break;
+    }
+  }
+  state.counters["realtime_x"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * frames * dt, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HumanoidFallingAllBonesActive)->Unit(benchmark::kMillisecond);
 
 void BM_HumanoidArmsActive(benchmark::State& state) {
   // humanoid_settings()' order: the left arm is 5 to 8, the right arm 9 to 12.

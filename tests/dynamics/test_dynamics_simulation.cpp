@@ -1,11 +1,14 @@
 // The dynamics core on its own (live_dynamics_core): a compound pendulum against its formula, a
 // pendulum hanging from an accelerating base, muscles that bring a pushed arm back, kinematic
 // bones that follow their pose exactly, the whole humanoid simulated for a minute (bounded
-// energy, determinism), and a body that blows up.
+// energy, determinism), a box that lands on the ground and one that slides on it (Coulomb's
+// friction), and a body that blows up.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "dynamics_simulation.hpp"
@@ -320,6 +323,74 @@ TEST(DynamicsSimulation, ABodyThatBlowsUpIsStoppedReportedAndReturnsToTheKinemat
   simulation.step(1.0 / 30.0, KinematicPose{pose, root});
   EXPECT_FALSE(simulation.failed(12));
   EXPECT_TRUE(simulation.failure().empty());
+}
+
+// One free box (40 x 20 x 30 cm, 2 kg, its joint at its centre), its centre `height` above the
+// ground, level, no muscle.
+struct BoxRun {
+  Simulation simulation;
+  std::vector<glm::dquat> pose{kIdentity};
+  explicit BoxRun(double height) : simulation(box_body(), SimulationSettings{}) {
+    const std::vector<uint8_t> active = {1};
+    simulation.set_active(active, KinematicPose{pose, glm::dvec3(0.0, height, 0.0)});
+  }
+  static CharacterBody box_body() {
+    CharacterBody body;
+    body.bones.resize(1);
+    body.bones[0].mass = 2.0;
+    body.bones[0].shape = LIVE_SHAPE_BOX;
+    body.bones[0].shape_size = glm::dvec3(0.4, 0.2, 0.3);
+    body.bones[0].stiffness = 0.0;
+    body.bones[0].damping = 0.0;
+    return body;
+  }
+  // Steps `seconds` at 60 Hz; returns the centre's lowest and highest heights over them.
+  std::pair<double, double> run(double seconds) {
+    double low = 1e9, high = -1e9;
+    for (int frame = 0; frame < static_cast<int>(std::lround(seconds * 60.0)); ++frame) {
+      simulation.step(1.0 / 60.0, KinematicPose{pose, glm::dvec3(0.0)});
+      low = std::min(low, simulation.center_of_mass(0).y);
+      high = std::max(high, simulation.center_of_mass(0).y);
+    }
+    return {low, high};
+  }
+};
+
+TEST(DynamicsSimulation, ADroppedBoxLandsOnTheGroundWithoutBouncingAndRestsOnIt) {
+  BoxRun box(0.5);                  // its bottom 40 cm above the ground
+  const auto fall = box.run(0.35);  // 0.29 s to fall 40 cm: it has landed
+  EXPECT_LT(fall.first, 0.1 + 1e-3);
+  // The contacts are critically damped: after the landing it never rises by a centimetre.
+  const auto after = box.run(1.0);
+  EXPECT_LT(after.second, 0.1 + 0.01);
+  // It rests on the ground: sunk into it by at most 2 mm, level (it may have turned about the
+  // vertical), still.
+  const glm::dvec3 rest = box.simulation.center_of_mass(0);
+  EXPECT_NEAR(rest.y, 0.1, 2e-3);
+  const glm::dvec3 up = box.simulation.world_rotation(0) * glm::dvec3(0, 1, 0);
+  EXPECT_GT(up.y, std::cos(1e-3));
+  box.run(0.5);
+  EXPECT_LT(glm::length(box.simulation.center_of_mass(0) - rest), 1e-4);
+  EXPECT_TRUE(box.simulation.failure().empty()) << box.simulation.failure();
+}
+
+TEST(DynamicsSimulation, ASlidingBoxStopsWhereCoulombFrictionSays) {
+  // Given a speed v along the ground, a box slides v^2 / (2 mu g) before it stops.
+  for (const double speed : {1.0, 2.0}) {
+    BoxRun box(0.1);
+    box.run(0.5);
+    const glm::dvec3 start = box.simulation.center_of_mass(0);
+    box.simulation.push(0, glm::dvec3(2.0 * speed, 0.0, 0.0));
+    box.run(1.5);
+    const glm::dvec3 end = box.simulation.center_of_mass(0);
+    const double expected = speed * speed / (2.0 * 0.8 * kStandardGravity);
+    EXPECT_NEAR(end.x - start.x, expected, 0.05 * expected) << "at " << speed << " m/s";
+    EXPECT_LT(std::fabs(end.z - start.z), 1e-4) << "it slides straight";
+    // It has stopped: the viscous friction that holds a point still lets it creep by less than
+    // a tenth of a millimetre in half a second.
+    box.run(0.5);
+    EXPECT_LT(glm::length(box.simulation.center_of_mass(0) - end), 1e-4);
+  }
 }
 
 TEST(DynamicsSimulation, BoneInertiaOfACapsuleAndABoxFollowTheirFormulas) {
