@@ -451,7 +451,10 @@ bool BlendJob::blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const
   // scratch's round trip.
   const __m128 zero = _mm_setzero_ps(), sign_bit = _mm_set1_ps(-0.0f);
   const __m128 tiny = _mm_set1_ps(1e-24f), one = _mm_set1_ps(1.0f);
-  for (; j + 4 <= length; j += 4) {
+  // A run of four bones or more ends with four bones that overlap the ones before: those are
+  // blended twice, to the same floats, instead of the last length % 4 going the scalar way.
+  for (; length >= 4 && j < length; j += 4) {
+    if (j + 4 > length) j = length - 4;
     __m128 rx = _mm_loadu_ps(&reference[j].x), ry = _mm_loadu_ps(&reference[j + 1].x);
     __m128 rz = _mm_loadu_ps(&reference[j + 2].x), rw = _mm_loadu_ps(&reference[j + 3].x);
     _MM_TRANSPOSE4_PS(rx, ry, rz, rw);

@@ -157,17 +157,26 @@ bool LocalToWorldJob::run() const {
   // Three passes. The walk down the hierarchy for the rotations, where each bone waits for its
   // parent; then the matrices' rotation columns, where no bone waits for another, four at a
   // time; then the positions, each its parent's plus the parent's columns times its offset, where
-  // a bone waits for its parent's position by one addition only. While a bone is the child of
-  // the one before (down a limb), its parent's rotation and position stay in registers instead
-  // of a round trip through memory. (Doing the matrices and positions within the walk, to fill
-  // its waits, measured no faster.)
+  // a bone waits for its parent's position by one addition only. (Doing the matrices and
+  // positions within the walk, to fill its waits, measured no faster; so did a walk of four
+  // bones per register, structure-of-arrays, which runs out of registers.)
+  //
+  // The walk follows the skeleton's steps (ForwardStep): four chains side by side (a spine, the
+  // limbs), each lane's rotation in a register while it goes down its chain, so that each
+  // product waits for its own parent only and not for the bone before it in the array, as the
+  // walk bone by bone did (a fifth of this job's time). While a bone is the child of the one
+  // before, the positions' pass keeps its parent's position in a register too.
   world_rotations[0] = to_glm(local_rotations[0]);
-  __m128 rotation = _mm_loadu_ps(&world_rotations[0].x);
-  for (uint32_t bone = 1; bone < n; ++bone) {
-    const uint32_t parent = static_cast<uint32_t>(parents[bone]);
-    if (parent != bone - 1) rotation = _mm_loadu_ps(&world_rotations[parent].x);
-    rotation = multiply4(rotation, local_rotations[bone]);
-    _mm_storeu_ps(&world_rotations[bone].x, rotation);
+  __m128 rotation[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+  for (const ForwardStep& step : skeleton->forward_steps()) {
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t bone = step.bones[k];
+      if (bone == ForwardStep::kIdle) continue;
+      if (step.parents[k] != ForwardStep::kContinue)
+        rotation[k] = _mm_loadu_ps(&world_rotations[step.parents[k]].x);
+      rotation[k] = multiply4(rotation[k], local_rotations[bone]);
+      _mm_storeu_ps(&world_rotations[bone].x, rotation[k]);
+    }
   }
   uint32_t bone = 0;
   for (; bone + 4 <= n; bone += 4)

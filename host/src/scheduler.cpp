@@ -42,6 +42,7 @@ live_pose_snapshot Pose::snapshot() const {
 }
 
 Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
+  if (settings_.task_buffers == nullptr) settings_.task_buffers = std::make_shared<TaskBuffers>();
   const Skeleton& skeleton = *settings_.skeleton;
   const uint32_t bones = skeleton.bone_count();
   floor_levels_.assign(bones, -1);
@@ -75,7 +76,11 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
   slot.spec = spec;
   slot.mcm = mcm;
   slot.bones = std::move(bones);
-  slot.buffer.assign(slot.bones.size(), kIdentityQuat);
+  slot.buffer_offset = buffer_size_;
+  buffer_size_ += slot.bones.size();
+  // Other schedulers' pointers into the buffers are set again at each of their steps.
+  std::vector<live_quat>& buffers = settings_.task_buffers->rotations;
+  if (buffers.size() < buffer_size_) buffers.resize(buffer_size_, kIdentityQuat);
   slot.drives_root = !slot.bones.empty() && slot.bones.front() == 0;
   slot.kill_time = spec.kill_at;
   slot.end_time = spec.end;
@@ -106,8 +111,9 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
 }
 
 void Scheduler::refresh_frame_pointers() {
+  live_quat* buffers = settings_.task_buffers->rotations.data();
   for (size_t i = 0; i < tasks_.size(); ++i) {
-    frames_[i].rotations = tasks_[i].buffer.data();
+    frames_[i].rotations = buffers + tasks_[i].buffer_offset;
     frames_[i].root_translation = tasks_[i].drives_root ? &tasks_[i].root : nullptr;
   }
 }
@@ -200,6 +206,14 @@ void Scheduler::update_states(uint64_t frame, double time, double dt) {
         continue;
       }
       slot.task_data = task_data;
+      slot.writes_every_rotation = false;
+      if (slot.mcm->get_extension != nullptr) {
+        const auto* full_pose = static_cast<const live_mcm_full_pose*>(
+            slot.mcm->get_extension(slot.mcm, LIVE_MCM_FULL_POSE_ID));
+        slot.writes_every_rotation = full_pose != nullptr &&
+                                     full_pose->writes_every_rotation != nullptr &&
+                                     full_pose->writes_every_rotation(slot.mcm, task_data);
+      }
       slot.started = true;
       slot.start_frame = frame;
       change_state(i, LIVE_TASK_START, frame, time);
@@ -218,21 +232,25 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
     Slot& slot = tasks_[i];
     if (!frames_[i].active || !drives_[i]) continue;
     // The view starts as the current pose of the task's bones: what a generator leaves alone
-    // stays where it is. Bones ascend without repeats (add_task()), so when the last is as far
-    // from the first as their count allows they are consecutive (a whole body, a limb): the copy
-    // is then one block.
+    // stays where it is; unless it declared that it writes every rotation
+    // (live.mcm.full-pose/1), when the copy would be overwritten. Bones ascend without repeats
+    // (add_task()), so when the last is as far from the first as their count allows they are
+    // consecutive (a whole body, a limb): the copy is then one block.
     const size_t count = slot.bones.size();
-    if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
-      std::memcpy(slot.buffer.data(), previous.local_rotations.data() + slot.bones[0],
-                  count * sizeof(live_quat));
-    } else {
-      for (size_t k = 0; k < count; ++k)
-        slot.buffer[k] = previous.local_rotations[slot.bones[k]];
+    live_quat* buffer = settings_.task_buffers->rotations.data() + slot.buffer_offset;
+    if (!slot.writes_every_rotation) {
+      if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
+        std::memcpy(buffer, previous.local_rotations.data() + slot.bones[0],
+                    count * sizeof(live_quat));
+      } else {
+        for (size_t k = 0; k < count; ++k)
+          buffer[k] = previous.local_rotations[slot.bones[k]];
+      }
     }
     slot.root = previous.root_translation;
     live_vec3 root = to_live(slot.root);
-    live_pose_view view{static_cast<uint32_t>(slot.bones.size()), slot.bones.data(),
-                        slot.buffer.data(), slot.drives_root ? &root : nullptr};
+    live_pose_view view{static_cast<uint32_t>(slot.bones.size()), slot.bones.data(), buffer,
+                        slot.drives_root ? &root : nullptr};
     const live_eval_context ctx = context(slot, frame, time, dt);
     live_error error{};
     if (slot.mcm->evaluate(slot.mcm, slot.task_data, &ctx, &view, &error) != LIVE_OK) {
@@ -241,8 +259,7 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
     }
     // The host never passes on what it cannot blend: a NaN or a zero quaternion ends the task.
     bool valid = std::isfinite(root.x) && std::isfinite(root.y) && std::isfinite(root.z);
-    if (const size_t k = valid ? normalize_rotations(slot.buffer) : slot.buffer.size();
-        k < slot.buffer.size()) {
+    if (const size_t k = valid ? normalize_rotations({buffer, count}) : count; k < count) {
       std::snprintf(error.message, sizeof error.message,
                     "the generator wrote a non-finite or zero rotation for bone '%s'",
                     settings_.skeleton->bone_name(slot.bones[k]).c_str());
@@ -262,6 +279,8 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
 
 void Scheduler::step(uint64_t frame, double time, double dt) {
   events_.clear();
+  // The shared buffers may have grown (moved) since the last step.
+  refresh_frame_pointers();
   last_frame_ = frame;
   last_time_ = time;
   update_states(frame, time, dt);
@@ -321,6 +340,35 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   fk.run();
 
   current_ = 1 - current_;
+}
+
+namespace {
+
+// Hints the cache lines of [data, data + bytes): a hint only, which never faults or reads.
+inline void prefetch_bytes(const void* data, size_t bytes) {
+  if (data == nullptr) return;
+  const char* p = static_cast<const char*>(data);
+  for (size_t offset = 0; offset < bytes; offset += 64)
+    __builtin_prefetch(p + offset);
+}
+
+}  // namespace
+
+void Scheduler::prefetch() const {
+  prefetch_bytes(this, sizeof *this);
+  prefetch_bytes(tasks_.data(), tasks_.size() * sizeof(Slot));
+  prefetch_bytes(frames_.data(), frames_.size() * sizeof(TaskFrame));
+  prefetch_bytes(map_.offsets.data(), map_.offsets.size() * sizeof(uint32_t));
+  prefetch_bytes(map_.entries.data(), 2 * sizeof(BoneTaskMap::Entry) * tasks_.size());
+  prefetch_bytes(floor_levels_.data(), floor_levels_.size());
+}
+
+void Scheduler::prefetch_tasks() const {
+  for (const Slot& slot : tasks_) {
+    // The generator's task object (its first lines) and instance: opaque, so only hinted at.
+    prefetch_bytes(slot.task_data, 128);
+    prefetch_bytes(slot.mcm, sizeof(live_mcm));
+  }
 }
 
 void Scheduler::end_all(uint64_t frame, double time, double dt) {

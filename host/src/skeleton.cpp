@@ -1,6 +1,8 @@
 #include "live/host/skeleton.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <iterator>
 #include <unordered_map>
 
 namespace live {
@@ -60,7 +62,79 @@ Result<std::shared_ptr<const Skeleton>> SkeletonSettings::create() const {
     add_group("all", std::move(all));
   }
   skeleton->build_c_view();
+  skeleton->build_forward_steps();
   return std::shared_ptr<const Skeleton>(std::move(skeleton));
+}
+
+void Skeleton::build_forward_steps() {
+  const uint32_t n = bone_count();
+  // The chains: maximal runs of bones each the child of the one before (a spine, a limb). The
+  // root is done apart, so bone 1 always starts one.
+  struct Chain {
+    uint32_t begin = 0, end = 0;
+    uint32_t height = 0;  // the longest path down from its first bone, in bones
+    bool taken = false;
+  };
+  std::vector<uint32_t> height(n, 1);
+  for (uint32_t b = n; b-- > 1;) {
+    const auto parent = static_cast<uint32_t>(parents_[b]);
+    height[parent] = std::max(height[parent], height[b] + 1);
+  }
+  std::vector<Chain> chains;
+  for (uint32_t b = 1; b < n; ++b) {
+    if (b == 1 || parents_[b] != static_cast<int32_t>(b - 1)) {
+      chains.push_back(Chain{b, b + 1, height[b]});
+    } else {
+      chains.back().end = b + 1;
+    }
+  }
+  // Greedy lanes: a free lane takes, among the chains whose parent an earlier step computed, the
+  // one with the longest way down (so the deepest paths start first).
+  constexpr int64_t kNotYet = INT64_MAX;
+  std::vector<int64_t> step_of(n, kNotYet);
+  step_of[0] = -1;  // the root, before the walk
+  struct Lane {
+    int64_t chain = -1;
+    uint32_t next = 0;
+  } lanes[4];
+  size_t waiting = chains.size();
+  const auto busy = [&] {
+    return std::any_of(std::begin(lanes), std::end(lanes),
+                       [](const Lane& l) { return l.chain >= 0; });
+  };
+  // Each step gives a bone to at least one lane (the chain with the lowest first bone waits for
+  // nothing), so this ends after at most n - 1 steps.
+  for (int64_t s = 0; waiting > 0 || busy(); ++s) {
+    ForwardStep step;
+    std::fill(std::begin(step.bones), std::end(step.bones), ForwardStep::kIdle);
+    std::fill(std::begin(step.parents), std::end(step.parents), ForwardStep::kContinue);
+    for (int k = 0; k < 4; ++k) {
+      Lane& lane = lanes[k];
+      if (lane.chain < 0) {
+        int64_t best = -1;
+        for (size_t c = 0; c < chains.size(); ++c) {
+          const Chain& chain = chains[c];
+          const auto parent = static_cast<uint32_t>(parents_[chain.begin]);
+          if (chain.taken || step_of[parent] >= s) continue;
+          if (best < 0 || chain.height > chains[best].height) best = static_cast<int64_t>(c);
+        }
+        if (best >= 0) {
+          chains[best].taken = true;
+          --waiting;
+          lane.chain = best;
+          lane.next = chains[best].begin;
+          step.parents[k] = static_cast<uint32_t>(parents_[lane.next]);
+          step.starts_chain = true;
+        }
+      }
+      if (lane.chain < 0) continue;
+      const uint32_t bone = lane.next++;
+      step.bones[k] = bone;
+      step_of[bone] = s;
+      if (lane.next == chains[lane.chain].end) lane.chain = -1;
+    }
+    forward_steps_.push_back(step);
+  }
 }
 
 void Skeleton::build_c_view() {

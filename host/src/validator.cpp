@@ -279,6 +279,18 @@ class PluginChecker {
     }
     std::vector<live_quat> rotations(bones.size());
     const bool drives_root = !bones.empty() && bones[0] == 0;
+    // A task that declares it writes every rotation (live.mcm.full-pose/1) gets a view full of
+    // NaN, as a host that believes it may give: a bone it leaves alone fails the check below.
+    const auto* full_pose =
+        mcm->get_extension != nullptr
+            ? static_cast<const live_mcm_full_pose*>(mcm->get_extension(mcm, LIVE_MCM_FULL_POSE_ID))
+            : nullptr;
+    const bool claims_every_rotation = full_pose != nullptr &&
+                                       full_pose->writes_every_rotation != nullptr &&
+                                       full_pose->writes_every_rotation(mcm, task_data);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const live_quat unwritten =
+        claims_every_rotation ? live_quat{nan, nan, nan, nan} : live_quat{0, 0, 0, 1};
     Failure failure;
     for (uint32_t frame = 0; frame < frames && !failure; ++frame) {
       ctx = context(frame, frames);
@@ -286,7 +298,7 @@ class PluginChecker {
         mcm->standby(mcm, task_data, &ctx);
         mcm->resume(mcm, task_data, &ctx);
       }
-      std::fill(rotations.begin(), rotations.end(), live_quat{0, 0, 0, 1});
+      std::fill(rotations.begin(), rotations.end(), unwritten);
       live_vec3 root{0.0f, 0.95f, 0.0f};
       live_pose_view view{
           static_cast<uint32_t>(bones.size()), bones.empty() ? nullptr : bones.data(),
@@ -305,6 +317,11 @@ class PluginChecker {
               "frame " + std::to_string(frame) + ", bone " + std::to_string(bones[k]) +
               ": the rotation is not a finite unit quaternion (|q| = " + sdk::format_number(norm) +
               ")";
+          if (claims_every_rotation) {
+            *failure +=
+                "; the task declares live.mcm.full-pose/1, so the host does not fill its "
+                "view: it must write every rotation";
+          }
           break;
         }
       }

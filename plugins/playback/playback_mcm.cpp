@@ -83,47 +83,54 @@ class PlaybackTask final : public live::sdk::Task {
 
   PlaybackTask(std::unique_ptr<ClipPlayer> player, std::vector<glm::quat> start_pose,
                const Settings& settings)
-      : player_(std::move(player)),
+      : settings_(settings),
+        player_(std::move(*player)),
         start_pose_(std::move(start_pose)),
-        sampled_(player_->bone_count()),
-        settings_(settings) {
-    root_origin_ = player_->root_position(settings_.root_origin_time);
+        sampled_(player_.bone_count()) {
+    root_origin_ = player_.root_position(settings_.root_origin_time);
   }
 
   live_status evaluate(const live_eval_context& context, live_pose_view& pose,
                        live::sdk::Error& error) override {
-    if (pose.bone_count != player_->bone_count()) {
+    if (pose.bone_count != player_.bone_count()) {
       return error.failed("the pose view has " + std::to_string(pose.bone_count) +
-                          " bones, the task " + std::to_string(player_->bone_count()));
+                          " bones, the task " + std::to_string(player_.bone_count()));
     }
-    const double clip_time = player_->clip_time(context.task_time);
+    const double clip_time = player_.clip_time(context.task_time);
     const bool turn_root = settings_.root_motion && settings_.drives_root;
     const double init = settings_.init_time;
     if (init > 0.0 && context.task_time < init) {
-      player_->sample(clip_time, sampled_.data());
+      player_.sample(clip_time, sampled_.data());
       if (turn_root) sampled_[0] = settings_.yaw * sampled_[0];
       const float w = live::playback::smooth_ramp(static_cast<float>(context.task_time / init));
       for (uint32_t i = 0; i < pose.bone_count; ++i)
         pose.rotations[i] = to_live(live::playback::slerp(start_pose_[i], sampled_[i], w));
     } else {
       // Straight into the view: no copy of the pose on the way.
-      player_->sample(clip_time, pose.rotations);
+      player_.sample(clip_time, pose.rotations);
       if (turn_root) pose.rotations[0] = to_live(settings_.yaw * to_glm(pose.rotations[0]));
     }
-    if (turn_root && pose.root_translation != nullptr && player_->has_root_translation()) {
+    if (turn_root && pose.root_translation != nullptr && player_.has_root_translation()) {
       const glm::vec3 moved =
-          settings_.root_start + settings_.yaw * (player_->root_position(clip_time) - root_origin_);
+          settings_.root_start + settings_.yaw * (player_.root_position(clip_time) - root_origin_);
       *pose.root_translation = live_vec3{moved.x, moved.y, moved.z};
     }
     return LIVE_OK;
   }
 
+  // Both branches of evaluate() write every bone of the view (sample() covers bones without a
+  // track with their rest rotation), so the host need not fill it first.
+  bool writes_every_rotation() const override { return true; }
+
  private:
-  std::unique_ptr<ClipPlayer> player_;
-  std::vector<glm::quat> start_pose_;  // the task's bones at START
-  std::vector<glm::quat> sampled_;
+  // What evaluate() reads first, and the player in the task itself rather than behind a
+  // pointer: with many characters each frame's first touch of a task's state is a cache miss,
+  // and one object is one miss fewer than two.
   Settings settings_;
   glm::vec3 root_origin_{0.0f};
+  ClipPlayer player_;
+  std::vector<glm::quat> start_pose_;  // the task's bones at START
+  std::vector<glm::quat> sampled_;
 };
 
 class PlaybackMcm final : public live::sdk::Mcm {

@@ -190,6 +190,65 @@ void slerp_lanes(const LaneKey* __restrict a, const LaneKey* __restrict b,
   }
 }
 
+// slerp_lanes() on keys stored by component (IntervalTable::keys): `keys` is a row, `lanes` the
+// row's length of one component. The same arithmetic, so the same floats.
+template <class Out>
+inline __attribute__((always_inline)) void slerp_components_body(
+    const float* __restrict keys, uint32_t lanes, const float* __restrict angle,
+    const float* __restrict scale, float s, Out* __restrict out, uint32_t count) {
+  const float* __restrict ax = keys;
+  const float* __restrict ay = keys + lanes;
+  const float* __restrict az = keys + 2 * lanes;
+  const float* __restrict aw = keys + 3 * lanes;
+  const float* __restrict bx = keys + 4 * lanes;
+  const float* __restrict by = keys + 5 * lanes;
+  const float* __restrict bz = keys + 6 * lanes;
+  const float* __restrict bw = keys + 7 * lanes;
+  const float r = 1.0f - s;
+  for (uint32_t i = 0; i < count; ++i) {
+    const float ca = r * sine_ratio(r * angle[i]) * scale[i];
+    const float cb = s * sine_ratio(s * angle[i]) * scale[i];
+    out[i].x = ca * ax[i] + cb * bx[i];
+    out[i].y = ca * ay[i] + cb * by[i];
+    out[i].z = ca * az[i] + cb * bz[i];
+    out[i].w = ca * aw[i] + cb * bw[i];
+  }
+}
+
+template <class Out>
+void slerp_components_default(const float* __restrict keys, uint32_t lanes,
+                              const float* __restrict angle, const float* __restrict scale, float s,
+                              Out* __restrict out, uint32_t count) {
+  slerp_components_body(keys, lanes, angle, scale, s, out, count);
+}
+
+// The same loop for processors with AVX2 (eight lanes per instruction; three-operand
+// instructions): chosen at run time, so that the plugin still runs on any x86-64. Without FMA
+// (not asked for), every operation rounds as in the SSE2 loop: the same floats.
+#if defined(__x86_64__) && defined(__GNUC__)
+template <class Out>
+__attribute__((target("avx2"))) void slerp_components_avx2(const float* __restrict keys,
+                                                           uint32_t lanes,
+                                                           const float* __restrict angle,
+                                                           const float* __restrict scale, float s,
+                                                           Out* __restrict out, uint32_t count) {
+  slerp_components_body(keys, lanes, angle, scale, s, out, count);
+}
+const bool kAvx2 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+#endif
+
+template <class Out>
+void slerp_components(const float* __restrict keys, uint32_t lanes, const float* __restrict angle,
+                      const float* __restrict scale, float s, Out* __restrict out, uint32_t count) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (kAvx2) return slerp_components_avx2(keys, lanes, angle, scale, s, out, count);
+#endif
+  slerp_components_default(keys, lanes, angle, scale, s, out, count);
+}
+
 inline void assign(glm::quat& out, const glm::quat& q) {
   out = q;
 }
@@ -301,7 +360,10 @@ float heading_yaw(const glm::vec3& travel, float heading) {
 
 struct IntervalTable {
   uint32_t lanes = 0, rows = 0;
-  std::vector<LaneKey> a, b;
+  // The keys by component, [row][component][lane] with the components a.x, a.y, a.z, a.w, b.x,
+  // b.y, b.z, b.w: the sampling loop reads four lanes of a component with one load, instead of
+  // four quaternions it would have to shuffle apart (a fifth of the sampling).
+  std::vector<float> keys;
   std::vector<float> angle, scale;
   // What it was made from, so that a table is shared only by groups of the very same keys (a
   // hash alone could collide): the key times, then each lane's values.
@@ -341,23 +403,27 @@ std::shared_ptr<IntervalTable> make_table(const float* times, uint32_t key_count
   table->lanes = lanes;
   table->rows = key_count + 1;
   const size_t size = static_cast<size_t>(table->rows) * lanes;
-  table->a.resize(size);
-  table->b.resize(size);
+  table->keys.resize(8 * size);
   table->angle.resize(size);
   table->scale.resize(size);
+  std::vector<LaneKey> a(lanes), b(lanes);
   for (uint32_t r = 0; r < table->rows; ++r) {
     const uint32_t k0 = r == 0 ? 0 : (r == key_count ? key_count - 1 : r - 1);
     const uint32_t k1 = r == 0 ? 0 : (r == key_count ? key_count - 1 : r);
-    LaneKey* a = table->a.data() + static_cast<size_t>(r) * lanes;
-    LaneKey* b = table->b.data() + static_cast<size_t>(r) * lanes;
     float* angle = table->angle.data() + static_cast<size_t>(r) * lanes;
     for (uint32_t j = 0; j < lanes; ++j) {
       std::memcpy(&a[j], values[j] + 4 * k0, sizeof(LaneKey));
       std::memcpy(&b[j], values[j] + 4 * k1, sizeof(LaneKey));
     }
-    align_lanes(a, b, angle, lanes);
-    if (!unit) normalize_keys(a, b, lanes);
+    align_lanes(a.data(), b.data(), angle, lanes);
+    if (!unit) normalize_keys(a.data(), b.data(), lanes);
     key_scales(angle, table->scale.data() + static_cast<size_t>(r) * lanes, lanes);
+    float* keys = table->keys.data() + 8 * static_cast<size_t>(r) * lanes;
+    for (uint32_t j = 0; j < lanes; ++j) {
+      const float row[8] = {a[j].x, a[j].y, a[j].z, a[j].w, b[j].x, b[j].y, b[j].z, b[j].w};
+      for (int c = 0; c < 8; ++c)
+        keys[c * lanes + j] = row[c];
+    }
   }
   table->times.assign(times, times + key_count);
   table->values.reserve(static_cast<size_t>(lanes) * 4 * key_count);
@@ -683,25 +749,27 @@ void ClipPlayer::sample_lanes(float time, Quat* rotations) {
     if (!(group.lo <= time && time < group.hi)) refresh_group(group, time);
     const uint32_t begin = group.begin, count = group.end - group.begin;
     const float s = (time - group.t0) * group.inverse_dt;
-    const Key *a, *b;
-    const float *angle, *scale;
     if (group.table != nullptr) {
       const size_t row = static_cast<size_t>(group.row) * count;
-      a = group.table->a.data() + row;
-      b = group.table->b.data() + row;
-      angle = group.table->angle.data() + row;
-      scale = group.table->scale.data() + row;
+      const float* keys = group.table->keys.data() + 8 * row;
+      const float* angle = group.table->angle.data() + row;
+      const float* scale = group.table->scale.data() + row;
+      if (group.first_binding != UINT32_MAX) {
+        slerp_components(keys, count, angle, scale, s, rotations + group.first_binding, count);
+        continue;
+      }
+      slerp_components(keys, count, angle, scale, s, scattered_.data(), count);
     } else {
-      a = lanes_.a.data() + begin;
-      b = lanes_.b.data() + begin;
-      angle = lanes_.angle.data() + begin;
-      scale = lanes_.scale.data() + begin;
+      const Key* a = lanes_.a.data() + begin;
+      const Key* b = lanes_.b.data() + begin;
+      const float* angle = lanes_.angle.data() + begin;
+      const float* scale = lanes_.scale.data() + begin;
+      if (group.first_binding != UINT32_MAX) {
+        slerp_lanes(a, b, angle, scale, s, rotations + group.first_binding, count);
+        continue;
+      }
+      slerp_lanes(a, b, angle, scale, s, scattered_.data(), count);
     }
-    if (group.first_binding != UINT32_MAX) {
-      slerp_lanes(a, b, angle, scale, s, rotations + group.first_binding, count);
-      continue;
-    }
-    slerp_lanes(a, b, angle, scale, s, scattered_.data(), count);
     for (uint32_t j = begin; j < group.end; ++j)
       assign(rotations[lanes_.binding[j]], scattered_[j - begin]);
   }

@@ -204,14 +204,14 @@ class ClipPlayer {
   using Key = LaneKey;
   struct Lanes {
     void resize(size_t count);
+    std::vector<Group> groups;         // first: the one vector a shared-table sample reads
     std::vector<uint32_t> binding;     // the binding (task bone) each lane samples
     std::vector<const float*> values;  // its track's values
     // Quaternions whole rather than split by component, so that reloading one is two copies
     // (the loops over them still vectorise, deinterleaving four at a time).
     std::vector<Key> a, b;
     std::vector<float> angle;
-    std::vector<float> scale;  // 1 / sine_ratio(angle), see key_scales()
-    std::vector<Group> groups;
+    std::vector<float> scale;   // 1 / sine_ratio(angle), see key_scales()
     std::vector<float> angles;  // the groups' interval angles, computed once (see Group)
   };
   void load_keys(const Group& group, uint32_t k0, uint32_t k1);
@@ -231,19 +231,21 @@ class ClipPlayer {
   float start_ = 0.0f, end_ = 0.0f, h_ = 0.0f;
   double period_ = 0.0;
   bool closed_ = true;
-  std::vector<Binding> bindings_;  // [bone_count]
+  // What every sample() reads comes first (above and here), the rest after: with many
+  // characters each task's state is a cache miss a frame, the fewer lines the better.
+  std::vector<uint32_t> unbatched_;  // the bindings sample_rotation() samples, or rest ones
+  const live_track_view* root_track_ = nullptr;
+  TrackCursor root_cursor_;
+  glm::vec3 root_first_{0.0f}, root_last_{0.0f};
+  glm::vec3 displacement_{0.0f};
   Lanes lanes_;
+  std::vector<Binding> bindings_;  // [bone_count]
   // The most interval angles a player keeps (256 KiB): beyond, a long clip's are computed as
   // playback reaches each interval.
   static constexpr size_t kAngleTableLimit = 65536;
   // The largest shared table, in rows x lanes (40 bytes each, 40 MiB): a longer clip reloads.
   static constexpr size_t kSharedTableLimit = size_t{1} << 20;
-  std::vector<uint32_t> unbatched_;   // the bindings sample_rotation() samples, or rest ones
   std::vector<glm::quat> scattered_;  // a group's rotations before they are scattered
-  const live_track_view* root_track_ = nullptr;
-  TrackCursor root_cursor_;
-  glm::vec3 root_first_{0.0f}, root_last_{0.0f};
-  glm::vec3 displacement_{0.0f};
   uint32_t frame_count_ = 1;
   std::vector<glm::quat> scratch_;  // [bone_count], for closest_frame
   std::vector<std::string> unmatched_;

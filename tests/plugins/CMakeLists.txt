@@ -82,6 +82,7 @@ live_add_test_plugin(bad_param_required_without_hint SOURCES ${_libs}/bad_param.
   DEFINITIONS BAD_PARAM_NAME="bad_param_required_without_hint" BAD_PARAM_REQUIRED_WITHOUT_HINT)
 live_add_test_plugin(crash_in_evaluate SOURCES ${_libs}/crash_in_evaluate.cpp)
 live_add_test_plugin(nan_in_evaluate SOURCES ${_libs}/nan_in_evaluate.cpp)
+live_add_test_plugin(false_full_pose SOURCES ${_libs}/false_full_pose.cpp)
 live_add_test_plugin(hang_in_start SOURCES ${_libs}/hang_in_start.cpp)
 
 live_add_test(live_plugin_tests

@@ -163,6 +163,12 @@ INSTANTIATE_TEST_SUITE_P(
                       "'mirror' was accepted by validate_task"},
                      {"  FAIL accepts_anything: malformed-sets: a set missing its last value was "
                       "accepted"}}},
+        FailingCase{"false_full_pose",
+                    {{"  FAIL false_full_pose: defaults: frame 0, bone 1: the rotation is not a "
+                      "finite unit quaternion (|q| = nan); the task declares "
+                      "live.mcm.full-pose/1, so the host does not fill its view: it must write "
+                      "every rotation"},
+                     {"  FAIL false_full_pose: random-bone-subsets: subset 0 (", true}}},
         FailingCase{"nan_in_evaluate",
                     {{"  FAIL nan_in_evaluate: defaults: frame 0, bone 0: the rotation is not a "
                       "finite unit quaternion (|q| = nan)"},

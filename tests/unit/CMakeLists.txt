@@ -13,6 +13,8 @@ live_add_test(live_unit_tests
   test_skeleton.cpp
   test_task_file.cpp
   test_weight.cpp)
+# test_scheduler.cpp checks what the real playback plugin declares (live.mcm.full-pose/1).
+add_dependencies(live_unit_tests live_plugin_playback)
 
 # A separate executable: it replaces the global operator new to count allocations, and exports
 # it so that the plugins it loads allocate through it too.

@@ -87,36 +87,35 @@ TEST(LocalToWorldJob, EveryMatrixIsItsBonesWorldRotationAndPosition) {
   }
 }
 
-TEST(LocalToWorldJob, EqualsADoublePrecisionWalk) {
-  // The job walks limb by limb (a parent kept in registers while each bone is the child of the
-  // one before, reloaded where a branch starts) and places positions with the parents' matrices:
-  // on the humanoid, whose limbs branch from the spine, with every bone turned, each world
-  // rotation and position equals a plain walk in double precision.
-  const auto humanoid = builtin_humanoid();
-  const uint32_t n = humanoid->bone_count();
+// The job walks several chains side by side (the skeleton's forward steps: a parent kept in
+// registers while each bone is the child of the one before, reloaded where a chain starts) and
+// places positions with the parents' matrices: with every bone turned, each world rotation and
+// position equals a plain walk in double precision.
+void expect_double_precision_walk(const Skeleton& skeleton) {
+  const uint32_t n = skeleton.bone_count();
   Buffers buffers(n);
   for (uint32_t b = 0; b < n; ++b)
     buffers.local[b] = test::from_degrees(13.0 * b + 5, -9.0 * b + 40, 17.0 * (b % 7) - 30);
   const glm::vec3 root(0.3f, 0.95f, -0.2f);
-  ASSERT_TRUE(buffers.job(*humanoid, root).run());
+  ASSERT_TRUE(buffers.job(skeleton, root).run());
   std::vector<glm::dquat> rotations(n);
   std::vector<glm::dvec3> positions(n);
   bool branched = false;
   for (uint32_t b = 0; b < n; ++b) {
     const live_quat& l = buffers.local[b];
     const glm::dquat local(l.w, l.x, l.y, l.z);
-    const int32_t parent = humanoid->parents()[b];
+    const int32_t parent = skeleton.parents()[b];
     if (parent < 0) {
       rotations[b] = local;
       positions[b] = glm::dvec3(root);
       continue;
     }
     branched = branched || parent != static_cast<int32_t>(b) - 1;
-    const live_vec3& o = humanoid->rest_offsets()[b];
+    const live_vec3& o = skeleton.rest_offsets()[b];
     rotations[b] = rotations[parent] * local;
     positions[b] = positions[parent] + rotations[parent] * glm::dvec3(o.x, o.y, o.z);
   }
-  ASSERT_TRUE(branched) << "the humanoid no longer branches";
+  ASSERT_TRUE(branched) << "the skeleton does not branch";
   for (uint32_t b = 0; b < n; ++b) {
     SCOPED_TRACE("bone " + std::to_string(b));
     const glm::quat& r = buffers.world_rotations[b];
@@ -129,6 +128,26 @@ TEST(LocalToWorldJob, EqualsADoublePrecisionWalk) {
     EXPECT_NEAR(buffers.world_positions[b].y, positions[b].y, 1e-5);
     EXPECT_NEAR(buffers.world_positions[b].z, positions[b].z, 1e-5);
   }
+}
+
+TEST(LocalToWorldJob, EqualsADoublePrecisionWalk) {
+  // The humanoid, whose limbs branch from the spine.
+  expect_double_precision_walk(*builtin_humanoid());
+  // A bushy tree: chains of every length, parents anywhere earlier, more chains than lanes.
+  SkeletonSettings tree;
+  tree.bones.push_back({"b0", "", glm::vec3(0.0f), glm::quat(1, 0, 0, 0)});
+  uint32_t state = 777;
+  for (int b = 1; b < 70; ++b) {
+    state = state * 1664525u + 1013904223u;
+    const int parent = b % 4 != 0 ? b - 1 : static_cast<int>((state >> 8) % b);
+    // Appended, not concatenated, which GCC 12 warns about wrongly (-Wrestrict).
+    std::string name = "b", parent_name = "b";
+    name += std::to_string(b);
+    parent_name += std::to_string(parent);
+    tree.bones.push_back({name, parent_name, glm::vec3(0.03f * (b % 5), 0.1f, -0.02f * (b % 3)),
+                          glm::quat(1, 0, 0, 0)});
+  }
+  expect_double_precision_walk(*tree.create().value());
 }
 
 TEST(LocalToWorldJob, ValidateRefusesShortBuffers) {

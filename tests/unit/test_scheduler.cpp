@@ -465,5 +465,154 @@ TEST_F(SchedulerTest, AHiddenTaskWaitsInStandbyWhenNoTaskTracksItsBones) {
   EXPECT_EQ(state(low), LIVE_TASK_STANDBY);
 }
 
+// The characters of one session share one set of task buffers (TaskBuffers), and the session
+// hints each next character's state into the cache while it steps one: neither may mix their
+// poses. Four characters, each with its own tasks on the same bone, each get their own result.
+TEST_F(SchedulerTest, CharactersOfOneSessionKeepTheirOwnPosesThroughTheSharedTaskBuffers) {
+  Scene scene = default_scene();
+  for (int c = 1; c < 4; ++c) {
+    SceneCharacter other = scene.characters[0];
+    other.name = "other";
+    other.name += std::to_string(c);
+    other.position.x += static_cast<float>(c);
+    other.rest_root_translation.x += static_cast<float>(c);
+    scene.characters.push_back(std::move(other));
+  }
+  const std::string first = scene.characters[0].name;
+  session_ = std::make_unique<Session>(std::move(scene), plugins_, SessionSettings{});
+  const glm::dvec3 degrees[4] = {{0, 40, 0}, {30, 0, 0}, {0, 0, 50}, {-20, 10, 0}};
+  for (int c = 0; c < 4; ++c) {
+    TaskSpec spec =
+        pose("arm", {"RightForeArm", "RightHand"}, 0, 10, LIVE_PRIORITY_LOW, degrees[c]);
+    spec.character = c == 0 ? first : session_->scene().characters[c].name;
+    add(spec);
+    if (c % 2 == 1) {
+      // A second task on some characters, so that their tasks' buffers start at other offsets.
+      TaskSpec hand = pose("hand", {"RightHand"}, 0, 10, LIVE_PRIORITY_HIGH, {0, 0, 90});
+      hand.character = spec.character;
+      add(hand);
+    }
+  }
+  run_until(1.0);
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE("character " + std::to_string(c));
+    const Pose& pose = session_->scheduler(c).pose();
+    const glm::dvec3 arm = test::to_degrees(pose.local_rotations[bone("RightForeArm")]);
+    const glm::dvec3 hand = test::to_degrees(pose.local_rotations[bone("RightHand")]);
+    const glm::dvec3 expected_hand = c % 2 == 1 ? glm::dvec3(0, 0, 90) : degrees[c];
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(arm[k], degrees[c][k], 1e-4);
+      EXPECT_NEAR(hand[k], expected_hand[k], 1e-4);
+    }
+  }
+}
+
+// live.mcm.full-pose/1 through the Scheduler directly, with a C generator broken on purpose: it
+// writes nothing into its pose view, and claims (when asked to) that it writes every rotation.
+// Where the host believes the claim, the bone shows what the shared task buffers held before;
+// where it has no claim, the host filled the view with the current pose, so the bone keeps it.
+struct SilentGenerator {
+  bool claims_every_rotation = false;
+};
+
+bool silent_writes_every_rotation(const live_mcm* mcm, void*) {
+  return static_cast<const SilentGenerator*>(mcm->mcm_data)->claims_every_rotation;
+}
+
+const void* silent_get_extension(const live_mcm*, const char* id) {
+  static constexpr live_mcm_full_pose kFullPose{&silent_writes_every_rotation};
+  return std::strcmp(id, LIVE_MCM_FULL_POSE_ID) == 0 ? &kFullPose : nullptr;
+}
+
+live_mcm silent_mcm(SilentGenerator& generator) {
+  live_mcm mcm{};
+  mcm.mcm_data = &generator;
+  mcm.destroy = [](const live_mcm*) {};
+  mcm.get_extension = &silent_get_extension;
+  mcm.validate_task = [](const live_mcm*, const live_task_info*, const live_param_set*,
+                         live_error*) -> live_status { return LIVE_OK; };
+  mcm.start_task = [](const live_mcm*, const live_task_info*, const live_param_set*,
+                      const live_eval_context*, void** task_data, live_error*) -> live_status {
+    *task_data = nullptr;
+    return LIVE_OK;
+  };
+  mcm.evaluate = [](const live_mcm*, void*, const live_eval_context*, live_pose_view*,
+                    live_error*) -> live_status { return LIVE_OK; };
+  mcm.standby = [](const live_mcm*, void*, const live_eval_context*) {};
+  mcm.resume = [](const live_mcm*, void*, const live_eval_context*) {};
+  mcm.end_task = [](const live_mcm*, void*, uint32_t, const live_eval_context*) {};
+  return mcm;
+}
+
+// The first frame of a silent task on every bone of a three-bone chain whose rest pose is the
+// identity, over task buffers that hold `marker` everywhere beforehand.
+struct SilentRun {
+  live_quat bone1;
+  bool declared;
+};
+SilentRun run_silent(bool claims, const live_quat& marker) {
+  SkeletonSettings settings;
+  settings.bones = {{"a", "", {0, 0, 0}}, {"b", "a", {0, 1, 0}}, {"c", "b", {0, 1, 0}}};
+  Scheduler::Settings scheduler_settings;
+  scheduler_settings.skeleton = settings.create().value();
+  scheduler_settings.task_buffers = std::make_shared<TaskBuffers>();
+  SilentGenerator generator{claims};
+  const live_mcm mcm = silent_mcm(generator);
+  Scheduler scheduler(scheduler_settings);
+  TaskSpec spec;
+  spec.id = "silent";
+  spec.mcm = "silent";
+  scheduler.add_task(spec, {0, 1, 2}, &mcm);
+  std::vector<live_quat>& buffers = scheduler_settings.task_buffers->rotations;
+  EXPECT_EQ(buffers.size(), 3u) << "the task's buffer lives in the shared buffers";
+  std::fill(buffers.begin(), buffers.end(), marker);
+  scheduler.step(0, 0.0, 0.1);
+  EXPECT_EQ(scheduler.task_state(0), LIVE_TASK_START);
+  return SilentRun{scheduler.pose().local_rotations[1], scheduler.task_writes_every_rotation(0)};
+}
+
+TEST(SchedulerFullPose, AGeneratorThatWritesEveryRotationIsNotGivenTheCurrentPoseFirst) {
+  const live_quat marker{0.5f, 0.5f, 0.5f, 0.5f};
+  const SilentRun run = run_silent(true, marker);
+  EXPECT_TRUE(run.declared);
+  // Not filled: the blend passed on what the buffer held, not the identity of the rest pose.
+  EXPECT_EQ(run.bone1.x, marker.x);
+  EXPECT_EQ(run.bone1.y, marker.y);
+  EXPECT_EQ(run.bone1.z, marker.z);
+  EXPECT_EQ(run.bone1.w, marker.w);
+}
+
+TEST(SchedulerFullPose, AGeneratorWithoutTheClaimIsGivenTheCurrentPoseFirst) {
+  const live_quat marker{0.5f, 0.5f, 0.5f, 0.5f};
+  const SilentRun run = run_silent(false, marker);
+  EXPECT_FALSE(run.declared);
+  // Filled with the current pose (the rest pose, the identity), which the silent task kept.
+  EXPECT_EQ(run.bone1.x, 0.0f);
+  EXPECT_EQ(run.bone1.y, 0.0f);
+  EXPECT_EQ(run.bone1.z, 0.0f);
+  EXPECT_EQ(run.bone1.w, 1.0f);
+}
+
+// The real plugins: playback writes every bone of its view and says so; pose does not say so.
+TEST_F(SchedulerTest, PlaybackDeclaresThatItWritesEveryRotationAndPoseDoesNot) {
+  ASSERT_NE(plugins_.find_mcm("playback").descriptor, nullptr)
+      << "the playback plugin was not loaded";
+  start();
+  const TaskRef posed = add(pose("posed", {"RightForeArm"}, 0, 10, LIVE_PRIORITY_LOW, {0, 40, 0}));
+  TaskSpec walk;
+  walk.id = "walk";
+  walk.mcm = "playback";
+  walk.bones = {"legs"};
+  walk.start = 0.0;
+  walk.end = 10.0;
+  walk.params = ParamSet::defaults(*plugins_.find_mcm("playback").descriptor);
+  walk.params.find("clip")->text = "walk";
+  const TaskRef played = add(walk);
+  run_until(0.5);
+  EXPECT_TRUE(session_->scheduler(0).task_writes_every_rotation(played.task));
+  EXPECT_FALSE(session_->scheduler(0).task_writes_every_rotation(posed.task));
+  EXPECT_EQ(state(played), LIVE_TASK_RUN);
+}
+
 }  // namespace
 }  // namespace live

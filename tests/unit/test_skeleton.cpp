@@ -132,5 +132,66 @@ TEST(Humanoid, LeftIsPlusXAndTheArmsAreLevel) {
   EXPECT_NEAR(y, 0.10f + 0.15f + 0.17f, 1e-6f);
 }
 
+// What LocalToWorldJob relies on in the steps of forward kinematics: every bone after the root
+// in exactly one lane of one step, a lane that goes on down its chain holding the child of the
+// bone it had in the step before, and a lane that starts a chain naming the bone's parent,
+// computed in an earlier step.
+void expect_sound_forward_steps(const Skeleton& skeleton) {
+  const uint32_t n = skeleton.bone_count();
+  const std::span<const ForwardStep> steps = skeleton.forward_steps();
+  std::vector<int> step_of(n, -1);
+  step_of[0] = -1;
+  std::vector<int> seen(n, 0);
+  for (size_t s = 0; s < steps.size(); ++s) {
+    const ForwardStep& step = steps[s];
+    bool starts = false;
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t bone = step.bones[k];
+      if (bone == ForwardStep::kIdle) continue;
+      ASSERT_GT(bone, 0u);
+      ASSERT_LT(bone, n);
+      ++seen[bone];
+      step_of[bone] = static_cast<int>(s);
+      const auto parent = static_cast<uint32_t>(skeleton.parents()[bone]);
+      if (step.parents[k] == ForwardStep::kContinue) {
+        ASSERT_GT(s, 0u) << "bone " << bone;
+        EXPECT_EQ(steps[s - 1].bones[k], parent) << "bone " << bone << " continues its lane";
+      } else {
+        starts = true;
+        EXPECT_EQ(step.parents[k], parent) << "bone " << bone;
+        EXPECT_TRUE(parent == 0 || (step_of[parent] >= 0 && step_of[parent] < static_cast<int>(s)))
+            << "bone " << bone << "'s parent is computed in an earlier step";
+      }
+    }
+    EXPECT_EQ(step.starts_chain, starts) << "step " << s;
+  }
+  for (uint32_t b = 1; b < n; ++b)
+    EXPECT_EQ(seen[b], 1) << "bone " << b;
+}
+
+TEST(Skeleton, ForwardStepsCoverEveryBoneAfterItsParent) {
+  expect_sound_forward_steps(*builtin_humanoid());
+  expect_sound_forward_steps(*chain({"a", "b", "c", "d", "e", "f"}).create().value());
+  expect_sound_forward_steps(*chain({"root"}).create().value());
+  // A bushy tree: each bone's parent is some earlier bone (a fixed pseudo-random choice).
+  SkeletonSettings tree;
+  tree.bones.push_back({"b0", "", glm::vec3(0.0f), glm::quat(1, 0, 0, 0)});
+  uint32_t state = 12345;
+  for (int b = 1; b < 80; ++b) {
+    state = state * 1664525u + 1013904223u;
+    const int parent = b % 3 == 0 ? b - 1 : static_cast<int>((state >> 8) % b);
+    // Appended, not concatenated, which GCC 12 warns about wrongly (-Wrestrict).
+    std::string name = "b", parent_name = "b";
+    name += std::to_string(b);
+    parent_name += std::to_string(parent);
+    tree.bones.push_back(
+        {name, parent_name, glm::vec3(0.01f * b, 0.1f, -0.02f * b), glm::quat(1, 0, 0, 0)});
+  }
+  const auto bushy = tree.create().value();
+  expect_sound_forward_steps(*bushy);
+  // Four lanes: a tree of 79 bones takes fewer steps than bones.
+  EXPECT_LT(bushy->forward_steps().size(), 40u);
+}
+
 }  // namespace
 }  // namespace live

@@ -86,6 +86,28 @@ struct live_mcm {
                    const live_eval_context* context);
 };
 
+/* MCM extension "live.mcm.full-pose/1" (optional; fetched with live_mcm::get_extension): whether a
+ * task's evaluate() writes every rotation of its pose view.
+ *
+ * Before each evaluate() the host fills the view's rotations with the current pose of the task's
+ * bones, so that a bone the generator leaves alone stays where it is. For a task that writes them
+ * all, that copy is wasted work; when the task declares it here, the host skips it, and the
+ * view's rotations hold unspecified (finite or not) values on entry to evaluate(). The root
+ * translation, when the view has one, is filled either way. A host that does not know this
+ * extension always fills the view, which is right for every generator, and an instance without
+ * it (get_extension returns NULL) is taken to write only some rotations.
+ *
+ * The struct belongs to the plugin: constant, valid until the instance's destroy(). */
+#define LIVE_MCM_FULL_POSE_ID "live.mcm.full-pose/1"
+
+typedef struct live_mcm_full_pose {
+  /* True when every successful evaluate() of this task writes all of pose->rotations[0,
+   * bone_count). The host calls it once per task, right after start_task() succeeded, on the
+   * thread that runs the instance, with the task_data start_task() returned; the answer holds
+   * until the task ends. */
+  bool (*writes_every_rotation)(const live_mcm* mcm, void* task_data);
+} live_mcm_full_pose;
+
 typedef struct live_mcm_factory live_mcm_factory;
 
 /* The factory of the MCMs of one plugin. Owned by the plugin, valid until deinit(). */

@@ -119,8 +119,9 @@ struct BlendJob {
 
  private:
   // Blends a run of the map when all its tasks are fully faded in (four bones at a time straight
-  // into `rotations`; the last length % 4 bones' sums go to the scratch at sum_count, which moves
-  // on); false, doing nothing, otherwise.
+  // into `rotations`, the last four overlapping the four before when the length is not a multiple
+  // of four; a run shorter than four puts its sums in the scratch at sum_count, which moves on);
+  // false, doing nothing, otherwise.
   bool blend_run(const BoneTaskMap::Run& run, uint32_t& sum_count) const;
 };
 

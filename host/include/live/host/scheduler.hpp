@@ -4,7 +4,7 @@
 // step() does, in this order and without allocating:
 //   1. states: WAIT -> START (start_task) ... -> KILL (end_task), kill commands, fades, weights;
 //   2. ResolveJob: which tasks drive at least one bone; the others go to STANDBY;
-//   3. one evaluate() per driving task, into the task's own buffer;
+//   3. one evaluate() per driving task, into the task's buffer (see TaskBuffers);
 //   4. BlendJob: the final local pose;
 //   5. LocalToWorldJob: world transforms.
 #ifndef LIVE_HOST_SCHEDULER_HPP
@@ -51,6 +51,15 @@ struct Pose {
   live_pose_snapshot snapshot() const;
 };
 
+// The working memory of the tasks' output buffers (one rotation per task bone), which the
+// schedulers of one session share: a buffer is written by its task's evaluate() and read by the
+// blend of the same step, and holds nothing from one frame to the next, so N characters can reuse
+// one set of buffers that stays in the cache instead of N sets that each frame brings back from
+// memory. Schedulers that share it must not step at the same time.
+struct TaskBuffers {
+  std::vector<live_quat> rotations;
+};
+
 class Scheduler {
  public:
   struct Settings {
@@ -61,6 +70,8 @@ class Scheduler {
     glm::vec3 rest_root_translation{0.0f};
     BlendMode blend_mode = BlendMode::quaternion;
     EulerOrder euler_order = EulerOrder::XYZ;
+    // Shared with other schedulers (see TaskBuffers); null: the scheduler makes its own.
+    std::shared_ptr<TaskBuffers> task_buffers;
   };
 
   explicit Scheduler(Settings settings);
@@ -79,6 +90,15 @@ class Scheduler {
   // Computes frame `frame` at `time` (= frame / fps).
   void step(uint64_t frame, double time, double dt);
 
+  // Hint the processor to bring into the cache what the next step() reads first: prefetch() this
+  // scheduler's own state (its tasks, their frames, the bone map), prefetch_tasks() the
+  // generators' task objects and instances (opaque: only hinted at, never read), whose addresses
+  // are in that state. A session calls them a few characters ahead of the one it steps, so that
+  // the states of many characters, scattered in memory, arrive while work is done instead of
+  // one miss after another. Neither changes anything.
+  void prefetch() const;
+  void prefetch_tasks() const;
+
   // Ends every task still running, as at shutdown.
   void end_all(uint64_t frame, double time, double dt);
 
@@ -89,7 +109,15 @@ class Scheduler {
   live_task_state task_state(uint32_t task) const { return tasks_[task].state; }
   // Why the task failed, or empty.
   const std::string& task_error(uint32_t task) const { return tasks_[task].error; }
+  // Its `rotations` point into the task buffers, which hold the task's output of the last step
+  // only until a scheduler sharing them (Settings::task_buffers) steps.
   const TaskFrame& task_frame(uint32_t task) const { return frames_[task]; }
+  // Whether the task's generator declared that it writes every rotation of its pose view
+  // (live.mcm.full-pose/1), so that the host does not fill the view before evaluate(); false
+  // before its START.
+  bool task_writes_every_rotation(uint32_t task) const {
+    return tasks_[task].writes_every_rotation;
+  }
   // The bones the task drives, resolved and ascending.
   std::span<const uint32_t> task_bones(uint32_t task) const { return tasks_[task].bones; }
 
@@ -120,10 +148,12 @@ class Scheduler {
     TaskSpec spec;
     const live_mcm* mcm = nullptr;
     std::vector<uint32_t> bones;
-    std::vector<live_quat> buffer;  // the task's output, one rotation per bone
-    glm::vec3 root{0.0f};           // its root translation, when it drives bone 0
+    // Where the task's output (one rotation per bone) starts in the task buffers.
+    size_t buffer_offset = 0;
+    glm::vec3 root{0.0f};  // its root translation, when it drives bone 0
     bool drives_root = false;
     void* task_data = nullptr;
+    bool writes_every_rotation = false;  // live.mcm.full-pose/1: no fill before evaluate()
     live_task_state state = LIVE_TASK_WAIT;
     bool started = false;
     uint64_t start_frame = 0;
@@ -159,6 +189,7 @@ class Scheduler {
   Settings settings_;
   std::vector<Slot> tasks_;
   std::vector<TaskFrame> frames_;
+  size_t buffer_size_ = 0;  // the rotations its tasks' buffers take in task_buffers
   std::vector<uint8_t> drives_;
   std::vector<int8_t> floor_levels_;
   BoneTaskMap map_;

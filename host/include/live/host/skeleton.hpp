@@ -41,6 +41,19 @@ struct SkeletonSettings {
   Result<std::shared_ptr<const Skeleton>> create() const;
 };
 
+// One step of forward kinematics' walk over the bones after the root, four bones at a time
+// (LocalToWorldJob): each of four lanes follows a chain of bones (each the child of the one
+// before), and a lane that starts a chain takes its parent's rotation from what an earlier step
+// computed. The lanes of a step are independent of each other, so the walk waits for the depth
+// of the hierarchy rather than for each bone in turn.
+struct ForwardStep {
+  static constexpr uint32_t kIdle = UINT32_MAX;      // a lane with no bone in this step
+  static constexpr uint32_t kContinue = UINT32_MAX;  // a lane that goes on down its chain
+  uint32_t bones[4];                                 // each lane's bone, or kIdle
+  uint32_t parents[4];        // a lane starting a chain here: its parent; else kContinue
+  bool starts_chain = false;  // whether any lane starts a chain here
+};
+
 struct BoneGroup {
   std::string name;
   std::vector<uint32_t> bones;  // ascending
@@ -54,6 +67,9 @@ class Skeleton {
   std::span<const live_quat> rest_rotations() const { return rest_rotations_; }
   std::span<const live_vec3> rest_offsets() const { return rest_offsets_; }
   std::span<const BoneGroup> groups() const { return groups_; }
+  // The walk of forward kinematics over bones 1.. (see ForwardStep); every bone after the root
+  // is in exactly one lane of one step, after its parent's step.
+  std::span<const ForwardStep> forward_steps() const { return forward_steps_; }
 
   std::optional<uint32_t> find_bone(std::string_view name) const;
   const BoneGroup* find_group(std::string_view name) const;
@@ -73,12 +89,14 @@ class Skeleton {
   friend struct SkeletonSettings;
   Skeleton() = default;
   void build_c_view();
+  void build_forward_steps();
 
   std::vector<std::string> names_;
   std::vector<int32_t> parents_;
   std::vector<live_quat> rest_rotations_;
   std::vector<live_vec3> rest_offsets_;
   std::vector<BoneGroup> groups_;
+  std::vector<ForwardStep> forward_steps_;
   std::vector<const char*> c_names_;
   std::vector<live_bone_group> c_groups_;
   live_skeleton c_view_{};

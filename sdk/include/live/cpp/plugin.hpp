@@ -111,6 +111,10 @@ class Task {
   virtual void standby(const live_eval_context& /*context*/) {}
   virtual void resume(const live_eval_context& /*context*/) {}
   virtual void end(live_end_reason /*reason*/, const live_eval_context& /*context*/) {}
+  // True when every successful evaluate() writes all of pose.rotations: the host then skips
+  // filling the view with the current pose first (live.mcm.full-pose/1, mcm.h). Asked once,
+  // after start().
+  virtual bool writes_every_rotation() const { return false; }
 };
 
 // One MCM instance for one character. Derive from it and add, in the derived class:
@@ -147,7 +151,15 @@ struct Instance {
 
   static void destroy(const live_mcm* mcm) { delete static_cast<Instance*>(mcm->mcm_data); }
 
-  static const void* get_extension(const live_mcm*, const char*) { return nullptr; }
+  static bool writes_every_rotation(const live_mcm*, void* task_data) {
+    return task_data != nullptr && static_cast<const Task*>(task_data)->writes_every_rotation();
+  }
+
+  static const void* get_extension(const live_mcm*, const char* id) {
+    static constexpr live_mcm_full_pose kFullPose{&writes_every_rotation};
+    if (id != nullptr && std::strcmp(id, LIVE_MCM_FULL_POSE_ID) == 0) return &kFullPose;
+    return nullptr;
+  }
 
   static live_status check(const live_mcm* mcm, const live_task_info* task,
                            const live_param_set* params, live_error* error) {
