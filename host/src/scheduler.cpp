@@ -41,6 +41,14 @@ live_pose_snapshot Pose::snapshot() const {
                             to_live(root_translation), world_matrices.data()};
 }
 
+bool writes_every_rotation(const live_mcm* mcm, void* task_data) {
+  if (mcm->get_extension == nullptr) return false;
+  const auto* full_pose =
+      static_cast<const live_mcm_full_pose*>(mcm->get_extension(mcm, LIVE_MCM_FULL_POSE_ID));
+  return full_pose != nullptr && full_pose->writes_every_rotation != nullptr &&
+         full_pose->writes_every_rotation(mcm, task_data);
+}
+
 Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
   if (settings_.task_buffers == nullptr) settings_.task_buffers = std::make_shared<TaskBuffers>();
   const Skeleton& skeleton = *settings_.skeleton;
@@ -206,14 +214,7 @@ void Scheduler::update_states(uint64_t frame, double time, double dt) {
         continue;
       }
       slot.task_data = task_data;
-      slot.writes_every_rotation = false;
-      if (slot.mcm->get_extension != nullptr) {
-        const auto* full_pose = static_cast<const live_mcm_full_pose*>(
-            slot.mcm->get_extension(slot.mcm, LIVE_MCM_FULL_POSE_ID));
-        slot.writes_every_rotation = full_pose != nullptr &&
-                                     full_pose->writes_every_rotation != nullptr &&
-                                     full_pose->writes_every_rotation(slot.mcm, task_data);
-      }
+      slot.writes_every_rotation = writes_every_rotation(slot.mcm, task_data);
       slot.started = true;
       slot.start_frame = frame;
       change_state(i, LIVE_TASK_START, frame, time);

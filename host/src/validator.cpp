@@ -281,13 +281,7 @@ class PluginChecker {
     const bool drives_root = !bones.empty() && bones[0] == 0;
     // A task that declares it writes every rotation (live.mcm.full-pose/1) gets a view full of
     // NaN, as a host that believes it may give: a bone it leaves alone fails the check below.
-    const auto* full_pose =
-        mcm->get_extension != nullptr
-            ? static_cast<const live_mcm_full_pose*>(mcm->get_extension(mcm, LIVE_MCM_FULL_POSE_ID))
-            : nullptr;
-    const bool claims_every_rotation = full_pose != nullptr &&
-                                       full_pose->writes_every_rotation != nullptr &&
-                                       full_pose->writes_every_rotation(mcm, task_data);
+    const bool claims_every_rotation = writes_every_rotation(mcm, task_data);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const live_quat unwritten =
         claims_every_rotation ? live_quat{nan, nan, nan, nan} : live_quat{0, 0, 0, 1};

@@ -224,7 +224,6 @@ struct Simulation::Island {
   std::vector<Feature> features;  // of the solids that touch the ground
   // A feature in the ground this substep.
   struct Contact {
-    int link = -1;
     btVector3 point{0, 0, 0};  // on the link's surface, world axes
     btVector3 direction[3];    // the ground's normal, then two tangents
     // Its Jacobian: the generalised velocities it depends on (the base's, its joint's and its
@@ -489,26 +488,20 @@ void Simulation::set_active(std::span<const uint8_t> active, const KinematicPose
     // Colliders: each link and a floating base touch the ground through one.
     auto add_collider = [&](int link, uint32_t b) {
       const BoneBody& bone = body_.bones[b];
-      // The solid in the bone's frame, about its centre of mass; a capsule that lies along no
-      // axis of the bone is turned inside a compound shape (a compound costs Bullet an extra
-      // pass per collision test, so one along an axis is used as it is).
+      // The solid in the bone's frame, about its centre of mass (a capsule turned from Bullet's
+      // Y axis onto its own inside a compound). Nothing collides with it (see MultiBodyWorld):
+      // it is the collider's shape for Bullet's bookkeeping; the ground meets the features below.
       std::unique_ptr<btCollisionShape> solid;
       std::unique_ptr<btCompoundShape> compound;
       const glm::dvec3 axis = bone.shape_axis;
       const double r = bone.shape_size.x, length = bone.shape_size.y;
       if (bone.shape == LIVE_SHAPE_BOX) {
         solid = std::make_unique<btBoxShape>(bt(0.5 * bone.shape_size));
-      } else if (std::fabs(std::fabs(axis.y) - 1.0) < 1e-12) {
-        solid = std::make_unique<btCapsuleShape>(r, length);
-      } else if (std::fabs(std::fabs(axis.x) - 1.0) < 1e-12) {
-        solid = std::make_unique<btCapsuleShapeX>(r, length);
-      } else if (std::fabs(std::fabs(axis.z) - 1.0) < 1e-12) {
-        solid = std::make_unique<btCapsuleShapeZ>(r, length);
       } else {
         solid = std::make_unique<btCapsuleShape>(r, length);
         compound = std::make_unique<btCompoundShape>(false, 1);
-        compound->addChildShape(
-            btTransform(bt(rotation_between(glm::dvec3(0, 1, 0), bone.shape_axis))), solid.get());
+        compound->addChildShape(btTransform(bt(rotation_between(glm::dvec3(0, 1, 0), axis))),
+                                solid.get());
       }
       auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, link);
       collider->setCollisionShape(compound ? compound.get() : solid.get());
@@ -761,13 +754,12 @@ void Simulation::gather_contacts(Island& island, double h) {
     }
     const size_t c = island.contact_count++;
     Island::Contact& contact = island.contacts[c];
-    contact.link = feature.link;
     contact.cache = &feature;
     contact.point = at;
     contact.direction[0] = up;
     btPlaneSpace1(contact.direction[0], contact.direction[1], contact.direction[2]);
     contact.entries =
-        contact_jacobian(mb, contact.link, contact.point, contact.direction,
+        contact_jacobian(mb, feature.link, contact.point, contact.direction,
                          &island.jacobian_index[c * width], &island.jacobian[3 * c * width], width);
     for (size_t k = 0; k < 3; ++k) {
       const size_t row = dofs + 3 * c + k;
@@ -796,13 +788,14 @@ void Simulation::push_contacts(Island& island) {
     }
     const btVector3 force =
         normal * contact.direction[0] + t1 * contact.direction[1] + t2 * contact.direction[2];
-    if (contact.link < 0) {
+    const int link = contact.cache->link;
+    if (link < 0) {
       mb.addBaseForce(force);
       mb.addBaseTorque((contact.point - mb.getBasePos()).cross(force));
     } else {
-      const btVector3 center = mb.getLink(contact.link).m_collider->getWorldTransform().getOrigin();
-      mb.addLinkForce(contact.link, force);
-      mb.addLinkTorque(contact.link, (contact.point - center).cross(force));
+      const btVector3 center = mb.getLink(link).m_collider->getWorldTransform().getOrigin();
+      mb.addLinkForce(link, force);
+      mb.addLinkTorque(link, (contact.point - center).cross(force));
     }
   }
 }
@@ -959,6 +952,8 @@ void Simulation::damp(Island& island, double h) {
         const double bound = settings_.ground_friction * last_normal;
         if (last_normal > 0.0 && island.damping[row + 1] * speed > bound) {
           const double weaker = std::sqrt(std::max(bound / speed, 1e-12));
+          // (The preconditioner stays the full damper's: following the weaker one measured 2 %
+          // more steps over the humanoid's fall.)
           for (size_t k = 1; k < 3; ++k) {
             const double f = root[row + k] * x[row + k];
             root[row + k] = weaker;

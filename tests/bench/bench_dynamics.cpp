@@ -35,12 +35,17 @@ CharacterBody humanoid_body() {
   return live::dynamics::character_body(*skeleton, properties.data());
 }
 
-void run(benchmark::State& state, const std::vector<uint32_t>& active_bones) {
-  const CharacterBody body = humanoid_body();
-  Simulation simulation(body, live::dynamics::SimulationSettings{});
+std::vector<glm::dquat> rest_pose(const CharacterBody& body) {
   std::vector<glm::dquat> pose;
   for (const auto& bone : body.bones)
     pose.push_back(bone.rest_rotation);
+  return pose;
+}
+
+void run(benchmark::State& state, const std::vector<uint32_t>& active_bones) {
+  const CharacterBody body = humanoid_body();
+  Simulation simulation(body, live::dynamics::SimulationSettings{});
+  std::vector<glm::dquat> pose = rest_pose(body);
   std::vector<uint8_t> active(body.bone_count(), 0);
   for (uint32_t b : active_bones)
     active[b] = 1;
@@ -81,9 +86,7 @@ BENCHMARK(BM_HumanoidAllBonesActive)->Unit(benchmark::kMicrosecond);
 // left out of the time.
 void BM_HumanoidFallingAllBonesActive(benchmark::State& state) {
   const CharacterBody body = humanoid_body();
-  std::vector<glm::dquat> pose;
-  for (const auto& bone : body.bones)
-    pose.push_back(bone.rest_rotation);
+  const std::vector<glm::dquat> pose = rest_pose(body);
   const std::vector<uint8_t> active(body.bone_count(), 1);
   const glm::dvec3 root(0, 0.95, 0);
   const double dt = 1.0 / 60.0;

@@ -60,6 +60,10 @@ struct TaskBuffers {
   std::vector<live_quat> rotations;
 };
 
+// Whether the task `task_data` of `mcm` declares that its evaluate() writes every rotation of its
+// pose view (live.mcm.full-pose/1, mcm.h); false for an instance without the extension.
+bool writes_every_rotation(const live_mcm* mcm, void* task_data);
+
 class Scheduler {
  public:
   struct Settings {
