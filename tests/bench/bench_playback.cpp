@@ -5,7 +5,9 @@
 //   BM_PlaybackFrame/N  the whole frame for N characters through a Session: states, winners, the
 //                       real playback plugin's evaluate through the C ABI (x3), blending, FK;
 // "per_character" is the time per character-frame. ozz-animation takes about 2.0 us (1
-// character) to 3.3 us (1000) per character-frame for the same work on this machine.
+// character) to 3.3 us (1000) per character-frame for the same work (issue 4); measure the two
+// side by side with ozz_reference/compare.sh, since figures taken apart on a shared machine
+// differ by more than the programs do.
 //
 // Only the root's translation track reaches the pose (a live_pose_view carries local rotations
 // and the root translation): root_motion is on, so it is sampled; the other bones' translation
