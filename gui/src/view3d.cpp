@@ -147,8 +147,8 @@ void View3D::frame_selection() {
   if (selected_bone_ >= 0 &&
       static_cast<uint32_t>(selected_character_) < session.character_count()) {
     const Pose& pose = session.scheduler(static_cast<uint32_t>(selected_character_)).pose();
-    if (static_cast<size_t>(selected_bone_) < pose.world_positions.size()) {
-      target_ = pose.world_positions[static_cast<size_t>(selected_bone_)];
+    if (static_cast<uint32_t>(selected_bone_) < pose.bone_count()) {
+      target_ = pose.world_position(static_cast<uint32_t>(selected_bone_));
       distance_ = 1.2f;
       update();
       return;
@@ -162,11 +162,13 @@ void View3D::frame_selection() {
     return;
   }
   glm::vec3 low(1e9f), high(-1e9f);
-  for (uint32_t c = 0; c < session.character_count(); ++c)
-    for (const glm::vec3& p : session.scheduler(c).pose().world_positions) {
-      low = glm::min(low, p);
-      high = glm::max(high, p);
+  for (uint32_t c = 0; c < session.character_count(); ++c) {
+    const Pose& pose = session.scheduler(c).pose();
+    for (uint32_t b = 0; b < pose.bone_count(); ++b) {
+      low = glm::min(low, pose.world_position(b));
+      high = glm::max(high, pose.world_position(b));
     }
+  }
   if (low.x > high.x) return;
   target_ = 0.5f * (low + high);
   distance_ = std::max(2.0f, 1.6f * glm::length(high - low) + 1.5f);
@@ -400,13 +402,13 @@ void View3D::paintGL() {
     const auto parents = scheduler.skeleton().parents();
     for (int pass = 0; pass < 2; ++pass) {
       line_scratch_.clear();
-      for (uint32_t b = 0; b < pose.world_positions.size() && b < parents.size(); ++b) {
+      for (uint32_t b = 0; b < pose.bone_count() && b < parents.size(); ++b) {
         if (parents[b] < 0) continue;
         const bool selected = this_selected && static_cast<int>(b) == selected_bone_;
         if ((pass == 1) != selected) continue;
         if (pass == 0 && !show_skeleton_) continue;
-        const glm::vec3 a = pose.world_positions[static_cast<size_t>(parents[b])];
-        const glm::vec3 e = pose.world_positions[b];
+        const glm::vec3 a = pose.world_position(static_cast<uint32_t>(parents[b]));
+        const glm::vec3 e = pose.world_position(b);
         line_scratch_.insert(line_scratch_.end(), {a.x, a.y, a.z, 0, 1, 0, e.x, e.y, e.z, 0, 1, 0});
       }
       if (line_scratch_.empty()) continue;

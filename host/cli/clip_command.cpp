@@ -35,17 +35,19 @@ void print_tree(const Skeleton& skeleton, uint32_t bone, int depth) {
 
 std::string interpolations_of(const Clip& clip) {
   std::set<std::string_view> kinds;
-  for (const Track& track : clip.tracks) kinds.insert(interpolation_name(track.interpolation));
+  for (const Track& track : clip.tracks)
+    kinds.insert(interpolation_name(track.interpolation));
   std::string text;
-  for (std::string_view kind : kinds) text += (text.empty() ? "" : ", ") + std::string(kind);
+  for (std::string_view kind : kinds)
+    text += (text.empty() ? "" : ", ") + std::string(kind);
   return text;
 }
 
 int info(const Character& character, const std::string& file) {
   const Skeleton& skeleton = *character.skeleton;
   std::cout << "file: " << file << "\n";
-  std::cout << "skeleton: " << skeleton.bone_count() << " joints, root "
-            << skeleton.bone_name(0) << "\n";
+  std::cout << "skeleton: " << skeleton.bone_count() << " joints, root " << skeleton.bone_name(0)
+            << "\n";
   print_tree(skeleton, 0, 0);
   if (!character.end_sites.empty())
     std::cout << "end sites: " << character.end_sites.size() << "\n";
@@ -54,7 +56,8 @@ int info(const Character& character, const std::string& file) {
   std::cout << "\n";
   for (const BoneGroup& group : skeleton.groups()) {
     std::cout << "  " << group.name << " (" << group.bones.size() << "):";
-    for (uint32_t bone : group.bones) std::cout << " " << skeleton.bone_name(bone);
+    for (uint32_t bone : group.bones)
+      std::cout << " " << skeleton.bone_name(bone);
     std::cout << "\n";
   }
   size_t meshes = 0, triangles = 0;
@@ -68,8 +71,8 @@ int info(const Character& character, const std::string& file) {
     const Clip& clip = character.library.at(c);
     std::cout << "  " << clip.name << ": " << sdk::format_number(clip.duration()) << " s (keys "
               << sdk::format_number(clip.start_time()) << " to "
-              << sdk::format_number(clip.end_time()) << "), " << clip.tracks.size()
-              << " tracks, " << clip.key_count() << " keys, ";
+              << sdk::format_number(clip.end_time()) << "), " << clip.tracks.size() << " tracks, "
+              << clip.key_count() << " keys, ";
     if (clip.frame_rate > 0.0f)
       std::cout << sdk::format_number(clip.frame_rate) << " fps";
     else
@@ -80,7 +83,8 @@ int info(const Character& character, const std::string& file) {
       std::cout << "    warning: animates '" << name << "', which is not in the skeleton\n";
   }
   std::cout << "warnings: " << character.warnings.size() << "\n";
-  for (const std::string& warning : character.warnings) std::cout << "  " << warning << "\n";
+  for (const std::string& warning : character.warnings)
+    std::cout << "  " << warning << "\n";
   return kExitOk;
 }
 
@@ -97,7 +101,8 @@ int dump(const Character& character, const std::string& file, const std::string&
     clip = character.library.find(clip_name);
     if (clip == nullptr) {
       std::cerr << "error: " << file << ": no clip named '" << clip_name << "'; it has:";
-      for (const std::string& name : character.library.names()) std::cerr << " '" << name << "'";
+      for (const std::string& name : character.library.names())
+        std::cerr << " '" << name << "'";
       std::cerr << "\n";
       return kExitFailure;
     }
@@ -151,7 +156,7 @@ int dump(const Character& character, const std::string& file, const std::string&
     sample.run();
     fk.root_translation = to_glm(root);
     fk.run();
-    writer.write_pose(frame, time, character.name, skeleton, rotations, world_positions);
+    writer.write_pose(frame, time, character.name, skeleton, rotations, world_matrices);
   }
   for (Status status : {writer.close(), outputs.commit()}) {
     if (!status) {
@@ -181,8 +186,7 @@ int clip_command(const std::vector<std::string>& args) {
   }
   const std::string action = args.front();
   if (action != "info" && action != "dump") {
-    std::cerr << "live clip: unknown action '" << action << "'; expected info or dump\n\n"
-              << usage;
+    std::cerr << "live clip: unknown action '" << action << "'; expected info or dump\n\n" << usage;
     return kExitUsage;
   }
   std::string file, clip_name, out, description;
@@ -217,8 +221,8 @@ int clip_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (values.count("fps") && !(fps > 0.0 && fps <= kMaxDumpFps)) {
-    std::cerr << "live clip dump: --fps: expected a number in (0, " << kMaxDumpFps
-              << "], found " << fps << "\n";
+    std::cerr << "live clip dump: --fps: expected a number in (0, " << kMaxDumpFps << "], found "
+              << fps << "\n";
     return kExitUsage;
   }
   io::LoadCharacterOptions load_options;

@@ -51,14 +51,13 @@ void PoseCsvWriter::write_frame(const Session& session) {
     const Scheduler& scheduler = session.scheduler(c);
     const Pose& pose = scheduler.pose();
     write_pose(session.frame(), session.time(), session.scene().characters[c].name,
-               scheduler.skeleton(), pose.local_rotations, pose.world_positions);
+               scheduler.skeleton(), pose.local_rotations, pose.world_matrices);
   }
 }
 
 void PoseCsvWriter::write_pose(uint64_t frame, double time, const std::string& character,
-                               const Skeleton& skeleton,
-                               std::span<const live_quat> local_rotations,
-                               std::span<const glm::vec3> world_positions) {
+                               const Skeleton& skeleton, std::span<const live_quat> local_rotations,
+                               std::span<const live_mat4> world_matrices) {
   if (file_ == nullptr) return;
   for (uint32_t b = 0; b < skeleton.bone_count(); ++b) {
     line_.clear();
@@ -70,8 +69,8 @@ void PoseCsvWriter::write_pose(uint64_t frame, double time, const std::string& c
     line_ += ',';
     append_field(line_, skeleton.bone_name(b));
     const live_quat& q = local_rotations[b];
-    const glm::vec3& p = world_positions[b];
-    for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {
+    const float* m = world_matrices[b].m;
+    for (float x : {q.x, q.y, q.z, q.w, m[12], m[13], m[14]}) {
       line_ += ',';
       append_number(line_, x);
     }

@@ -27,9 +27,10 @@ live_status Session::host_get_character(const live_host* host, uint32_t index,
   if (index >= session.character_count()) return LIVE_ERROR_NOT_FOUND;
   const Pose& pose = session.schedulers_[index]->pose();
   const glm::vec3 root = pose.root_translation;
-  // The root's forward (+Z of the model, glTF's front) flattened onto the ground.
-  const glm::quat rotation =
-      pose.world_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f) : pose.world_rotations[0];
+  // The root's forward (+Z of the model, glTF's front) flattened onto the ground; the root's
+  // world rotation is its local one.
+  const glm::quat rotation = pose.local_rotations.empty() ? glm::quat(1.0f, 0.0f, 0.0f, 0.0f)
+                                                          : to_glm(pose.local_rotations[0]);
   const glm::vec3 forward = rotation * glm::vec3(0.0f, 0.0f, 1.0f);
   double heading = 0.0;
   if (std::hypot(forward.x, forward.z) > 1e-6)

@@ -31,8 +31,6 @@ float fade_factor(double time, double start, double end, double fade_in, double 
 
 void Pose::resize(uint32_t bone_count) {
   local_rotations.assign(bone_count, kIdentityQuat);
-  world_rotations.assign(bone_count, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
-  world_positions.assign(bone_count, glm::vec3(0.0f));
   world_matrices.assign(bone_count, live_mat4{});
 }
 
@@ -50,27 +48,36 @@ bool writes_every_rotation(const live_mcm* mcm, void* task_data) {
 }
 
 Scheduler::Scheduler(Settings settings) : settings_(std::move(settings)) {
-  if (settings_.task_buffers == nullptr) settings_.task_buffers = std::make_shared<TaskBuffers>();
+  if (settings_.step_buffers == nullptr) settings_.step_buffers = std::make_shared<StepBuffers>();
   const Skeleton& skeleton = *settings_.skeleton;
   const uint32_t bones = skeleton.bone_count();
   floor_levels_.assign(bones, -1);
   blend_scratch_.resize(bones);
   fallback_rotations_.assign(skeleton.rest_rotations().begin(), skeleton.rest_rotations().end());
   map_ = BoneTaskMap::build(bones, {}, {});
+  StepBuffers& buffers = *settings_.step_buffers;
+  if (buffers.world_rotations.size() < bones) {
+    buffers.world_rotations.resize(bones);
+    buffers.world_positions.resize(bones);
+  }
   for (Pose& pose : poses_) {
     pose.resize(bones);
     std::copy(skeleton.rest_rotations().begin(), skeleton.rest_rotations().end(),
               pose.local_rotations.begin());
     pose.root_translation = settings_.rest_root_translation;
-    LocalToWorldJob fk;
-    fk.skeleton = &skeleton;
-    fk.local_rotations = pose.local_rotations;
-    fk.root_translation = pose.root_translation;
-    fk.world_rotations = pose.world_rotations;
-    fk.world_positions = pose.world_positions;
-    fk.world_matrices = pose.world_matrices;
-    fk.run();
+    forward_kinematics(pose);
   }
+}
+
+void Scheduler::forward_kinematics(Pose& pose) const {
+  LocalToWorldJob fk;
+  fk.skeleton = settings_.skeleton.get();
+  fk.local_rotations = pose.local_rotations;
+  fk.root_translation = pose.root_translation;
+  fk.world_rotations = settings_.step_buffers->world_rotations;
+  fk.world_positions = settings_.step_buffers->world_positions;
+  fk.world_matrices = pose.world_matrices;
+  fk.run();
 }
 
 Scheduler::~Scheduler() {
@@ -87,7 +94,7 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
   slot.buffer_offset = buffer_size_;
   buffer_size_ += slot.bones.size();
   // Other schedulers' pointers into the buffers are set again at each of their steps.
-  std::vector<live_quat>& buffers = settings_.task_buffers->rotations;
+  std::vector<live_quat>& buffers = settings_.step_buffers->task_rotations;
   if (buffers.size() < buffer_size_) buffers.resize(buffer_size_, kIdentityQuat);
   slot.drives_root = !slot.bones.empty() && slot.bones.front() == 0;
   slot.kill_time = spec.kill_at;
@@ -119,7 +126,7 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
 }
 
 void Scheduler::refresh_frame_pointers() {
-  live_quat* buffers = settings_.task_buffers->rotations.data();
+  live_quat* buffers = settings_.step_buffers->task_rotations.data();
   for (size_t i = 0; i < tasks_.size(); ++i) {
     frames_[i].rotations = buffers + tasks_[i].buffer_offset;
     frames_[i].root_translation = tasks_[i].drives_root ? &tasks_[i].root : nullptr;
@@ -238,7 +245,7 @@ void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
     // (add_task()), so when the last is as far from the first as their count allows they are
     // consecutive (a whole body, a limb): the copy is then one block.
     const size_t count = slot.bones.size();
-    live_quat* buffer = settings_.task_buffers->rotations.data() + slot.buffer_offset;
+    live_quat* buffer = settings_.step_buffers->task_rotations.data() + slot.buffer_offset;
     if (!slot.writes_every_rotation) {
       if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
         std::memcpy(buffer, previous.local_rotations.data() + slot.bones[0],
@@ -331,14 +338,7 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
     if (tasks_[t].tracks_underlying && frames_[t].active) blend_without(t, previous);
   }
 
-  LocalToWorldJob fk;
-  fk.skeleton = settings_.skeleton.get();
-  fk.local_rotations = out.local_rotations;
-  fk.root_translation = out.root_translation;
-  fk.world_rotations = out.world_rotations;
-  fk.world_positions = out.world_positions;
-  fk.world_matrices = out.world_matrices;
-  fk.run();
+  forward_kinematics(out);
 
   current_ = 1 - current_;
 }

@@ -90,7 +90,7 @@ Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings set
 
   characters_.reserve(scene_.characters.size());
   // Stepped one after the other (step()), the schedulers share one set of task buffers.
-  const auto task_buffers = std::make_shared<TaskBuffers>();
+  const auto step_buffers = std::make_shared<StepBuffers>();
   for (uint32_t i = 0; i < scene_.characters.size(); ++i) {
     const SceneCharacter& character = scene_.characters[i];
     characters_.push_back(live_character{i, character.name.c_str(), &character.skeleton->c_view(),
@@ -101,7 +101,7 @@ Session::Session(Scene scene, const PluginRegistry& plugins, SessionSettings set
     scheduler.rest_root_translation = character.rest_root_translation;
     scheduler.blend_mode = settings_.blend_mode;
     scheduler.euler_order = settings_.euler_order;
-    scheduler.task_buffers = task_buffers;
+    scheduler.step_buffers = step_buffers;
     schedulers_.push_back(std::make_unique<Scheduler>(scheduler));
   }
 }

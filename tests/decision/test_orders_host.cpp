@@ -123,12 +123,12 @@ TEST_F(SceneExtensionTest, AfterAWalkTheRootStaysWhereItWasLeftAndTheHeadingFoll
     const Pose& pose = session_->scheduler(0).pose();
     if (std::fabs(session_->time() - 2.0) < 1e-9) {
       at_end = pose.root_translation;
-      rotation_at_end = pose.world_rotations[0];
+      rotation_at_end = to_glm(pose.local_rotations[0]);
     }
     if (session_->time() > 2.0 + 1e-9) {
       // The frame after the end and every frame on: exactly the last pose of the root.
       EXPECT_EQ(pose.root_translation, at_end) << "at " << session_->time();
-      EXPECT_EQ(pose.world_rotations[0], rotation_at_end) << "at " << session_->time();
+      EXPECT_EQ(to_glm(pose.local_rotations[0]), rotation_at_end) << "at " << session_->time();
     }
   }
   // The task's last frame is at 2 s - 1/30 (at its end it is over): 1.4 m per 1.1 s along +X.

@@ -465,10 +465,10 @@ TEST_F(SchedulerTest, AHiddenTaskWaitsInStandbyWhenNoTaskTracksItsBones) {
   EXPECT_EQ(state(low), LIVE_TASK_STANDBY);
 }
 
-// The characters of one session share one set of task buffers (TaskBuffers), and the session
+// The characters of one session share one set of task buffers (StepBuffers), and the session
 // hints each next character's state into the cache while it steps one: neither may mix their
 // poses. Four characters, each with its own tasks on the same bone, each get their own result.
-TEST_F(SchedulerTest, CharactersOfOneSessionKeepTheirOwnPosesThroughTheSharedTaskBuffers) {
+TEST_F(SchedulerTest, CharactersOfOneSessionKeepTheirOwnPosesThroughTheSharedStepBuffers) {
   Scene scene = default_scene();
   for (int c = 1; c < 4; ++c) {
     SceneCharacter other = scene.characters[0];
@@ -555,7 +555,7 @@ SilentRun run_silent(bool claims, const live_quat& marker) {
   settings.bones = {{"a", "", {0, 0, 0}}, {"b", "a", {0, 1, 0}}, {"c", "b", {0, 1, 0}}};
   Scheduler::Settings scheduler_settings;
   scheduler_settings.skeleton = settings.create().value();
-  scheduler_settings.task_buffers = std::make_shared<TaskBuffers>();
+  scheduler_settings.step_buffers = std::make_shared<StepBuffers>();
   SilentGenerator generator{claims};
   const live_mcm mcm = silent_mcm(generator);
   Scheduler scheduler(scheduler_settings);
@@ -563,7 +563,7 @@ SilentRun run_silent(bool claims, const live_quat& marker) {
   spec.id = "silent";
   spec.mcm = "silent";
   scheduler.add_task(spec, {0, 1, 2}, &mcm);
-  std::vector<live_quat>& buffers = scheduler_settings.task_buffers->rotations;
+  std::vector<live_quat>& buffers = scheduler_settings.step_buffers->task_rotations;
   EXPECT_EQ(buffers.size(), 3u) << "the task's buffer lives in the shared buffers";
   std::fill(buffers.begin(), buffers.end(), marker);
   scheduler.step(0, 0.0, 0.1);

@@ -27,10 +27,11 @@ class PoseCsvWriter {
   Status open(const std::filesystem::path& file);
   // Appends the last computed frame of every character.
   void write_frame(const Session& session);
-  // Appends one character's pose: the rows of `live clip dump`, in the same columns.
+  // Appends one character's pose: the rows of `live clip dump`, in the same columns (the world
+  // positions are the matrices' translations).
   void write_pose(uint64_t frame, double time, const std::string& character,
                   const Skeleton& skeleton, std::span<const live_quat> local_rotations,
-                  std::span<const glm::vec3> world_positions);
+                  std::span<const live_mat4> world_matrices);
   Status close();
 
  private:

@@ -4,7 +4,7 @@
 // step() does, in this order and without allocating:
 //   1. states: WAIT -> START (start_task) ... -> KILL (end_task), kill commands, fades, weights;
 //   2. ResolveJob: which tasks drive at least one bone; the others go to STANDBY;
-//   3. one evaluate() per driving task, into the task's buffer (see TaskBuffers);
+//   3. one evaluate() per driving task, into the task's buffer (see StepBuffers);
 //   4. BlendJob: the final local pose;
 //   5. LocalToWorldJob: world transforms.
 #ifndef LIVE_HOST_SCHEDULER_HPP
@@ -39,25 +39,37 @@ struct TaskEvent {
   live_task_state to = LIVE_TASK_WAIT;
 };
 
-// A whole character's pose for one frame.
+// A whole character's pose for one frame. Its world matrices hold each bone's world rotation and
+// position, which the pose does not keep a second time: the poses of many characters do not stay
+// in the cache, and writing the same values twice cost bench_playback 9 to 22 % of its frame at
+// 1000 characters. Forward kinematics keeps its world rotations in the step buffers instead.
 struct Pose {
   std::vector<live_quat> local_rotations;
   glm::vec3 root_translation{0.0f};
-  std::vector<glm::quat> world_rotations;
-  std::vector<glm::vec3> world_positions;
   std::vector<live_mat4> world_matrices;
 
   void resize(uint32_t bone_count);
   live_pose_snapshot snapshot() const;
+  uint32_t bone_count() const { return static_cast<uint32_t>(local_rotations.size()); }
+  // Bone `bone`'s joint in the world: its matrix's translation.
+  glm::vec3 world_position(uint32_t bone) const {
+    const float* m = world_matrices[bone].m;
+    return glm::vec3(m[12], m[13], m[14]);
+  }
 };
 
-// The working memory of the tasks' output buffers (one rotation per task bone), which the
-// schedulers of one session share: a buffer is written by its task's evaluate() and read by the
-// blend of the same step, and holds nothing from one frame to the next, so N characters can reuse
-// one set of buffers that stays in the cache instead of N sets that each frame brings back from
-// memory. Schedulers that share it must not step at the same time.
-struct TaskBuffers {
-  std::vector<live_quat> rotations;
+// The working memory of a step, which the schedulers of one session share because it holds
+// nothing from one step to the next: N characters then reuse one set that stays in the cache,
+// instead of N sets that each frame brings back from memory. Schedulers that share it must not
+// step at the same time.
+//   - task_rotations: the tasks' output buffers (one rotation per task bone), written by each
+//     task's evaluate() and read by the blend of the same step;
+//   - world_rotations, world_positions: forward kinematics' walk down the hierarchy, before it
+//     writes the pose's matrices (sized for the largest skeleton).
+struct StepBuffers {
+  std::vector<live_quat> task_rotations;
+  std::vector<glm::quat> world_rotations;
+  std::vector<glm::vec3> world_positions;
 };
 
 // Whether the task `task_data` of `mcm` declares that its evaluate() writes every rotation of its
@@ -74,8 +86,8 @@ class Scheduler {
     glm::vec3 rest_root_translation{0.0f};
     BlendMode blend_mode = BlendMode::quaternion;
     EulerOrder euler_order = EulerOrder::XYZ;
-    // Shared with other schedulers (see TaskBuffers); null: the scheduler makes its own.
-    std::shared_ptr<TaskBuffers> task_buffers;
+    // Shared with other schedulers (see StepBuffers); null: the scheduler makes its own.
+    std::shared_ptr<StepBuffers> step_buffers;
   };
 
   explicit Scheduler(Settings settings);
@@ -114,7 +126,7 @@ class Scheduler {
   // Why the task failed, or empty.
   const std::string& task_error(uint32_t task) const { return tasks_[task].error; }
   // Its `rotations` point into the task buffers, which hold the task's output of the last step
-  // only until a scheduler sharing them (Settings::task_buffers) steps.
+  // only until a scheduler sharing them (Settings::step_buffers) steps.
   const TaskFrame& task_frame(uint32_t task) const { return frames_[task]; }
   // Whether the task's generator declared that it writes every rotation of its pose view
   // (live.mcm.full-pose/1), so that the host does not fill the view before evaluate(); false
@@ -180,6 +192,8 @@ class Scheduler {
   void update_states(uint64_t frame, double time, double dt);
   void evaluate_tasks(uint64_t frame, double time, double dt);
   void refresh_frame_pointers();
+  // The pose's world matrices from its local rotations and root, through the step buffers.
+  void forward_kinematics(Pose& pose) const;
   // The blending layer's two jobs on this character's map. `root_translation` is the root's
   // fallback on entry and the blended root on return.
   void resolve(std::span<const TaskFrame> frames, std::span<int8_t> floor_levels,
@@ -193,7 +207,7 @@ class Scheduler {
   Settings settings_;
   std::vector<Slot> tasks_;
   std::vector<TaskFrame> frames_;
-  size_t buffer_size_ = 0;  // the rotations its tasks' buffers take in task_buffers
+  size_t buffer_size_ = 0;  // the rotations its tasks' buffers take in step_buffers
   std::vector<uint8_t> drives_;
   std::vector<int8_t> floor_levels_;
   BoneTaskMap map_;
