@@ -69,8 +69,8 @@ void PoseCsvWriter::write_pose(uint64_t frame, double time, const std::string& c
     line_ += ',';
     append_field(line_, skeleton.bone_name(b));
     const live_quat& q = local_rotations[b];
-    const float* m = world_matrices[b].m;
-    for (float x : {q.x, q.y, q.z, q.w, m[12], m[13], m[14]}) {
+    const glm::vec3 p = translation_of(world_matrices[b]);
+    for (float x : {q.x, q.y, q.z, q.w, p.x, p.y, p.z}) {
       line_ += ',';
       append_number(line_, x);
     }

@@ -60,7 +60,14 @@ raw="$out/rounds.txt"
 i=0
 while [ "$i" -lt "$rounds" ]; do
   for program in "$ours" "$out/bench_ozz"; do
-    taskset -c "$cpu" "$program" --benchmark_min_time=0.3 2>&1 |
+    output=$(taskset -c "$cpu" "$program" --benchmark_min_time=0.3 2>&1)
+    # A benchmark whose check of bone 20 fails reports no figure: stop rather than compare less.
+    if echo "$output" | grep -q "ERROR OCCURRED"; then
+      echo "$0: $(basename "$program") failed its check:" >&2
+      echo "$output" | grep "ERROR OCCURRED" >&2
+      exit 1
+    fi
+    echo "$output" |
       awk -v p="$(basename "$program")" '/per_character=/ {
         split($1, name, "/"); sub(/.*per_character=/, "", $NF); sub(/us$/, "", $NF);
         print p, name[1] "/" name[2], $NF }' >>"$raw"

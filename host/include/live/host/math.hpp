@@ -23,6 +23,11 @@ inline live_vec3 to_live(const glm::vec3& v) {
   return live_vec3{v.x, v.y, v.z};
 }
 
+// A column-major bone-to-world matrix's translation: the bone's joint in the world.
+inline glm::vec3 translation_of(const live_mat4& m) {
+  return glm::vec3(m.m[12], m.m[13], m.m[14]);
+}
+
 inline constexpr live_quat kIdentityQuat = {0.0f, 0.0f, 0.0f, 1.0f};
 
 inline float dot(const live_quat& a, const live_quat& b) {

@@ -52,10 +52,7 @@ struct Pose {
   live_pose_snapshot snapshot() const;
   uint32_t bone_count() const { return static_cast<uint32_t>(local_rotations.size()); }
   // Bone `bone`'s joint in the world: its matrix's translation.
-  glm::vec3 world_position(uint32_t bone) const {
-    const float* m = world_matrices[bone].m;
-    return glm::vec3(m[12], m[13], m[14]);
-  }
+  glm::vec3 world_position(uint32_t bone) const { return translation_of(world_matrices[bone]); }
 };
 
 // The working memory of a step, which the schedulers of one session share because it holds
