@@ -21,6 +21,19 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(LIVE_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/live/plugins)
 set(LIVE_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/live/plugins)
 
+# ccache, when installed (scripts/install-deps installs it), keeps compiled objects between
+# builds and between clean clones on the same machine: CI rebuilds three trees, and most of a
+# change leaves most objects as they were. Paths are hashed relative to the source tree, so that
+# two clones, or two worktrees, share one cache. LIVE_CCACHE=OFF builds without it.
+option(LIVE_CCACHE "Compile through ccache when it is installed" ON)
+find_program(LIVE_CCACHE_PROGRAM ccache)
+if(LIVE_CCACHE AND LIVE_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                CCACHE_SLOPPINESS=pch_defines,time_macros ${LIVE_CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_launcher})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_launcher})
+endif()
+
 # Warnings are part of the build: every target of the tree is -Wall -Wextra clean.
 add_compile_options(-Wall -Wextra)
 
