@@ -102,6 +102,57 @@ live_status Session::host_set_task_status(const live_host* host, const char* tas
   return LIVE_OK;
 }
 
+const live_host_task_control* Session::task_control_extension() {
+  static const live_host_task_control extension = {&host_kill_task};
+  return &extension;
+}
+
+live_status Session::host_kill_task(const live_host* host, const char* task_id) {
+  if (host == nullptr || task_id == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  const auto [scheduler, task] = session.find_task(task_id);
+  if (scheduler == nullptr) return LIVE_ERROR_NOT_FOUND;
+  scheduler->kill(task, session.clock_time());
+  return LIVE_OK;
+}
+
+const live_host_task_metric* Session::task_metric_extension() {
+  static const live_host_task_metric extension = {&host_set_task_metric};
+  return &extension;
+}
+
+live_status Session::host_set_task_metric(const live_host* host, const char* task_id,
+                                          const char* name, double value) {
+  if (host == nullptr || task_id == nullptr || name == nullptr || !std::isfinite(value))
+    return LIVE_ERROR_INVALID_ARGUMENT;
+  const std::string_view name_view(name);
+  const bool well_formed = !name_view.empty() && name_view.size() <= 64 &&
+                           std::all_of(name_view.begin(), name_view.end(), [](char c) {
+                             return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+                           });
+  if (!well_formed) return LIVE_ERROR_INVALID_ARGUMENT;
+  Session& session = self(host);
+  // Known tasks report every frame: find them without allocating (a heterogeneous lookup).
+  auto found = session.task_metrics_.find(std::string_view(task_id));
+  if (found == session.task_metrics_.end()) {
+    if (session.find_task(task_id).first == nullptr) return LIVE_ERROR_NOT_FOUND;
+    found = session.task_metrics_.emplace(task_id, TaskMetrics{}).first;
+  }
+  for (auto& [metric, metric_value] : found->second) {
+    if (metric == name_view) {
+      metric_value = value;
+      return LIVE_OK;
+    }
+  }
+  found->second.emplace_back(std::string(name_view), value);
+  return LIVE_OK;
+}
+
+const Session::TaskMetrics* Session::task_metrics(const std::string& task_id) const {
+  const auto found = task_metrics_.find(task_id);
+  return found == task_metrics_.end() ? nullptr : &found->second;
+}
+
 std::pair<Scheduler*, uint32_t> Session::find_task(const char* task_id) const {
   for (const auto& scheduler : schedulers_)
     for (uint32_t t = 0; t < scheduler->task_count(); ++t)

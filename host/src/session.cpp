@@ -375,6 +375,8 @@ const void* Session::host_get_extension(const live_host* host, const char* exten
   if (std::strcmp(extension_id, LIVE_HOST_RECORDING_ID) == 0) return recording_extension();
   if (std::strcmp(extension_id, LIVE_HOST_SCENE_ID) == 0) return scene_extension();
   if (std::strcmp(extension_id, LIVE_HOST_TASK_STATUS_ID) == 0) return task_status_extension();
+  if (std::strcmp(extension_id, LIVE_HOST_TASK_METRIC_ID) == 0) return task_metric_extension();
+  if (std::strcmp(extension_id, LIVE_HOST_TASK_CONTROL_ID) == 0) return task_control_extension();
   if (std::strcmp(extension_id, LIVE_HOST_UNDERLYING_POSE_ID) == 0)
     return underlying_pose_extension();
   return nullptr;

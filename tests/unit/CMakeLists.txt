@@ -12,6 +12,7 @@ live_add_test(live_unit_tests
   test_scheduler.cpp
   test_skeleton.cpp
   test_task_file.cpp
+  test_task_extensions.cpp
   test_weight.cpp)
 # test_scheduler.cpp checks what the real playback plugin declares (live.mcm.full-pose/1).
 add_dependencies(live_unit_tests live_plugin_playback)

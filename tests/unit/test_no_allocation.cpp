@@ -60,5 +60,29 @@ TEST(NoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
   }
 }
 
+// live.host.task-metric/1: a generator may report a figure every frame; only the first report of
+// a name allocates.
+TEST(NoAllocation, ReportingATaskMetricAgainAllocatesNothing) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  Session session(default_scene(), plugins, SessionSettings{});
+  auto added = session.add_task(
+      test::pose_task(plugins, "held", {"Head"}, 0, 20, LIVE_PRIORITY_LOW, {0, 10, 0}));
+  ASSERT_TRUE(added) << added.error().message;
+  const live_host* host = session.host();
+  const auto* metric = static_cast<const live_host_task_metric*>(
+      host->get_extension(host, LIVE_HOST_TASK_METRIC_ID));
+  ASSERT_NE(metric, nullptr);
+  ASSERT_EQ(metric->set_task_metric(host, "held", "error_m", 0.5), LIVE_OK);
+  const long before = g_allocations.load();
+  for (int frame = 0; frame < 100; ++frame)
+    ASSERT_EQ(metric->set_task_metric(host, "held", "error_m", 0.001 * frame), LIVE_OK);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  const Session::TaskMetrics* metrics = session.task_metrics("held");
+  ASSERT_NE(metrics, nullptr);
+  ASSERT_EQ(metrics->size(), 1u);
+  EXPECT_DOUBLE_EQ((*metrics)[0].second, 0.099);
+}
+
 }  // namespace
 }  // namespace live

@@ -10,8 +10,15 @@
  *   mcm.h      motion generators: factory and instance
  *   decision.h decision units (script languages): factory and instance
  *   device.h   input devices a plugin reads (listing, raw recording): the device factory
- *   recording.h the host extension that records bones into a clip of the library
  *   entry.h    the one exported symbol, live_plugin_entry
+ *
+ * and the host extensions a plugin may ask for with live_host::get_extension:
+ *
+ *   control.h  a generator ends its own task (live.host.task-control/1)
+ *   recording.h records bones into a clip of the library (live.host.recording/1)
+ *   scene.h    characters, their placement and clip summaries, for decision scripts
+ *   status.h   a task's one-line status and its named figures (task-status/1, task-metric/1)
+ *   underlying.h the blend of the other tasks under a task's bones (underlying-pose/1)
  *
  * Nothing here allocates, throws or depends on C++: a plugin may be written in C.
  */
@@ -20,6 +27,7 @@
 
 #include "character.h"
 #include "common.h"
+#include "control.h"
 #include "decision.h"
 #include "device.h"
 #include "entry.h"

@@ -4,6 +4,7 @@
 #define LIVE_HOST_SESSION_HPP
 
 #include <live/character.h>
+#include <live/control.h>
 #include <live/host.h>
 #include <live/recording.h>
 #include <live/scene.h>
@@ -90,6 +91,10 @@ class Session {
   // version grows at every change, so a reader need not look every frame.
   const std::string* task_status(const std::string& task_id) const;
   uint64_t task_status_version() const { return task_status_version_; }
+  // The figures a task's generator reported through live.host.task-metric/1 (the last value of
+  // each name, in the order first reported), or null when it reported none.
+  using TaskMetrics = std::vector<std::pair<std::string, double>>;
+  const TaskMetrics* task_metrics(const std::string& task_id) const;
   void log(live_log_level level, const std::string& message) const;
 
  private:
@@ -134,6 +139,13 @@ class Session {
   static const live_host_task_status* task_status_extension();
   static live_status host_set_task_status(const live_host*, const char*, const char*);
   std::map<std::string, std::string> task_status_;
+  // The host extension live.host.task-control/1 (scene_extension.cpp).
+  static const live_host_task_control* task_control_extension();
+  static live_status host_kill_task(const live_host*, const char*);
+  // The host extension live.host.task-metric/1 (scene_extension.cpp).
+  static const live_host_task_metric* task_metric_extension();
+  static live_status host_set_task_metric(const live_host*, const char*, const char*, double);
+  std::map<std::string, TaskMetrics, std::less<>> task_metrics_;
   uint64_t task_status_version_ = 0;
 
   // The host extension live.host.scene/1 (scene_extension.cpp).
