@@ -77,6 +77,12 @@ glm::vec3 bone_extent(const ImportedModel& model, const Skeleton& skeleton, uint
   return glm::vec3(0.0f);
 }
 
+bool is_under(const Skeleton& skeleton, uint32_t bone, uint32_t ancestor) {
+  for (int32_t b = skeleton.parents()[bone]; b >= 0; b = skeleton.parents()[b])
+    if (static_cast<uint32_t>(b) == ancestor) return true;
+  return false;
+}
+
 float capsule_volume(const glm::vec3& size) {
   const float r = size.x, length = size.y;
   return std::numbers::pi_v<float> * r * r * (length + 4.0f / 3.0f * r);
@@ -115,6 +121,14 @@ Result<std::shared_ptr<Character>> build_character(ImportedModel model,
   } else if (settings.groups.empty()) {
     settings.groups = guess_bone_groups(settings.bones);
   }
+  // Groups given without feet get the guessed ones (see guess_foot_groups).
+  const auto has_group = [&](std::string_view name) {
+    return std::any_of(settings.groups.begin(), settings.groups.end(),
+                       [&](const BoneGroupSettings& group) { return group.name == name; });
+  };
+  if (!has_group(kFootGroups[0]) && !has_group(kFootGroups[1]))
+    for (BoneGroupSettings& foot : guess_foot_groups(settings.bones))
+      settings.groups.push_back(std::move(foot));
   for (const auto& [name, unused] : desc.bones)
     if (bone_names.count(name) == 0)
       return description_error(desc, "bones." + name, "the model has no bone of that name");
@@ -123,6 +137,16 @@ Result<std::shared_ptr<Character>> build_character(ImportedModel model,
   if (!created) {
     const std::string where = model.source.empty() ? std::string{} : model.source + ": ";
     return Error{where + created.error().message, created.error().where};
+  }
+
+  for (const char* foot : kFootGroups) {
+    const BoneGroup* group = created.value()->find_group(foot);
+    if (group == nullptr) continue;
+    const auto& bones = group->bones;
+    if (bones.size() != 2 || !is_under(*created.value(), bones[1], bones[0]))
+      return description_error(desc, std::string("groups.") + foot,
+                               "expected two bones, [heel joint, toe joint], the toe joint under "
+                               "the heel joint");
   }
 
   auto character = std::make_shared<Character>();

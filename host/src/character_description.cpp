@@ -1,6 +1,8 @@
 // The character description (JSON beside a model) and the bone groups guessed from bone names.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -263,41 +265,189 @@ Part part_of(const std::string& name) {
   return Part::none;
 }
 
-}  // namespace
-
-std::vector<BoneGroupSettings> guess_bone_groups(const std::vector<BoneSettings>& bones) {
+// The bones of each limb as the names give them, in the bones' order.
+struct Limbs {
   std::vector<std::string> left_arm, right_arm, left_leg, right_leg, spine, head, hips;
+};
+
+// A bone's name as the guesses read it: lower case, without a rig prefix ("mixamorig:").
+std::string plain_name(const std::string& name) {
+  std::string plain = lower(name);
+  if (const size_t colon = plain.rfind(':'); colon != std::string::npos) plain.erase(0, colon + 1);
+  return plain;
+}
+
+Limbs guess_limbs(const std::vector<BoneSettings>& bones) {
+  Limbs limbs;
   for (const BoneSettings& bone : bones) {
-    std::string name = lower(bone.name);
-    // Rig prefixes carry no meaning: "mixamorig:", "Bip01 ", "b_".
-    if (const size_t colon = name.rfind(':'); colon != std::string::npos) name.erase(0, colon + 1);
+    const std::string name = plain_name(bone.name);
     const Part part = part_of(name);
     const Side side = side_of(bone.name, name);
     switch (part) {
       case Part::arm:
-        if (side == Side::left) left_arm.push_back(bone.name);
-        if (side == Side::right) right_arm.push_back(bone.name);
+        if (side == Side::left) limbs.left_arm.push_back(bone.name);
+        if (side == Side::right) limbs.right_arm.push_back(bone.name);
         break;
       case Part::leg:
-        if (side == Side::left) left_leg.push_back(bone.name);
-        if (side == Side::right) right_leg.push_back(bone.name);
+        if (side == Side::left) limbs.left_leg.push_back(bone.name);
+        if (side == Side::right) limbs.right_leg.push_back(bone.name);
         // A "hip joint" with a side is the top of a leg; without one it is the pelvis.
         break;
       case Part::hips:
-        if (side == Side::left) left_leg.push_back(bone.name);
-        else if (side == Side::right) right_leg.push_back(bone.name);
-        else hips.push_back(bone.name);
+        if (side == Side::left)
+          limbs.left_leg.push_back(bone.name);
+        else if (side == Side::right)
+          limbs.right_leg.push_back(bone.name);
+        else
+          limbs.hips.push_back(bone.name);
         break;
       case Part::spine:
-        if (side == Side::none) spine.push_back(bone.name);
+        if (side == Side::none) limbs.spine.push_back(bone.name);
         break;
       case Part::head:
-        if (side == Side::none || contains_any(name, {"eye"})) head.push_back(bone.name);
+        if (side == Side::none || contains_any(name, {"eye"})) limbs.head.push_back(bone.name);
         break;
       case Part::none:
         break;
     }
   }
+  return limbs;
+}
+
+// The bones' hierarchy by index, for the feet: each bone's parent, -1 for a root or a parent
+// that is not among the bones.
+class Hierarchy {
+ public:
+  explicit Hierarchy(const std::vector<BoneSettings>& bones) : bones_(bones) {
+    std::map<std::string, int> index;
+    for (size_t b = 0; b < bones.size(); ++b)
+      index.emplace(bones[b].name, static_cast<int>(b));
+    for (const BoneSettings& bone : bones) {
+      const auto found = index.find(bone.parent);
+      parents_.push_back(bone.parent.empty() || found == index.end() ? -1 : found->second);
+    }
+  }
+  int parent(int bone) const { return parents_[bone]; }
+  bool is_under(int bone, int ancestor) const {
+    for (int b = parents_[bone]; b >= 0; b = parents_[b])
+      if (b == ancestor) return true;
+    return false;
+  }
+  int first_child(int bone) const {
+    for (size_t b = 0; b < parents_.size(); ++b)
+      if (parents_[b] == bone) return static_cast<int>(b);
+    return -1;
+  }
+  int find(const std::string& name) const {
+    for (size_t b = 0; b < bones_.size(); ++b)
+      if (bones_[b].name == name) return static_cast<int>(b);
+    return -1;
+  }
+  // Where each joint stands in the rest pose, the root at the origin.
+  std::vector<glm::vec3> rest_positions() const {
+    std::vector<glm::vec3> positions(bones_.size());
+    std::vector<glm::quat> rotations(bones_.size());
+    for (size_t b = 0; b < bones_.size(); ++b) {
+      const int p = parents_[b];
+      rotations[b] = p < 0 ? bones_[b].rest_rotation : rotations[p] * bones_[b].rest_rotation;
+      positions[b] = p < 0 ? glm::vec3(0.0f) : positions[p] + rotations[p] * bones_[b].offset;
+    }
+    return positions;
+  }
+
+ private:
+  const std::vector<BoneSettings>& bones_;
+  std::vector<int> parents_;
+};
+
+struct FootGuess {
+  int heel = -1, toe = -1;
+  bool found() const { return heel >= 0 && toe >= 0; }
+};
+
+// A foot from one leg's bone names: the heel is the first bone named foot or ankle, the toe the
+// first bone under it named toe (else the heel's first child). A leg without such names ends in
+// its heel and toe: its last bone and that bone's parent (RiggedFigure's leg_joint_L_3 and _5).
+FootGuess foot_by_names(const std::vector<BoneSettings>& bones, const Hierarchy& hierarchy,
+                        const std::vector<std::string>& leg) {
+  FootGuess foot;
+  for (const std::string& member : leg) {
+    const std::string name = plain_name(member);
+    if (contains_any(name, {"foot", "ankle"}) && !contains_any(name, {"toe"})) {
+      foot.heel = hierarchy.find(member);
+      break;
+    }
+  }
+  if (foot.heel >= 0) {
+    for (size_t b = 0; b < bones.size() && foot.toe < 0; ++b)
+      if (contains_any(plain_name(bones[b].name), {"toe"}) &&
+          hierarchy.is_under(static_cast<int>(b), foot.heel))
+        foot.toe = static_cast<int>(b);
+    if (foot.toe < 0) foot.toe = hierarchy.first_child(foot.heel);
+    return foot;
+  }
+  if (leg.size() < 3) return foot;
+  const int last = hierarchy.find(leg.back());
+  const int parent = hierarchy.parent(last);
+  if (parent >= 0 && std::find(leg.begin(), leg.end(), bones[parent].name) != leg.end())
+    foot = FootGuess{parent, last};
+  return foot;
+}
+
+// Feet from the rest pose alone, for joints without names (CesiumMan's node_N): the two lowest
+// ends of chains, at about the same height, are the toes and their parents the heels; the
+// character faces where the toes point from the heels, and its left is up x forward (+X for a
+// character facing +Z, as glTF's).
+std::pair<FootGuess, FootGuess> feet_by_rest_pose(const std::vector<BoneSettings>& bones,
+                                                  const Hierarchy& hierarchy) {
+  const std::vector<glm::vec3> rest = hierarchy.rest_positions();
+  std::vector<int> leaves;
+  float top = -1e30f, bottom = 1e30f;
+  for (size_t b = 0; b < bones.size(); ++b) {
+    top = std::max(top, rest[b].y);
+    bottom = std::min(bottom, rest[b].y);
+    if (hierarchy.first_child(static_cast<int>(b)) < 0 &&
+        hierarchy.parent(static_cast<int>(b)) >= 0)
+      leaves.push_back(static_cast<int>(b));
+  }
+  std::sort(leaves.begin(), leaves.end(), [&](int a, int b) { return rest[a].y < rest[b].y; });
+  if (leaves.size() < 2) return {};
+  const int a = leaves[0], b = leaves[1];
+  // Two feet stand level, far below any other chain's end (four paws would be ambiguous).
+  const float height = top - bottom;
+  if (!(height > 0.0f) || rest[b].y - rest[a].y > 0.05f * height ||
+      (leaves.size() > 2 && rest[leaves[2]].y - rest[a].y < 0.25f * height))
+    return {};
+  FootGuess first{hierarchy.parent(a), a}, second{hierarchy.parent(b), b};
+  glm::vec3 forward = rest[a] - rest[first.heel] + rest[b] - rest[second.heel];
+  forward.y = 0.0f;
+  const glm::vec3 left = glm::cross(glm::vec3(0, 1, 0), forward);
+  if (glm::length(left) < 1e-6f) return {};
+  const float side = glm::dot(rest[a] - rest[b], left);
+  if (std::fabs(side) < 1e-6f) return {};
+  return side > 0.0f ? std::pair{first, second} : std::pair{second, first};
+}
+
+std::vector<BoneGroupSettings> foot_groups(const std::vector<BoneSettings>& bones,
+                                           const Limbs& limbs) {
+  const Hierarchy hierarchy(bones);
+  std::pair<FootGuess, FootGuess> feet{foot_by_names(bones, hierarchy, limbs.left_leg),
+                                       foot_by_names(bones, hierarchy, limbs.right_leg)};
+  if (!feet.first.found() && !feet.second.found()) feet = feet_by_rest_pose(bones, hierarchy);
+  std::vector<BoneGroupSettings> groups;
+  for (const auto& [name, foot] : {std::pair{"left_foot", feet.first}, {"right_foot", feet.second}})
+    if (foot.found()) groups.push_back({name, {bones[foot.heel].name, bones[foot.toe].name}});
+  return groups;
+}
+
+}  // namespace
+
+std::vector<BoneGroupSettings> guess_foot_groups(const std::vector<BoneSettings>& bones) {
+  return foot_groups(bones, guess_limbs(bones));
+}
+
+std::vector<BoneGroupSettings> guess_bone_groups(const std::vector<BoneSettings>& bones) {
+  const Limbs limbs = guess_limbs(bones);
   std::vector<BoneGroupSettings> groups;
   auto add = [&](const char* name, std::vector<std::string> members) {
     if (!members.empty()) groups.push_back({name, std::move(members)});
@@ -309,18 +459,21 @@ std::vector<BoneGroupSettings> guess_bone_groups(const std::vector<BoneSettings>
         if (group.name == name) members.push_back(name);
     return members;
   };
-  add("left_arm", left_arm);
-  add("right_arm", right_arm);
+  add("left_arm", limbs.left_arm);
+  add("right_arm", limbs.right_arm);
   add("arms", present({"left_arm", "right_arm"}));
-  add("left_leg", left_leg);
-  add("right_leg", right_leg);
+  add("left_leg", limbs.left_leg);
+  add("right_leg", limbs.right_leg);
   add("legs", present({"left_leg", "right_leg"}));
-  add("spine", spine);
-  add("head", head);
+  add("spine", limbs.spine);
+  add("head", limbs.head);
   add("upper_body", present({"spine", "head", "arms"}));
-  std::vector<std::string> lower_body = hips;
-  for (const auto& name : present({"legs"})) lower_body.push_back(name);
+  std::vector<std::string> lower_body = limbs.hips;
+  for (const auto& name : present({"legs"}))
+    lower_body.push_back(name);
   add("lower_body", lower_body);
+  for (BoneGroupSettings& foot : foot_groups(bones, limbs))
+    groups.push_back(std::move(foot));
   return groups;
 }
 

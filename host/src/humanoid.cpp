@@ -49,6 +49,9 @@ SkeletonSettings humanoid_settings() {
       {"head", {"Neck", "Head"}},
       {"upper_body", {"spine", "head", "arms"}},
       {"lower_body", {"Hips", "legs"}},
+      // [heel joint, toe joint]: the feet the motion report and foot planting use.
+      {"left_foot", {"LeftFoot", "LeftToe"}},
+      {"right_foot", {"RightFoot", "RightToe"}},
   };
   return settings;
 }

@@ -387,6 +387,56 @@ TEST(BuildCharacter, PutsTheModelsClipsInTheLibraryAndRefusesABadOne) {
   EXPECT_EQ(refused.error().where, "tracks[0]");
 }
 
+TEST(BuildCharacter, GuessesTheFeetWhenTheDescriptionsGroupsHaveNone) {
+  // humanoid.character.json has groups, but no feet: the guessed ones are added.
+  auto description = parse_file("humanoid.character.json");
+  ASSERT_TRUE(description) << description.error().message;
+  auto built = build_character(humanoid_model(), &description.value());
+  ASSERT_TRUE(built) << built.error().message;
+  const Skeleton& s = *built.value()->skeleton;
+  EXPECT_EQ(group_bone_names(s, "left_foot"), (std::vector<std::string>{"LeftFoot", "LeftToe"}));
+  EXPECT_EQ(group_bone_names(s, "right_foot"), (std::vector<std::string>{"RightFoot", "RightToe"}));
+  EXPECT_EQ(s.find_group("right_arm"), nullptr) << "only the feet are guessed";
+}
+
+TEST(BuildCharacter, KeepsTheDescriptionsFeet) {
+  // A description may say which joints are a foot's heel and toe, in either order.
+  auto description = parse_character_description(
+      R"({"groups": {"left_foot": ["LeftToe", "LeftLeg"], "right_foot": ["RightLeg", "RightToe"]}})",
+      "d.json");
+  ASSERT_TRUE(description) << description.error().message;
+  auto built = build_character(humanoid_model(), &description.value());
+  ASSERT_TRUE(built) << built.error().message;
+  const Skeleton& s = *built.value()->skeleton;
+  EXPECT_EQ(group_bone_names(s, "left_foot"), (std::vector<std::string>{"LeftLeg", "LeftToe"}));
+  EXPECT_EQ(group_bone_names(s, "right_foot"), (std::vector<std::string>{"RightLeg", "RightToe"}));
+}
+
+TEST(BuildCharacter, RefusesAFootThatIsNotAHeelAndAToeUnderIt) {
+  for (const char* groups : {R"({"groups": {"left_foot": ["LeftLeg", "LeftFoot", "LeftToe"]}})",
+                             R"({"groups": {"left_foot": ["LeftToe"]}})",
+                             R"({"groups": {"left_foot": ["LeftFoot", "RightToe"]}})"}) {
+    auto description = parse_character_description(groups, "feet.character.json");
+    ASSERT_TRUE(description) << description.error().message;
+    auto built = build_character(humanoid_model(), &description.value());
+    ASSERT_FALSE(built) << groups;
+    EXPECT_EQ(built.error().where, "groups.left_foot");
+    EXPECT_NE(built.error().message.find("feet.character.json: groups.left_foot: expected two "
+                                         "bones, [heel joint, toe joint], the toe joint under the "
+                                         "heel joint"),
+              std::string::npos)
+        << built.error().message;
+  }
+}
+
+TEST(Humanoid, FeetAreTheFootAndToeJoints) {
+  const auto humanoid = builtin_humanoid();
+  EXPECT_EQ(group_bone_names(*humanoid, "left_foot"),
+            (std::vector<std::string>{"LeftFoot", "LeftToe"}));
+  EXPECT_EQ(group_bone_names(*humanoid, "right_foot"),
+            (std::vector<std::string>{"RightFoot", "RightToe"}));
+}
+
 // ---------------------------------------------------------------------------------------------
 // guess_bone_groups on the naming schemes of real files
 
@@ -449,6 +499,141 @@ TEST(GuessBoneGroups, CmuWalkFile) {
   EXPECT_EQ(g["legs"], (std::vector<std::string>{"left_leg", "right_leg"}));
   EXPECT_EQ(g["upper_body"], (std::vector<std::string>{"spine", "head", "arms"}));
   EXPECT_EQ(g["lower_body"], (std::vector<std::string>{"Hips", "legs"}));
+}
+
+// A BVH file's joints with their parents and offsets (file units), in file order.
+std::vector<BoneSettings> bvh_bones(const std::string& file) {
+  std::ifstream in(test::data_dir() / "bvh" / file);
+  EXPECT_TRUE(in) << file;
+  std::vector<BoneSettings> bones;
+  std::vector<std::string> open;  // the joints whose braces are open, outermost first
+  std::string pending;            // a joint named, its brace not yet open
+  bool in_end_site = false;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword, name;
+    words >> keyword;
+    if (keyword == "MOTION") break;
+    if (keyword == "ROOT" || keyword == "JOINT") {
+      words >> name;
+      bones.push_back(BoneSettings{name, open.empty() ? "" : open.back(), {}, {}});
+      pending = name;
+    } else if (keyword == "End") {
+      in_end_site = true;
+      pending = "<end>";
+    } else if (keyword == "OFFSET" && !in_end_site) {
+      words >> bones.back().offset.x >> bones.back().offset.y >> bones.back().offset.z;
+    } else if (keyword == "{") {
+      open.push_back(pending);
+    } else if (keyword == "}") {
+      if (!open.empty() && open.back() == "<end>") in_end_site = false;
+      if (!open.empty()) open.pop_back();
+    }
+  }
+  return bones;
+}
+
+using Feet = std::map<std::string, std::vector<std::string>>;
+
+Feet feet_of(const std::vector<BoneSettings>& bones) {
+  Feet feet;
+  for (const BoneGroupSettings& g : guess_foot_groups(bones))
+    feet[g.name] = g.members;
+  return feet;
+}
+
+TEST(GuessFootGroups, RealBvhFiles) {
+  // The heel and toe joints of each file, read from its hierarchy.
+  const std::map<std::string, Feet> expected = {
+      {"cmu_131_01_walk.bvh",
+       {{"left_foot", {"LeftAnkle", "LeftToe"}}, {"right_foot", {"RightAnkle", "RightToe"}}}},
+      {"makehuman_walk1.bvh",
+       {{"left_foot", {"Foot_L", "Toe_L"}}, {"right_foot", {"Foot_R", "Toe_R"}}}},
+      {"animdrawings_zombie.bvh",
+       {{"left_foot", {"LeftFoot", "LeftToeBase"}}, {"right_foot", {"RightFoot", "RightToeBase"}}}},
+      {"animdrawings_wave_hello.bvh",
+       {{"left_foot", {"LeftFoot", "LeftToeBase"}}, {"right_foot", {"RightFoot", "RightToeBase"}}}},
+      // Its feet end the legs: no toe joint, so no foot group.
+      {"wspr_milad.bvh", {}},
+  };
+  for (const auto& [file, feet] : expected) {
+    const std::vector<BoneSettings> bones = bvh_bones(file);
+    ASSERT_GT(bones.size(), 20u) << file;
+    EXPECT_EQ(feet_of(bones), feet) << file;
+    // guess_bone_groups gives the same feet beside the other groups.
+    Feet from_all;
+    for (const BoneGroupSettings& g : guess_bone_groups(bones))
+      if (g.name == "left_foot" || g.name == "right_foot") from_all[g.name] = g.members;
+    EXPECT_EQ(from_all, feet) << file;
+  }
+}
+
+TEST(GuessFootGroups, MixamoTakesTheToeBaseBeforeTheToeEnd) {
+  std::vector<BoneSettings> bones = {{"mixamorig:Hips", "", {}, {}}};
+  for (const std::string side : {"Left", "Right"}) {
+    std::string parent = "mixamorig:Hips";
+    for (const char* part : {"UpLeg", "Leg", "Foot", "ToeBase", "Toe_End"}) {
+      const std::string name = "mixamorig:" + side + part;
+      bones.push_back({name, parent, {0, -0.1f, 0}, {}});
+      parent = name;
+    }
+  }
+  EXPECT_EQ(feet_of(bones),
+            (Feet{{"left_foot", {"mixamorig:LeftFoot", "mixamorig:LeftToeBase"}},
+                  {"right_foot", {"mixamorig:RightFoot", "mixamorig:RightToeBase"}}}));
+}
+
+TEST(GuessFootGroups, AFootWithoutAToeNameTakesItsFirstChild) {
+  // The Fox's paws: b_LeftFoot01_017 then b_LeftFoot02_018.
+  std::vector<BoneSettings> bones = {{"b_Hip_01", "", {}, {}},
+                                     {"b_LeftLeg01_015", "b_Hip_01", {}, {}},
+                                     {"b_LeftLeg02_016", "b_LeftLeg01_015", {}, {}},
+                                     {"b_LeftFoot01_017", "b_LeftLeg02_016", {}, {}},
+                                     {"b_LeftFoot02_018", "b_LeftFoot01_017", {}, {}}};
+  EXPECT_EQ(feet_of(bones), (Feet{{"left_foot", {"b_LeftFoot01_017", "b_LeftFoot02_018"}}}));
+}
+
+TEST(GuessFootGroups, ALegWithoutFootNamesEndsInItsHeelAndToe) {
+  // RiggedFigure's legs: leg_joint_L_1 (hip), _2 (knee), _3 (ankle), _5 (toe).
+  std::vector<BoneSettings> bones = {{"torso_joint_1", "", {}, {}}};
+  for (const std::string side : {"L", "R"}) {
+    std::string parent = "torso_joint_1";
+    for (const char* n : {"1", "2", "3", "5"}) {
+      const std::string name = "leg_joint_" + side + "_" + n;
+      bones.push_back({name, parent, {}, {}});
+      parent = name;
+    }
+  }
+  EXPECT_EQ(feet_of(bones), (Feet{{"left_foot", {"leg_joint_L_3", "leg_joint_L_5"}},
+                                  {"right_foot", {"leg_joint_R_3", "leg_joint_R_5"}}}));
+}
+
+TEST(GuessFootGroups, UnnamedJointsTakeTheTwoLowestChainEndsOfTheRestPose) {
+  // The humanoid's bones renamed j0, j1, ...: its toes are the two lowest ends, LeftToe (+X,
+  // the left of a character whose toes point to +Z) first.
+  SkeletonSettings humanoid = humanoid_settings();
+  std::map<std::string, std::string> renamed;
+  for (size_t b = 0; b < humanoid.bones.size(); ++b)
+    renamed[humanoid.bones[b].name] = std::string("j").append(std::to_string(b));
+  for (BoneSettings& bone : humanoid.bones) {
+    bone.name = renamed[bone.name];
+    if (!bone.parent.empty()) bone.parent = renamed[bone.parent];
+  }
+  EXPECT_EQ(feet_of(humanoid.bones),
+            (Feet{{"left_foot", {renamed["LeftFoot"], renamed["LeftToe"]}},
+                  {"right_foot", {renamed["RightFoot"], renamed["RightToe"]}}}));
+  // Turned to face +X, its left is -Z: the same joints, found by where the toes point.
+  humanoid.bones[0].rest_rotation =
+      glm::angleAxis(std::numbers::pi_v<float> / 2, glm::vec3(0, 1, 0));
+  EXPECT_EQ(feet_of(humanoid.bones),
+            (Feet{{"left_foot", {renamed["LeftFoot"], renamed["LeftToe"]}},
+                  {"right_foot", {renamed["RightFoot"], renamed["RightToe"]}}}));
+  // Arms hanging as low as the feet leave no two lowest ends to choose: no guess.
+  for (BoneSettings& bone : humanoid.bones)
+    if (bone.name == renamed["LeftHand"] || bone.name == renamed["RightHand"])
+      bone.offset = {0.0f, -1.5f, 0.0f};
+  EXPECT_EQ(feet_of(humanoid.bones), Feet{});
 }
 
 TEST(GuessBoneGroups, CmuAsfNames) {

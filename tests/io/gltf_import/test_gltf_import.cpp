@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "live/host/character.hpp"
 #include "live/host/clip.hpp"
 #include "live/host/skeleton.hpp"
 #include "live/io/gltf_import.hpp"
@@ -244,6 +245,28 @@ TEST(GltfImport, CesiumManGltfAndGlbGiveTheSameModel) {
   EXPECT_EQ(glb.shape.meshes[0].positions, gltf.shape.meshes[0].positions);
   EXPECT_EQ(glb.shape.meshes[0].indices, gltf.shape.meshes[0].indices);
   EXPECT_EQ(glb.shape.meshes[0].joints, gltf.shape.meshes[0].joints);
+}
+
+// The feet (guess_foot_groups) of the two humanoid glTF files: RiggedFigure by its joint names,
+// CesiumMan, whose joints have none, by its rest pose. Both are the same rig, which faces +X in
+// CesiumMan (its toes at larger x than its heels) and +Z in RiggedFigure: the same joints come
+// out either way (node_9 and node_10 are CesiumMan's leg_joint_L_3 and leg_joint_L_5).
+TEST(GltfImport, FeetOfTheHumanoidFiles) {
+  auto feet_of = [](const ImportedModel& model) {
+    std::map<std::string, std::vector<std::string>> feet;
+    for (const BoneGroupSettings& g : guess_foot_groups(model.skeleton.bones))
+      feet[g.name] = g.members;
+    return feet;
+  };
+  using Feet = std::map<std::string, std::vector<std::string>>;
+  EXPECT_EQ(feet_of(load("gltf/RiggedFigure.glb")),
+            (Feet{{"left_foot", {"leg_joint_L_3", "leg_joint_L_5"}},
+                  {"right_foot", {"leg_joint_R_3", "leg_joint_R_5"}}}));
+  const ImportedModel cesium = load("gltf/CesiumMan.glb");
+  EXPECT_GT(position(cesium, "node_10").x, position(cesium, "node_9").x) << "toe before heel";
+  EXPECT_LT(position(cesium, "node_10").z, position(cesium, "node_6").z) << "left is -Z";
+  EXPECT_EQ(feet_of(cesium),
+            (Feet{{"left_foot", {"node_9", "node_10"}}, {"right_foot", {"node_5", "node_6"}}}));
 }
 
 TEST(GltfImport, Fox) {

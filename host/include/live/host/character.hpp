@@ -103,9 +103,23 @@ Result<CharacterDescription> parse_character_description(std::string_view text,
 
 // Groups guessed from bone names in the common schemes (Mixamo `mixamorig:LeftArm`, CMU
 // `lhumerus`, MakeHuman `upperarm01.L`, and plain `LeftArm` / `arm_L` / `Arm.L`): left_arm,
-// right_arm, arms, left_leg, right_leg, legs, spine, head, upper_body, lower_body; only the
-// groups that get at least one bone.
+// right_arm, arms, left_leg, right_leg, legs, spine, head, upper_body, lower_body, and the feet
+// (guess_foot_groups); only the groups that get at least one bone.
 std::vector<BoneGroupSettings> guess_bone_groups(const std::vector<BoneSettings>& bones);
+
+// The feet: groups `left_foot` and `right_foot` of two bones, [heel joint, toe joint], the toe
+// joint under the heel joint (so that the group's bones, ascending, are heel then toe). What the
+// motion report measures foot contacts on, and what foot planting and locomotion hold. Guessed
+// per leg from the names: the heel is the first bone named foot or ankle (LeftFoot, lfoot,
+// foot.L, LeftAnkle), the toe the first bone under it named toe (LeftToe, LeftToeBase, ltoes,
+// toe1-1.L), else the heel's first child; a leg with neither name ends in its heel and toe
+// (RiggedFigure's leg_joint_L_3 and leg_joint_L_5). Without any foot in the names (CesiumMan's
+// unnamed joints), the two lowest chain ends of the rest pose are the toes and their parents the
+// heels, the left one on the left of where the toes point.
+std::vector<BoneGroupSettings> guess_foot_groups(const std::vector<BoneSettings>& bones);
+
+// The names of the two foot groups.
+inline constexpr const char* kFootGroups[2] = {"left_foot", "right_foot"};
 
 // A BVH End Site: where a chain ends, kept for the shape layer and for writing BVH again.
 struct EndSite {
