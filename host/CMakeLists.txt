@@ -24,6 +24,8 @@ add_library(live_host STATIC
   src/humanoid.cpp
   src/humanoid_clips.cpp
   src/math.cpp
+  src/motion_metrics.cpp
+  src/motion_report.cpp
   src/params.cpp
   src/plugins.cpp
   src/pose_csv.cpp

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "live/host/demo.hpp"
 #include "live/host/files.hpp"
+#include "live/host/motion_report.hpp"
 #include "live/host/orders.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/scene.hpp"
@@ -41,6 +42,7 @@ struct RunOptions {
   std::string output = "live-output";
   std::string dump_poses;
   std::string timeline;
+  std::string metrics;
   std::vector<std::string> plugin_paths;
   std::string glb;                  // --out: the run as binary glTF
   std::string bvh;                  // --bvh: the run as BVH
@@ -158,11 +160,14 @@ int run_command(const std::vector<std::string>& args) {
       "blend-mode", po::value(&options.blend_mode),
       "quaternion or euler; default: the task file's, else quaternion")(
       "output,o", po::value(&options.output)->default_value("live-output"),
-      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")(
-      "dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")(
+      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt, "
+      "metrics.json")("dump-poses", po::value(&options.dump_poses),
+                      "write the per-frame poses (CSV) here instead")(
       "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
-      "plugin-path", po::value(&options.plugin_paths)->composing(),
-      "a folder (or file) of plugins, searched first; repeatable")(
+      "metrics", po::value(&options.metrics),
+      "write the motion report (JSON: foot slide, depth, joint limits, angular speed, task "
+      "figures) here instead")("plugin-path", po::value(&options.plugin_paths)->composing(),
+                               "a folder (or file) of plugins, searched first; repeatable")(
       "out", po::value(&options.glb),
       "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
       "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
@@ -316,9 +321,11 @@ int run_command(const std::vector<std::string>& args) {
       options.timeline.empty() ? output_dir / "timeline.json" : fs::path(options.timeline);
   const fs::path svg_path = output_dir / "timeline.svg";
   const fs::path summary_path = output_dir / "summary.txt";
+  const fs::path metrics_path =
+      options.metrics.empty() ? output_dir / "metrics.json" : fs::path(options.metrics);
   OutputFiles outputs;
   std::vector<fs::path> temporary;
-  for (const fs::path& path : {poses_path, timeline_path, svg_path, summary_path}) {
+  for (const fs::path& path : {poses_path, timeline_path, svg_path, summary_path, metrics_path}) {
     auto added_output = outputs.add(path);
     if (!added_output) return fail(added_output.error().message);
     temporary.push_back(added_output.value());
@@ -345,12 +352,14 @@ int run_command(const std::vector<std::string>& args) {
   if (Status opened = poses.open(temporary[0]); !opened) return fail(opened.error().message);
 
   TimelineRecorder timeline(session);
+  MotionRecorder motion(session, frames);
   ProgressBar progress(frames, ::isatty(STDERR_FILENO) && frames > 300);
   std::string order_error;
   double orders_done_at = -1.0;
   for (uint64_t frame = 0; frame < frames; ++frame) {
     session.step();
     timeline.record();
+    motion.record();
     poses.write_frame(session);
     progress.update(frame + 1);
     if (!orders || !order_error.empty()) continue;
@@ -382,6 +391,10 @@ int run_command(const std::vector<std::string>& args) {
   }
   timeline.finish(session.time());
   if (Status closed = poses.close(); !closed) return fail(closed.error().message);
+  const std::vector<const BoneTimeline*> driven = timeline.driven_bones();
+  Result<MotionReport> report = make_motion_report(session.scene(), options.fps,
+                                                   motion.characters(), timeline.tasks(), driven);
+  if (!report) return fail(report.error().message);
 
   std::string order_summary;
   if (orders) {
@@ -401,10 +414,11 @@ int run_command(const std::vector<std::string>& args) {
       order_summary + std::to_string(frames) + " frames at " + sdk::format_number(options.fps) +
       " fps (" + sdk::format_number(session.time()) + " s), " +
       blend_mode_name(settings.blend_mode) + " blending\n" +
-      run_summary(timeline, settings.euler_order);
+      run_summary(timeline, settings.euler_order) + motion_summary(report.value());
   for (auto [path, text] :
        {std::pair{temporary[1], timeline.to_json()}, std::pair{temporary[2], timeline.to_svg()},
-        std::pair{temporary[3], summary}}) {
+        std::pair{temporary[3], summary},
+        std::pair{temporary[4], motion_report_json(report.value())}}) {
     if (Status written = write_text(path, text); !written) return fail(written.error().message);
   }
   for (const ClipOutput& output : clip_outputs) {
@@ -422,7 +436,7 @@ int run_command(const std::vector<std::string>& args) {
 
   if (!options.quiet) std::cout << summary;
   std::cout << "Outputs: " << poses_path.string() << ", " << timeline_path.string() << ", "
-            << svg_path.string() << ", " << summary_path.string();
+            << svg_path.string() << ", " << summary_path.string() << ", " << metrics_path.string();
   for (const ClipOutput& output : clip_outputs)
     std::cout << ", " << output.final_path.string();
   std::cout << "\n";

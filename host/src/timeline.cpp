@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_reader.hpp"
 #include "live/host/euler.hpp"
 #include "live/host/scheduler.hpp"
 
@@ -182,6 +183,10 @@ void TimelineRecorder::record() {
 void TimelineRecorder::finish(double end_time) {
   end_time_ = end_time;
   copy_statuses();  // what the generators said as their tasks ended at shutdown
+  for (TaskTimeline& task : tasks_) {
+    const Session::TaskMetrics* metrics = session_.task_metrics(task.id);
+    task.metrics = metrics != nullptr ? *metrics : Session::TaskMetrics{};
+  }
   // The tasks ended at shutdown (Session::finish) change state after the last frame.
   for (uint32_t c = 0; c < session_.character_count(); ++c) {
     const std::span<const TaskEvent> events = session_.scheduler(c).events();
@@ -220,6 +225,9 @@ std::string TimelineRecorder::to_json() const {
     t["priority"] = priority_name(task.priority);
     t["start"] = time_value(task.start);
     t["end"] = time_value(task.end);
+    t["fade_in"] = time_value(task.fade_in);
+    t["fade_out"] = time_value(task.fade_out);
+    t["kill_at"] = time_value(task.kill_at);
     t["states"] = nlohmann::json::array();
     for (const StateInterval& s : task.states) {
       // The KILL state lasts to the end of the run; WAIT before a start is kept, even if empty
@@ -231,6 +239,11 @@ std::string TimelineRecorder::to_json() const {
     }
     if (!task.error.empty()) t["error"] = task.error;
     if (!task.status.empty()) t["status"] = task.status;
+    if (!task.metrics.empty()) {
+      t["metrics"] = nlohmann::json::object();
+      for (const auto& [name, value] : task.metrics)
+        t["metrics"][name] = value;
+    }
     root["tasks"].push_back(std::move(t));
   }
   root["bones"] = nlohmann::json::array();
@@ -370,6 +383,182 @@ std::string TimelineRecorder::to_svg() const {
       << "\" y=\"" << axis_y + 57 << "\">weight function</text>\n";
   svg << "</svg>\n";
   return svg.str();
+}
+
+namespace {
+
+using jsonio::json;
+
+// A time of timeline.json: seconds, or null for none (an open end, no kill).
+Result<double> read_time(const jsonio::Reader& reader, const json& object, const std::string& path,
+                         const char* key, bool required, double absent) {
+  const std::string at = jsonio::key_path(path, key);
+  if (!object.contains(key)) {
+    if (required) return reader.fail(path, std::string("expected the key \"") + key + "\"");
+    return absent;
+  }
+  if (object[key].is_null()) return kOpenEnd;
+  return reader.number(object[key], at, 0.0, 1e9);
+}
+
+Result<std::string> read_text(const jsonio::Reader& reader, const json& object,
+                              const std::string& path, const char* key) {
+  if (!object.contains(key))
+    return reader.fail(path, std::string("expected the key \"") + key + "\"");
+  return reader.text(object[key], jsonio::key_path(path, key));
+}
+
+Result<StateInterval> read_state(const jsonio::Reader& reader, const json& value,
+                                 const std::string& path) {
+  if (!value.is_object()) return reader.expected(path, "an object", value);
+  auto name = read_text(reader, value, path, "state");
+  if (!name) return name.error();
+  StateInterval interval;
+  bool known = false;
+  for (int s = LIVE_TASK_WAIT; s <= LIVE_TASK_KILL; ++s)
+    if (name.value() == task_state_name(static_cast<live_task_state>(s))) {
+      interval.state = static_cast<live_task_state>(s);
+      known = true;
+    }
+  if (!known)
+    return reader.expected(jsonio::key_path(path, "state"), "WAIT, START, RUN, STANDBY or KILL",
+                           value["state"]);
+  auto from = read_time(reader, value, path, "from", true, 0.0);
+  if (!from) return from.error();
+  auto to = read_time(reader, value, path, "to", true, 0.0);
+  if (!to) return to.error();
+  interval.from = from.value();
+  interval.to = to.value();
+  return interval;
+}
+
+Result<TaskTimeline> read_task(const jsonio::Reader& reader, const json& value,
+                               const std::string& path) {
+  if (!value.is_object()) return reader.expected(path, "an object", value);
+  TaskTimeline task;
+  for (auto [key, target] : {std::pair{"id", &task.id}, std::pair{"mcm", &task.mcm},
+                             std::pair{"character", &task.character}}) {
+    auto text = read_text(reader, value, path, key);
+    if (!text) return text.error();
+    *target = text.value();
+  }
+  auto priority = read_text(reader, value, path, "priority");
+  if (!priority) return priority.error();
+  const std::optional<live_priority> parsed_priority = parse_priority(priority.value());
+  if (!parsed_priority)
+    return reader.expected(jsonio::key_path(path, "priority"), "low, medium or high",
+                           value["priority"]);
+  task.priority = *parsed_priority;
+  struct Time {
+    const char* key;
+    double* target;
+    bool required;
+    double absent;
+  };
+  for (const Time& time :
+       {Time{"start", &task.start, true, 0.0}, Time{"end", &task.end, true, 0.0},
+        Time{"fade_in", &task.fade_in, false, 0.0}, Time{"fade_out", &task.fade_out, false, 0.0},
+        Time{"kill_at", &task.kill_at, false, kOpenEnd}}) {
+    auto read = read_time(reader, value, path, time.key, time.required, time.absent);
+    if (!read) return read.error();
+    *time.target = read.value();
+  }
+  const std::string states_path = jsonio::key_path(path, "states");
+  if (!value.contains("states") || !value["states"].is_array())
+    return reader.expected(states_path, "an array of states",
+                           value.contains("states") ? value["states"] : json());
+  for (size_t i = 0; i < value["states"].size(); ++i) {
+    auto state = read_state(reader, value["states"][i], jsonio::index_path(states_path, i));
+    if (!state) return state.error();
+    task.states.push_back(state.value());
+  }
+  if (value.contains("metrics")) {
+    const std::string metrics_path = jsonio::key_path(path, "metrics");
+    if (!value["metrics"].is_object())
+      return reader.expected(metrics_path, "an object of figures", value["metrics"]);
+    for (auto it = value["metrics"].begin(); it != value["metrics"].end(); ++it) {
+      auto figure =
+          reader.number(it.value(), jsonio::key_path(metrics_path, it.key()), -1e300, 1e300);
+      if (!figure) return figure.error();
+      task.metrics.push_back({it.key(), figure.value()});
+    }
+  }
+  return task;
+}
+
+Result<BoneTimeline> read_bone(const jsonio::Reader& reader, const json& value,
+                               const std::string& path) {
+  if (!value.is_object()) return reader.expected(path, "an object", value);
+  BoneTimeline bone;
+  for (auto [key, target] :
+       {std::pair{"character", &bone.character}, std::pair{"bone", &bone.bone}}) {
+    auto text = read_text(reader, value, path, key);
+    if (!text) return text.error();
+    *target = text.value();
+  }
+  const std::string winners_path = jsonio::key_path(path, "winners");
+  if (!value.contains("winners") || !value["winners"].is_array())
+    return reader.expected(winners_path, "an array of intervals",
+                           value.contains("winners") ? value["winners"] : json());
+  for (size_t i = 0; i < value["winners"].size(); ++i) {
+    const json& w = value["winners"][i];
+    const std::string at = jsonio::index_path(winners_path, i);
+    if (!w.is_object()) return reader.expected(at, "an object", w);
+    WinnerInterval interval;
+    auto from = read_time(reader, w, at, "from", true, 0.0);
+    if (!from) return from.error();
+    auto to = read_time(reader, w, at, "to", true, 0.0);
+    if (!to) return to.error();
+    interval.from = from.value();
+    interval.to = to.value();
+    const std::string tasks_path = jsonio::key_path(at, "tasks");
+    if (!w.contains("tasks") || !w["tasks"].is_array())
+      return reader.expected(tasks_path, "an array of task ids",
+                             w.contains("tasks") ? w["tasks"] : json());
+    for (size_t t = 0; t < w["tasks"].size(); ++t) {
+      auto id = reader.text(w["tasks"][t], jsonio::index_path(tasks_path, t));
+      if (!id) return id.error();
+      interval.tasks.push_back(id.value());
+    }
+    bone.winners.push_back(std::move(interval));
+  }
+  return bone;
+}
+
+}  // namespace
+
+Result<TimelineFile> parse_timeline_json(std::string_view text, const std::string& source) {
+  const jsonio::Reader reader(source);
+  auto parsed = reader.parse(text);
+  if (!parsed) return parsed.error();
+  const json& root = parsed.value();
+  if (!root.is_object()) return reader.expected("", "an object", root);
+  TimelineFile file;
+  if (root.contains("fps")) {
+    auto fps = reader.number(root["fps"], "fps", 1e-6, 1e6);
+    if (!fps) return fps.error();
+    file.fps = fps.value();
+  }
+  auto duration = read_time(reader, root, "", "duration", false, 0.0);
+  if (!duration) return duration.error();
+  file.duration = duration.value();
+  for (const char* key : {"tasks", "bones"}) {
+    if (!root.contains(key) || !root[key].is_array())
+      return reader.expected(key, "an array", root.contains(key) ? root[key] : json());
+    for (size_t i = 0; i < root[key].size(); ++i) {
+      const std::string path = jsonio::index_path(key, i);
+      if (std::string_view(key) == "tasks") {
+        auto task = read_task(reader, root[key][i], path);
+        if (!task) return task.error();
+        file.tasks.push_back(std::move(task.value()));
+      } else {
+        auto bone = read_bone(reader, root[key][i], path);
+        if (!bone) return bone.error();
+        file.bones.push_back(std::move(bone.value()));
+      }
+    }
+  }
+  return file;
 }
 
 std::string run_summary(const TimelineRecorder& timeline, EulerOrder order) {

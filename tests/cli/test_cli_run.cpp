@@ -22,11 +22,16 @@ std::vector<std::string> printed_outputs(const std::string& out) {
   return {};
 }
 
-// The summary's lines for one bone: those under "  <character>.<bone>" up to the next bone.
+// The summary's lines for one bone: those under "  <character>.<bone>" up to the next bone or
+// the next section (a line that does not start with a space, such as "Motion ...").
 std::vector<std::string> summary_bone(const std::string& summary, const std::string& bone) {
   std::vector<std::string> found;
   bool inside = false;
   for (const std::string& line : lines_of(summary)) {
+    if (line.rfind(" ", 0) != 0) {
+      inside = false;
+      continue;
+    }
     if (line.rfind("  ", 0) == 0 && line.rfind("   ", 0) != 0) {
       inside = line == "  " + bone;
       continue;
@@ -47,12 +52,14 @@ TEST_F(CliTest, BuiltinDemoWritesItsOutputsUnderOneFolderAndSaysWhere) {
   const ProcessResult result = live_ok({"run", "--tasks", "builtin:demo"});
   EXPECT_EQ(result.stderr_text, "");
   const std::vector<std::string> expected = {"live-output/poses.csv", "live-output/timeline.json",
-                                             "live-output/timeline.svg", "live-output/summary.txt"};
+                                             "live-output/timeline.svg", "live-output/summary.txt",
+                                             "live-output/metrics.json"};
   EXPECT_EQ(printed_outputs(result.stdout_text), expected) << result.stdout_text;
   // Exactly these, and no temporary file beside them.
-  EXPECT_EQ(tree(work()), (std::vector<std::string>{
-                              "live-output", "live-output/poses.csv", "live-output/summary.txt",
-                              "live-output/timeline.json", "live-output/timeline.svg"}));
+  EXPECT_EQ(tree(work()),
+            (std::vector<std::string>{"live-output", "live-output/metrics.json",
+                                      "live-output/poses.csv", "live-output/summary.txt",
+                                      "live-output/timeline.json", "live-output/timeline.svg"}));
   for (const std::string& path : expected)
     EXPECT_GT(fs::file_size(work() / path), 0u) << path;
 
@@ -108,7 +115,7 @@ TEST_F(CliTest, QuietPrintsOnlyWhereTheOutputsAre) {
   const ProcessResult result = live_ok(
       {"run", "-q", "--tasks", task_fixture("pose_hold.json"), "--duration", "1", "-o", "quiet"});
   EXPECT_EQ(lines_of(result.stdout_text).size(), 1u) << result.stdout_text;
-  EXPECT_EQ(printed_outputs(result.stdout_text).size(), 4u) << result.stdout_text;
+  EXPECT_EQ(printed_outputs(result.stdout_text).size(), 5u) << result.stdout_text;
   EXPECT_TRUE(fs::is_regular_file(work() / "quiet/summary.txt"));
 }
 

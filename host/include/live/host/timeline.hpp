@@ -5,6 +5,8 @@
 #define LIVE_HOST_TIMELINE_HPP
 
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "live/host/session.hpp"
@@ -31,6 +33,8 @@ struct TaskTimeline {
   std::vector<StateInterval> states;
   std::string error;
   std::string status;  // what its generator last said of it (live.host.task-status/1)
+  // The figures its generator reported (live.host.task-metric/1), copied when the run finishes.
+  std::vector<std::pair<std::string, double>> metrics;
 };
 
 struct WinnerInterval {
@@ -94,6 +98,17 @@ class TimelineRecorder {
   std::vector<size_t> events_recorded_;  // per character: events of the last step already read
   double end_time_ = 0.0;
 };
+
+// A timeline.json read back (for `live metrics`): its tasks (id, mcm, character, priority, start,
+// end, fades, kill, states, error, status, metrics) and its bones' winner intervals (without the
+// rotations, which the file does not hold). Errors name the file and the JSON path.
+struct TimelineFile {
+  double fps = 0.0;
+  double duration = 0.0;
+  std::vector<TaskTimeline> tasks;
+  std::vector<BoneTimeline> bones;
+};
+Result<TimelineFile> parse_timeline_json(std::string_view text, const std::string& source);
 
 // A plain-text account of the run: the tasks and their states, and for each driven bone who won
 // it when, with its rotation at the start, middle and end of each interval (Euler degrees).
