@@ -59,6 +59,7 @@ add_executable(live
   cli/common.cpp
   cli/devices_command.cpp
   cli/main.cpp
+  cli/metrics_command.cpp
   cli/orders_command.cpp
   cli/plugins_command.cpp
   cli/run_command.cpp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "live/host/plugins.hpp"
+#include "live/host/scene.hpp"
 
 namespace live::cli {
 
@@ -20,12 +21,17 @@ inline constexpr int kExitUsage = 2;
 void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plugin_paths,
                   bool report_skipped);
 
+// The scene file `file` with its models and clips read by the importers, or the embedded default
+// scene when `file` is empty.
+Result<Scene> load_scene_file(const std::string& file);
+
 int run_command(const std::vector<std::string>& args);
 int orders_command(const std::vector<std::string>& args);
 int plugins_command(const std::vector<std::string>& args);
 int plugin_validate_command(const std::vector<std::string>& args);
 int clip_command(const std::vector<std::string>& args);
 int devices_command(const std::vector<std::string>& args);
+int metrics_command(const std::vector<std::string>& args);
 
 }  // namespace live::cli
 

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "live/io/load.hpp"
 
 namespace live::cli {
 
@@ -14,6 +15,14 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
     std::cerr << "warning: skipped plugin " << skipped.file.string() << ": " << skipped.reason
               << "\n";
   }
+}
+
+Result<Scene> load_scene_file(const std::string& file) {
+  if (file.empty()) return default_scene();
+  SceneLoaders loaders;
+  loaders.character = [](const std::string& model) { return io::load_character(model); };
+  loaders.clips = [](const std::filesystem::path& clips) { return io::load_clips(clips); };
+  return load_scene(file, loaders);
 }
 
 }  // namespace live::cli

@@ -22,6 +22,8 @@ Commands:
   plugin validate F   check the plugin library F (in a child process)
   clip info F         the skeleton, groups and clips of a glTF or BVH file
   clip dump F         sample a clip of F into CSV (the columns of run --dump-poses)
+  metrics F           the motion report (foot slide, depth, joint limits, angular speed) of a
+                      pose dump F (run --dump-poses, clip dump)
   devices             list the input devices the plugins see, and which LIVE can drive
   devices record D F  save the raw reports of device D into F, for a capture task to replay
 
@@ -54,6 +56,7 @@ int run(int argc, char** argv) {
   if (command == "orders") return live::cli::orders_command(rest);
   if (command == "clip") return live::cli::clip_command(rest);
   if (command == "devices") return live::cli::devices_command(rest);
+  if (command == "metrics") return live::cli::metrics_command(rest);
   if (command == "plugin") {
     if (!rest.empty() && rest.front() == "validate") {
       return live::cli::plugin_validate_command(
@@ -65,9 +68,10 @@ int run(int argc, char** argv) {
   if (!command.empty() && command[0] == '-') {
     std::cerr << "live: unknown option '" << command << "'\nTry `live --help`.\n";
   } else {
-    std::cerr << "live: unknown command '" << command
-              << "'; expected run, orders, plugins, plugin validate, clip or devices\nTry `live "
-                 "--help`.\n";
+    std::cerr
+        << "live: unknown command '" << command
+        << "'; expected run, orders, plugins, plugin validate, clip, metrics or devices\nTry `live "
+           "--help`.\n";
   }
   return live::cli::kExitUsage;
 }

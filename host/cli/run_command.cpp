@@ -232,11 +232,7 @@ int run_command(const std::vector<std::string>& args) {
   PluginRegistry plugins;
   load_plugins(plugins, options.plugin_paths, true);
 
-  SceneLoaders loaders;
-  loaders.character = [](const std::string& model) { return io::load_character(model); };
-  loaders.clips = [](const fs::path& file) { return io::load_clips(file); };
-  Result<Scene> scene =
-      options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene, loaders);
+  Result<Scene> scene = load_scene_file(options.scene);
   if (!scene) return fail(scene.error().message);
 
   if (options.tasks.empty() && options.orders.empty()) options.orders = kDefaultOrders;

@@ -139,6 +139,15 @@ struct CharacterMotionMetrics {
   std::vector<std::pair<uint32_t, std::vector<std::pair<std::string, double>>>> task_figures;
 };
 
+// One character's frames: per frame, every bone's local rotation and joint world position.
+struct MotionFrames {
+  uint32_t bone_count = 0;
+  std::vector<live_quat> local_rotations;  // [frame * bone_count + bone]
+  std::vector<glm::vec3> world_positions;
+
+  uint64_t frame_count() const { return bone_count == 0 ? 0 : local_rotations.size() / bone_count; }
+};
+
 struct MotionMetricsJob {
   const Character* character = nullptr;   // skeleton, bone properties (limits, solids)
   glm::vec3 rest_root_translation{0.0f};  // where bone 0 stands at rest, in the world

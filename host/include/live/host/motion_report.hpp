@@ -42,15 +42,6 @@
 
 namespace live {
 
-// One character's frames: per frame, every bone's local rotation and joint world position.
-struct MotionFrames {
-  uint32_t bone_count = 0;
-  std::vector<live_quat> local_rotations;  // [frame * bone_count + bone]
-  std::vector<glm::vec3> world_positions;
-
-  uint64_t frame_count() const { return bone_count == 0 ? 0 : local_rotations.size() / bone_count; }
-};
-
 // Keeps every character's frames as a session computes them. Storage for `expected_frames`
 // (at most a minute of frames, so that an open run does not claim its ten minutes up front) is
 // reserved at construction; record() allocates nothing within it, and grows the storage by

@@ -9,8 +9,12 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
+#include <vector>
 
+#include "live/host/motion_metrics.hpp"
 #include "live/host/result.hpp"
+#include "live/host/scene.hpp"
 #include "live/host/session.hpp"
 
 namespace live {
@@ -39,6 +43,22 @@ class PoseCsvWriter {
   std::filesystem::path path_;
   std::string line_;
 };
+
+// A pose dump read back, for `live metrics`: the frames of each character of `scene` (parallel
+// to its characters; a character the file does not name has none). Columns are found by their
+// header names, so that columns appended after these do not matter, and rows may come in any
+// order, but every frame from 0 to the last must have one row per bone of its character. The
+// frame rate is `fps` when given (> 0), else the one the time column gives (frame / time),
+// which every row must then agree with. Errors name the file, the line and the column
+// (`poses.csv: line 12, column 4 (bone): ...`).
+struct PoseDump {
+  double fps = 0.0;
+  std::vector<MotionFrames> characters;
+};
+Result<PoseDump> parse_pose_csv(std::string_view text, const std::string& source,
+                                const Scene& scene, double fps = 0.0);
+Result<PoseDump> read_pose_csv(const std::filesystem::path& file, const Scene& scene,
+                               double fps = 0.0);
 
 }  // namespace live
 
