@@ -201,7 +201,7 @@ Status PoseCsvReader::read_row(size_t line_number, size_t max_frames) {
   if (frame >= max_frames)
     return at(line_number, 0,
               "frame " + field(0) + " is beyond what a file of " + std::to_string(max_frames) +
-                  " rows can hold");
+                  " lines can hold");
   double time = 0.0;
   if (!parse_number(field(1), time) || !std::isfinite(time) || time < 0.0)
     return at(line_number, 1, "expected a time in seconds, found \"" + field(1) + "\"");
