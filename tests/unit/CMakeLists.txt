@@ -9,6 +9,7 @@ live_add_test(live_unit_tests
   test_forward_kinematics.cpp
   test_math.cpp
   test_motion_metrics.cpp
+  test_motion_report.cpp
   test_pose_csv.cpp
   test_scheduler.cpp
   test_skeleton.cpp

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "live/host/motion_report.hpp"
 #include "live/host/session.hpp"
 #include "live_test.hpp"
 
@@ -82,6 +83,31 @@ TEST(NoAllocation, ReportingATaskMetricAgainAllocatesNothing) {
   ASSERT_NE(metrics, nullptr);
   ASSERT_EQ(metrics->size(), 1u);
   EXPECT_DOUBLE_EQ((*metrics)[0].second, 0.099);
+}
+
+// The motion report keeps every frame of a run: within the frames it reserved, recording one
+// allocates nothing.
+TEST(NoAllocation, RecordingTheFramesOfTheMotionReportAllocatesNothing) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  Scene scene = default_scene();
+  scene.characters.push_back(scene.characters[0]);
+  scene.characters[1].name = "second";
+  Session session(std::move(scene), plugins, SessionSettings{});
+  auto added = session.add_task(
+      test::pose_task(plugins, "held", {"arms"}, 0, 20, LIVE_PRIORITY_LOW, {0, 10, 0}));
+  ASSERT_TRUE(added) << added.error().message;
+  MotionRecorder recorder(session, 300);
+  session.step();
+  const long before = g_allocations.load();
+  recorder.record();
+  for (int frame = 1; frame < 300; ++frame) {
+    session.step();
+    recorder.record();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  ASSERT_EQ(recorder.characters().size(), 2u);
+  EXPECT_EQ(recorder.characters()[1].frame_count(), 300u);
 }
 
 }  // namespace
