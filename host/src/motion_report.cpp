@@ -320,8 +320,9 @@ std::string feet_summary(const Names& names) {
       std::string(m.standing_reference == StandingReference::first_frame ? "first frame"
                                                                          : "rest pose") +
       "):";
-  for (const FootJointMetrics& joint : m.foot_joints)
-    out += " " + names.bone(joint.bone) + format(" %.3f m", joint.standing_height_m);
+  for (size_t j = 0; j < m.foot_joints.size(); ++j)
+    out += (j == 0 ? " " : ", ") + names.bone(m.foot_joints[j].bone) +
+           format(" %.3f m", m.foot_joints[j].standing_height_m);
   out += "\n    foot slide per contact:";
   for (auto [kind, s] : {std::pair{"toe", &m.toe_slide}, {"heel", &m.heel_slide}})
     out += std::string(kind == std::string("toe") ? " " : "; ") + kind + " " +

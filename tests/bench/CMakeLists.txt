@@ -30,3 +30,12 @@ target_link_libraries(bench_dynamics PRIVATE live_test_paths live_dynamics_core 
 add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=0.01)
 set_tests_properties(bench_dynamics_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
+
+# What the motion report (metrics.json) adds to a run, against a run's frame; its guard stops when
+# the report finds no foot contact in a walk-like motion.
+add_executable(bench_motion_report bench_motion_report.cpp)
+target_link_libraries(bench_motion_report PRIVATE live_test_paths benchmark::benchmark)
+add_dependencies(bench_motion_report live_plugin_pose)
+add_test(NAME bench_motion_report_guards COMMAND bench_motion_report --benchmark_min_time=0.01)
+set_tests_properties(bench_motion_report_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
