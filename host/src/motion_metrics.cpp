@@ -92,24 +92,14 @@ struct Frames {
   double time(uint64_t frame) const { return static_cast<double>(frame) / job.fps; }
 };
 
-// The joints' heights in the rest pose, where the character stands.
+// The joints' heights in the rest pose, where the character stands: its rest world matrices
+// (model space) moved from the model's rest root to the job's.
 std::vector<float> rest_heights(const MotionMetricsJob& job) {
-  const Skeleton& skeleton = *job.character->skeleton;
-  const uint32_t n = skeleton.bone_count();
-  std::vector<glm::quat> rotations(n);
-  std::vector<glm::vec3> positions(n);
-  std::vector<live_mat4> matrices(n);
-  LocalToWorldJob fk;
-  fk.skeleton = &skeleton;
-  fk.local_rotations = skeleton.rest_rotations();
-  fk.root_translation = job.rest_root_translation;
-  fk.world_rotations = rotations;
-  fk.world_positions = positions;
-  fk.world_matrices = matrices;
-  fk.run();
-  std::vector<float> heights(n);
-  for (uint32_t b = 0; b < n; ++b)
-    heights[b] = positions[b].y;
+  const Character& character = *job.character;
+  const float lift = job.rest_root_translation.y - character.rest_root_translation.y;
+  std::vector<float> heights;
+  for (const glm::mat4& world : character.rest_world_matrices())
+    heights.push_back(world[3].y + lift);
   return heights;
 }
 

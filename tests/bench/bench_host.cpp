@@ -11,6 +11,7 @@
 
 #include <random>
 
+#include "bench_support.hpp"
 #include "live/host/blend.hpp"
 #include "live/host/forward_kinematics.hpp"
 #include "live/host/plugins.hpp"
@@ -47,13 +48,7 @@ std::vector<TaskSpec> four_tasks(const PluginRegistry& plugins) {
 }
 
 const PluginRegistry& plugins() {
-  static PluginRegistry registry;
-  static bool loaded = [] {
-    test::load_real_plugins(registry);
-    return true;
-  }();
-  (void)loaded;
-  return registry;
+  return bench::real_plugins();
 }
 
 Scene scene_of(int64_t characters) {
@@ -71,9 +66,7 @@ Scene scene_of(int64_t characters) {
 }
 
 void per_character(benchmark::State& state, int64_t characters) {
-  state.counters["per_character"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * characters),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  bench::time_per_item(state, "per_character", characters);
 }
 
 void BM_SessionStep(benchmark::State& state) {

@@ -10,6 +10,7 @@
 
 #include <cstdio>
 
+#include "bench_support.hpp"
 #include "live/host/motion_report.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/session.hpp"
@@ -22,13 +23,7 @@ namespace {
 constexpr double kFps = 60.0;
 
 const PluginRegistry& plugins() {
-  static PluginRegistry registry;
-  static bool loaded = [] {
-    test::load_real_plugins(registry);
-    return true;
-  }();
-  (void)loaded;
-  return registry;
+  return bench::real_plugins();
 }
 
 // Legs and arms swinging (keyed poses, 1 s a cycle, repeated over 60 s) and a wave with fades.
@@ -55,9 +50,7 @@ std::unique_ptr<Session> moving_session() {
 }
 
 void per_frame(benchmark::State& state, int64_t frames) {
-  state.counters["per_frame"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * frames),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  bench::time_per_item(state, "per_frame", frames);
 }
 
 void BM_RunFrame(benchmark::State& state) {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <memory>
 
+#include "bench_support.hpp"
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
 #include "live_test.hpp"
@@ -76,13 +77,7 @@ std::shared_ptr<Character> bench_character() {
 }
 
 const PluginRegistry& plugins() {
-  static PluginRegistry registry;
-  static bool loaded = [] {
-    test::load_real_plugins(registry);
-    return true;
-  }();
-  (void)loaded;
-  return registry;
+  return bench::real_plugins();
 }
 
 Scene scene_of(int64_t characters) {
@@ -123,9 +118,7 @@ TaskSpec playback_task(int task, const std::string& character) {
 }
 
 void per_character(benchmark::State& state, int64_t characters) {
-  state.counters["per_character"] =
-      benchmark::Counter(static_cast<double>(state.iterations() * characters),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  bench::time_per_item(state, "per_character", characters);
 }
 
 void BM_PlaybackFrame(benchmark::State& state) {
