@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "live/host/euler.hpp"
@@ -70,6 +71,10 @@ double limit_excess_deg(const JointLimit& limit, const live_quat& rest, const li
   return std::max(0.0, excess * kDegrees);
 }
 
+bool same_rotation(const live_quat& a, const live_quat& b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w;
+}
+
 double median_of(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -90,6 +95,11 @@ struct Frames {
     return job.local_rotations[frame * bones + bone];
   }
   double time(uint64_t frame) const { return static_cast<double>(frame) / job.fps; }
+  // Whether two frames hold the same rotations and the same root, bit for bit.
+  bool same_pose(uint64_t a, uint64_t b) const {
+    return position(a, 0) == position(b, 0) &&
+           std::memcmp(&rotation(a, 0), &rotation(b, 0), bones * sizeof(live_quat)) == 0;
+  }
 };
 
 // The joints' heights in the rest pose, where the character stands: its rest world matrices
@@ -222,6 +232,8 @@ void measure_solids(const Frames& frames, CharacterMotionMetrics& out) {
   fk.world_matrices = matrices;
   bool first = true;
   for (uint64_t f = 0; f < frames.count; ++f) {
+    // A frame that repeats the one before (a held pose) cannot go lower.
+    if (f > 0 && frames.same_pose(f, f - 1)) continue;
     fk.local_rotations = frames.job.local_rotations.subspan(f * frames.bones, frames.bones);
     fk.root_translation = frames.position(f, 0);
     fk.run();
@@ -245,8 +257,11 @@ void measure_limits(const Frames& frames, CharacterMotionMetrics& out) {
     const JointLimit& limit = character.bone_properties[b].limit;
     if (limit.kind == JointLimit::Kind::none) continue;
     JointLimitViolation violation{b};
+    double excess = 0.0;
     for (uint64_t f = 0; f < frames.count; ++f) {
-      const double excess = limit_excess_deg(limit, rest[b], frames.rotation(f, b));
+      // Most bones hold still most of the time: the same rotation, the same excess.
+      if (f == 0 || !same_rotation(frames.rotation(f, b), frames.rotation(f - 1, b)))
+        excess = limit_excess_deg(limit, rest[b], frames.rotation(f, b));
       if (excess > kLimitToleranceDeg) ++violation.frames;
       if (excess > violation.max_excess_deg) {
         violation.max_excess_deg = excess;
@@ -286,9 +301,11 @@ void measure_angular_speeds(const Frames& frames, CharacterMotionMetrics& out) {
     motion.bone = b;
     glm::dvec3 previous(0.0);
     for (uint64_t f = 1; f < frames.count; ++f) {
-      const glm::dvec3 velocity =
-          angular_velocity(frames.rotation(f - 1, b), frames.rotation(f, b), frames.job.fps) *
-          kDegrees;
+      const live_quat& from = frames.rotation(f - 1, b);
+      const live_quat& to = frames.rotation(f, b);
+      const glm::dvec3 velocity = same_rotation(from, to)
+                                      ? glm::dvec3(0.0)
+                                      : angular_velocity(from, to, frames.job.fps) * kDegrees;
       speed[f] = glm::length(velocity);
       jump[f] = f >= 2 ? glm::length(velocity - previous) : 0.0;
       previous = velocity;
