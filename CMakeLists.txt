@@ -41,6 +41,9 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
+# live_path_definitions(), for the tests of tests/ and gui/tests.
+include(tests/support/live_paths.cmake)
+
 add_subdirectory(sdk)
 add_subdirectory(host)
 add_subdirectory(plugins)

@@ -8,15 +8,15 @@ include(GoogleTest)
 set(LIVE_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
 
 # What tests need to find: the program, the real plugins, the test plugins, the sources.
-add_library(live_test_paths INTERFACE)
+add_library(live_test_paths STATIC)
 target_include_directories(live_test_paths INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(live_test_paths INTERFACE
-  LIVE_BINARY="$<TARGET_FILE:live>"
-  LIVE_PLUGIN_DIR="${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
-  LIVE_TEST_PLUGIN_DIR="${LIVE_TEST_PLUGIN_DIR}"
-  LIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LIVE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(live_test_paths INTERFACE live_host)
+live_path_definitions(live_test_paths INTERFACE
+  LIVE_BINARY "$<TARGET_FILE:live>"
+  LIVE_PLUGIN_DIR "${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
+  LIVE_TEST_PLUGIN_DIR "${LIVE_TEST_PLUGIN_DIR}"
+  LIVE_SOURCE_DIR "${PROJECT_SOURCE_DIR}"
+  LIVE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(live_test_paths PUBLIC live_host)
 add_library(live_test_support INTERFACE)
 target_link_libraries(live_test_support INTERFACE live_test_paths GTest::gtest GTest::gtest_main)
 

@@ -11,9 +11,9 @@ set(_plugins live_plugin_pose live_plugin_playback live_plugin_ik live_plugin_li
 function(live_studio_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE live_studio_core Qt6::Test)
-  target_compile_definitions(${name} PRIVATE
-    LIVE_PLUGIN_DIR="${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
-    LIVE_ARTEFACT_DIR="${CMAKE_BINARY_DIR}/artefacts")
+  live_path_definitions(${name} PRIVATE
+    LIVE_PLUGIN_DIR "${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
+    LIVE_ARTEFACT_DIR "${CMAKE_BINARY_DIR}/artefacts")
   foreach(_plugin IN LISTS _plugins)
     if(TARGET ${_plugin})
       add_dependencies(${name} ${_plugin})
@@ -31,8 +31,8 @@ set_tests_properties(gui_test_document gui_test_widgets PROPERTIES
 # The program itself, run without a display.
 add_executable(gui_test_command_line test_command_line.cpp)
 target_link_libraries(gui_test_command_line PRIVATE Qt6::Core Qt6::Test)
-target_compile_definitions(gui_test_command_line PRIVATE
-  LIVE_STUDIO_PROGRAM="$<TARGET_FILE:live-studio>")
+live_path_definitions(gui_test_command_line PRIVATE
+  LIVE_STUDIO_PROGRAM "$<TARGET_FILE:live-studio>")
 add_dependencies(gui_test_command_line live-studio)
 add_test(NAME gui_test_command_line COMMAND gui_test_command_line)
 set_tests_properties(gui_test_command_line PROPERTIES TIMEOUT 120)

@@ -12,21 +12,21 @@ live_add_plugin(live_test_plugin_fake_devices
 target_compile_options(live_test_plugin_fake_devices PRIVATE -Wpedantic -Wstrict-prototypes)
 
 set(_capture_paths
-  LIVE_CAPTURE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  LIVE_CAPTURE_TEST_PLUGIN_DIR="${LIVE_CAPTURE_TEST_PLUGIN_DIR}")
+  LIVE_CAPTURE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LIVE_CAPTURE_TEST_PLUGIN_DIR "${LIVE_CAPTURE_TEST_PLUGIN_DIR}")
 
 live_add_test(live_capture_core_tests
   test_capture_spacemouse.cpp
   test_capture_replay.cpp
   test_capture_motion.cpp)
 target_link_libraries(live_capture_core_tests PRIVATE live_capture_core)
-target_compile_definitions(live_capture_core_tests PRIVATE ${_capture_paths})
+live_path_definitions(live_capture_core_tests PRIVATE ${_capture_paths})
 
 live_add_test(live_capture_mcm_tests
   test_capture_mcm.cpp
   test_capture_recording.cpp)
 target_link_libraries(live_capture_mcm_tests PRIVATE live_capture_core live_io)
-target_compile_definitions(live_capture_mcm_tests PRIVATE ${_capture_paths})
+live_path_definitions(live_capture_mcm_tests PRIVATE ${_capture_paths})
 add_dependencies(live_capture_mcm_tests live_plugin_capture live_plugin_playback
                  live_test_plugin_fake_devices)
 
@@ -34,11 +34,11 @@ add_dependencies(live_capture_mcm_tests live_plugin_capture live_plugin_playback
 # at run time allocates through it too).
 live_add_test(live_capture_no_allocation_test test_capture_no_allocation.cpp)
 set_target_properties(live_capture_no_allocation_test PROPERTIES ENABLE_EXPORTS ON)
-target_compile_definitions(live_capture_no_allocation_test PRIVATE ${_capture_paths})
+live_path_definitions(live_capture_no_allocation_test PRIVATE ${_capture_paths})
 add_dependencies(live_capture_no_allocation_test live_plugin_capture)
 
 live_add_test(live_capture_cli_tests test_capture_cli.cpp)
 target_include_directories(live_capture_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_link_libraries(live_capture_cli_tests PRIVATE util live_io)
-target_compile_definitions(live_capture_cli_tests PRIVATE ${_capture_paths})
+live_path_definitions(live_capture_cli_tests PRIVATE ${_capture_paths})
 add_dependencies(live_capture_cli_tests live_plugin_capture live_test_plugin_fake_devices)

@@ -7,6 +7,6 @@ find_program(LIVE_NODE NAMES node nodejs DOC "Node.js, to run the Khronos glTF V
 live_add_test(test_gltf_export test_gltf_export.cpp)
 target_link_libraries(test_gltf_export PRIVATE
   live_io_gltf_export live_io_gltf_import TinyGLTF::TinyGLTF)
-target_compile_definitions(test_gltf_export PRIVATE
-  LIVE_NODE="${LIVE_NODE}"
-  LIVE_GLTF_VALIDATOR_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/gltf-validator/validate.mjs")
+live_path_definitions(test_gltf_export PRIVATE
+  LIVE_NODE "${LIVE_NODE}"
+  LIVE_GLTF_VALIDATOR_SCRIPT "${PROJECT_SOURCE_DIR}/tests/tools/gltf-validator/validate.mjs")
