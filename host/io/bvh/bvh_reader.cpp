@@ -501,6 +501,231 @@ std::string format_number(double value, int precision) {
   return buffer;
 }
 
+// Where a joint's values sit on a frame line: its rotation channels in their listed order (the
+// axes not listed after them, at zero: R = R_first * R_second * R_third is the Euler order they
+// spell) and its position channels per axis.
+struct JointChannels {
+  EulerOrder order = EulerOrder::XYZ;
+  int rotation_axes[3] = {0, 0, 0};
+  int rotation_slots[3] = {0, 0, 0};
+  int rotations = 0;
+  int position_slots[3] = {-1, -1, -1};
+
+  bool has_position() const {
+    return position_slots[0] >= 0 || position_slots[1] >= 0 || position_slots[2] >= 0;
+  }
+};
+
+JointChannels channels_of(const BvhJoint& joint) {
+  JointChannels listed;
+  for (size_t c = 0; c < joint.channels.size(); ++c) {
+    const int channel = static_cast<int>(joint.channels[c]);
+    const int slot = static_cast<int>(joint.first_value + c);
+    if (channel >= 3) {
+      listed.rotation_axes[listed.rotations] = channel - 3;
+      listed.rotation_slots[listed.rotations] = slot;
+      ++listed.rotations;
+    } else {
+      listed.position_slots[channel] = slot;
+    }
+  }
+  if (listed.rotations > 0) {
+    int order_axes[3];
+    int count = 0;
+    for (int r = 0; r < listed.rotations; ++r)
+      order_axes[count++] = listed.rotation_axes[r];
+    for (int axis = 0; axis < 3; ++axis)
+      if (std::find(order_axes, order_axes + count, axis) == order_axes + count)
+        order_axes[count++] = axis;
+    const char name[4] = {char('X' + order_axes[0]), char('X' + order_axes[1]),
+                          char('X' + order_axes[2]), 0};
+    sdk::parse_euler_order(name, listed.order);
+  }
+  return listed;
+}
+
+// The joint's rotation on a frame line (identity without rotation channels).
+live_quat joint_rotation(const JointChannels& listed, const float* line) {
+  if (listed.rotations == 0) return kIdentityQuat;
+  glm::dvec3 radians(0.0);
+  for (int r = 0; r < listed.rotations; ++r)
+    radians[listed.rotation_axes[r]] = line[listed.rotation_slots[r]] * sdk::kDegreesToRadians;
+  return euler_to_quat(radians, listed.order);
+}
+
+// The joint's translation from its parent on a frame line, file units: the OFFSET, with the
+// position channels added to it or in its place; axes without a channel keep the OFFSET's.
+glm::dvec3 joint_translation(const BvhJoint& joint, const JointChannels& listed, const float* line,
+                             bool add_to_offset) {
+  glm::dvec3 v = joint.offset;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int slot = listed.position_slots[axis];
+    if (slot >= 0) v[axis] = add_to_offset ? v[axis] + line[slot] : double(line[slot]);
+  }
+  return v;
+}
+
+// How position channels are read: per joint, added to its OFFSET or in its place.
+struct PositionReading {
+  bool add_root = false;    // the root's
+  bool add_joints = false;  // every other joint's
+  bool add(size_t joint) const { return joint == 0 ? add_root : add_joints; }
+};
+
+// The axis the figure stands along: the one its rest skeleton hangs furthest down from the root
+// along (the legs), Y or Z (MakeHuman and Animated Drawings write Z-up files).
+int up_axis(const BvhFile& file) {
+  std::vector<glm::dvec3> world(file.joints.size());
+  glm::dvec3 low(0.0);
+  for (size_t j = 0; j < file.joints.size(); ++j) {
+    const BvhJoint& joint = file.joints[j];
+    world[j] = joint.parent < 0 ? glm::dvec3(0.0) : world[joint.parent] + joint.offset;
+    low = glm::min(low, world[j]);
+  }
+  for (const BvhEndSite& site : file.end_sites)
+    low = glm::min(low, world[site.joint] + site.offset);
+  return low.z < low.y ? 2 : 1;
+}
+
+// Per frame, the height along `up` (file units) of the lowest joint or End Site, with the root's
+// channels read either way and the other joints' as `joints_added` says.
+struct LowestPoints {
+  std::vector<double> root_replaced, root_added;
+};
+
+LowestPoints lowest_points(const BvhFile& file, const std::vector<JointChannels>& channels,
+                           bool joints_added, int up) {
+  const size_t joint_count = file.joints.size();
+  std::vector<glm::dquat> rotations(joint_count);
+  std::vector<glm::dvec3> positions(joint_count);  // with the root at the origin
+  LowestPoints lowest;
+  lowest.root_replaced.reserve(file.frame_count);
+  lowest.root_added.reserve(file.frame_count);
+  for (uint32_t f = 0; f < file.frame_count; ++f) {
+    const float* line = file.values.data() + size_t{f} * file.channel_count;
+    double low = std::numeric_limits<double>::max();
+    for (size_t j = 0; j < joint_count; ++j) {
+      const BvhJoint& joint = file.joints[j];
+      const live_quat q = joint_rotation(channels[j], line);
+      const glm::dquat local(q.w, q.x, q.y, q.z);
+      if (joint.parent < 0) {
+        rotations[j] = local;
+        positions[j] = glm::dvec3(0.0);
+      } else {
+        const glm::dquat& parent = rotations[joint.parent];
+        positions[j] = positions[joint.parent] +
+                       parent * joint_translation(joint, channels[j], line, joints_added);
+        rotations[j] = parent * local;
+      }
+      low = std::min(low, positions[j][up]);
+    }
+    for (const BvhEndSite& site : file.end_sites)
+      low = std::min(low, positions[site.joint][up] + (rotations[site.joint] * site.offset)[up]);
+    // The two readings of the root move the whole figure by its OFFSET, or not.
+    lowest.root_replaced.push_back(low +
+                                   joint_translation(file.joints[0], channels[0], line, false)[up]);
+    lowest.root_added.push_back(low +
+                                joint_translation(file.joints[0], channels[0], line, true)[up]);
+  }
+  return lowest;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// Whether the position values of the joints `joints_from` on look like changes from their
+// OFFSETs (small numbers) rather than whole translations (numbers near the offsets).
+bool values_nearer_zero_than_offsets(const BvhFile& file, size_t joints_from) {
+  double as_change = 0.0, as_translation = 0.0;
+  for (size_t j = joints_from; j < file.joints.size(); ++j) {
+    const BvhJoint& joint = file.joints[j];
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const int axis = static_cast<int>(joint.channels[c]);
+      if (axis >= 3) continue;
+      for (uint32_t f = 0; f < file.frame_count; ++f) {
+        const double v = file.values[size_t{f} * file.channel_count + joint.first_value + c];
+        as_change += v * v;
+        as_translation += (v - joint.offset[axis]) * (v - joint.offset[axis]);
+      }
+    }
+  }
+  return as_change < as_translation;
+}
+
+// The two readings of a joint's position channels differ only where one meets a non-zero OFFSET.
+bool readings_differ(const BvhJoint& joint, const JointChannels& channels) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (channels.position_slots[axis] >= 0 && joint.offset[axis] != 0.0) return true;
+  return false;
+}
+
+// BvhJointPositions::automatic. Writers disagree on what position channels mean and no header
+// says which: ACCAD's root OFFSET is a place in the capture volume and its channels whole
+// positions; MakeHuman's are changes from the OFFSETs. A joint below the root barely moves from
+// its OFFSET, so the size of its values tells (near zero: changes). The root travels, and there a
+// person shows the answer by standing on the ground: the reading whose lowest joint or End Site
+// lies nearer zero along the up axis (the median over the take's frames, so that a jump or a fall
+// does not decide) is the one the file was written for; when both lie as near (within 1 cm), the
+// size of the values decides. Says what was read how, and why.
+PositionReading choose_reading(const BvhFile& file, const std::vector<JointChannels>& channels,
+                               double scale, const std::string& source,
+                               std::vector<std::string>& warnings) {
+  PositionReading reading;
+  bool joints_differ = false;
+  for (size_t j = 1; j < file.joints.size(); ++j)
+    joints_differ = joints_differ || readings_differ(file.joints[j], channels[j]);
+  if (joints_differ) {
+    reading.add_joints = values_nearer_zero_than_offsets(file, 1);
+    warnings.push_back(
+        source + ": the position channels of the joints below the root read " +
+        (reading.add_joints
+             ? "as changes added to their OFFSETs: their values lie nearer zero than the "
+               "offsets, as MakeHuman writes them"
+             : "as whole translations, in place of their OFFSETs: their values lie nearer the "
+               "offsets than zero") +
+        "; give BvhJointPositions to choose");
+  }
+  if (file.joints.empty() || !readings_differ(file.joints[0], channels[0])) return reading;
+
+  constexpr double kSameGroundMetres = 0.01;
+  const int up = up_axis(file);
+  const LowestPoints lowest = lowest_points(file, channels, reading.add_joints, up);
+  const double replaced = median(lowest.root_replaced) * scale;
+  const double added = median(lowest.root_added) * scale;
+  const std::string ground = up == 1 ? "y = 0" : "z = 0 (the skeleton stands along Z)";
+  std::string why;
+  if (std::fabs(std::fabs(replaced) - std::fabs(added)) < kSameGroundMetres) {
+    reading.add_root = file.frame_count > 0 && values_nearer_zero_than_offsets(file, 0);
+    why = "both readings stand as near the ground, " + ground +
+          " (the lowest joint or End Site at a median of " +
+          format_number(reading.add_root ? added : replaced, 3) + " m over the take, against " +
+          format_number(reading.add_root ? replaced : added, 3) +
+          " m), and the values lie nearer " +
+          (reading.add_root ? "zero than the OFFSET" : "the OFFSET than zero");
+  } else {
+    reading.add_root = std::fabs(added) < std::fabs(replaced);
+    why = "so read, the lowest joint or End Site lies nearest the ground, " + ground +
+          ", at a median of " + format_number(reading.add_root ? added : replaced, 3) +
+          " m over the take, against " + format_number(reading.add_root ? replaced : added, 3) +
+          " m read the other way";
+  }
+  if (reading.add_root)
+    warnings.push_back(
+        source + ": the root's position channels read as changes added to its OFFSET: " + why +
+        "; give BvhJointPositions::replace_offset to read them as whole "
+        "translations");
+  else
+    warnings.push_back(source +
+                       ": the root's position channels read as its whole position, in place of "
+                       "its OFFSET: " +
+                       why + "; give BvhJointPositions::add_to_offset to add them to the OFFSET");
+  return reading;
+}
+
 Result<ImportedModel> convert(BvhFile file, const std::string& source,
                               const BvhReadOptions& options) {
   ImportedModel model;
@@ -558,64 +783,20 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source,
   for (uint32_t f = 0; f < frames; ++f)
     times[f] = static_cast<float>(f * file.frame_time);
 
-  bool add_positions = options.joint_positions == BvhJointPositions::add_to_offset;
-  if (options.joint_positions == BvhJointPositions::automatic) {
-    // Which reading explains the values better: changes from the offsets (small numbers) or whole
-    // translations (numbers near the offsets).
-    double as_change = 0.0, as_translation = 0.0;
-    for (size_t j = 0; j < joint_count; ++j) {
-      const BvhJoint& joint = file.joints[j];
-      for (size_t c = 0; c < joint.channels.size(); ++c) {
-        const int axis = static_cast<int>(joint.channels[c]);
-        if (axis >= 3) continue;
-        for (uint32_t f = 0; f < frames; ++f) {
-          const double v = file.values[size_t{f} * file.channel_count + joint.first_value + c];
-          as_change += v * v;
-          as_translation += (v - joint.offset[axis]) * (v - joint.offset[axis]);
-        }
-      }
-    }
-    add_positions = as_change < as_translation;
-    if (add_positions)
-      model.warnings.push_back(
-          source +
-          ": position channels read as changes added to the joints' OFFSETs (their "
-          "values lie nearer zero than the offsets, as MakeHuman writes them); give "
-          "BvhJointPositions::replace_offset to read them as whole translations");
-  }
+  std::vector<JointChannels> channels;
+  channels.reserve(joint_count);
+  for (const BvhJoint& joint : file.joints)
+    channels.push_back(channels_of(joint));
+  PositionReading reading;
+  reading.add_root = reading.add_joints =
+      options.joint_positions == BvhJointPositions::add_to_offset;
+  if (options.joint_positions == BvhJointPositions::automatic)
+    reading = choose_reading(file, channels, scale, source, model.warnings);
 
   for (size_t j = 0; j < joint_count; ++j) {
     const BvhJoint& joint = file.joints[j];
-    const bool add_to_offset = add_positions;
-    // The rotation channels in their listed order, the axes not listed after them at zero: the
-    // product R = R_first * R_second * R_third is the Euler order they spell.
-    int rotation_axes[3];
-    int rotation_slots[3];  // where each listed rotation's value sits on the line
-    int rotations = 0;
-    int position_slots[3] = {-1, -1, -1};
-    for (size_t c = 0; c < joint.channels.size(); ++c) {
-      const int channel = static_cast<int>(joint.channels[c]);
-      if (channel >= 3) {
-        rotation_axes[rotations] = channel - 3;
-        rotation_slots[rotations] = static_cast<int>(joint.first_value + c);
-        ++rotations;
-      } else {
-        position_slots[channel] = static_cast<int>(joint.first_value + c);
-      }
-    }
-    if (rotations > 0) {
-      int order_axes[3];
-      int listed = 0;
-      for (int r = 0; r < rotations; ++r)
-        order_axes[listed++] = rotation_axes[r];
-      for (int axis = 0; axis < 3; ++axis)
-        if (std::find(order_axes, order_axes + listed, axis) == order_axes + listed)
-          order_axes[listed++] = axis;
-      char name[4] = {char('X' + order_axes[0]), char('X' + order_axes[1]),
-                      char('X' + order_axes[2]), 0};
-      EulerOrder order = EulerOrder::XYZ;
-      sdk::parse_euler_order(name, order);
-
+    const JointChannels& listed = channels[j];
+    if (listed.rotations > 0) {
       Track track;
       track.bone = static_cast<uint32_t>(j);
       track.target = TrackTarget::rotation;
@@ -624,11 +805,7 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source,
       track.values.resize(size_t{frames} * 4);
       live_quat previous = kIdentityQuat;
       for (uint32_t f = 0; f < frames; ++f) {
-        const float* line = file.values.data() + size_t{f} * file.channel_count;
-        glm::dvec3 radians(0.0);
-        for (int r = 0; r < rotations; ++r)
-          radians[rotation_axes[r]] = line[rotation_slots[r]] * sdk::kDegreesToRadians;
-        live_quat q = euler_to_quat(radians, order);
+        live_quat q = joint_rotation(listed, file.values.data() + size_t{f} * file.channel_count);
         // Neighbouring keys in one hemisphere, so that nothing downstream (a plain lerp, a
         // tangent) meets a sign flip that is no motion.
         if (f > 0 && dot(previous, q) < 0.0f) q = live_quat{-q.x, -q.y, -q.z, -q.w};
@@ -641,7 +818,7 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source,
       }
       clip.tracks.push_back(std::move(track));
     }
-    if (position_slots[0] >= 0 || position_slots[1] >= 0 || position_slots[2] >= 0) {
+    if (listed.has_position()) {
       Track track;
       track.bone = static_cast<uint32_t>(j);
       track.target = TrackTarget::translation;
@@ -649,14 +826,10 @@ Result<ImportedModel> convert(BvhFile file, const std::string& source,
       track.times = times;
       track.values.resize(size_t{frames} * 3);
       for (uint32_t f = 0; f < frames; ++f) {
-        const float* line = file.values.data() + size_t{f} * file.channel_count;
-        // Axes without a channel keep the OFFSET's coordinate.
-        for (int axis = 0; axis < 3; ++axis) {
-          double v = joint.offset[axis];
-          if (position_slots[axis] >= 0)
-            v = add_to_offset ? v + line[position_slots[axis]] : double(line[position_slots[axis]]);
-          track.values[size_t{f} * 3 + axis] = static_cast<float>(v * scale);
-        }
+        const glm::dvec3 v = joint_translation(
+            joint, listed, file.values.data() + size_t{f} * file.channel_count, reading.add(j));
+        for (int axis = 0; axis < 3; ++axis)
+          track.values[size_t{f} * 3 + axis] = static_cast<float>(v[axis] * scale);
       }
       clip.tracks.push_back(std::move(track));
     }

@@ -66,10 +66,14 @@ Result<BvhFile> parse_bvh(std::string_view text, const std::string& source);
 double guess_bvh_scale(const BvhFile& file, double* extent = nullptr);
 
 // What position channels mean. Most writers give the joint's whole local translation (it
-// replaces the OFFSET; for the root, its place in the world); MakeHuman writes changes from the
-// OFFSET, zero at rest.
+// replaces the OFFSET; for the root, its place in the world: ACCAD's root OFFSET is only where
+// the capture began); MakeHuman writes changes from the OFFSET, zero at rest.
 enum class BvhJointPositions : uint8_t {
-  automatic,       // add_to_offset when the file's values lie nearer zero than its offsets
+  // The joints below the root by the size of their values (near zero: added to the OFFSET); the
+  // root by the ground: the reading whose lowest joint or End Site lies nearer zero along the up
+  // axis (Y, or Z when the rest skeleton hangs along -Z), the median over the take; the values'
+  // size when both stand as near. The warnings say which reading was taken and why.
+  automatic,
   replace_offset,  // the values are the translation
   add_to_offset,   // the translation is OFFSET + values
 };
@@ -78,7 +82,7 @@ struct BvhReadOptions {
   // Metres per file unit. Unset: guessed from the skeleton's size (BVH files are most often in
   // centimetres); the guess is reported in the model's warnings.
   std::optional<float> scale;
-  // One choice for the whole file; `automatic` says in the warnings when it adds.
+  // `automatic` decides the root apart from the other joints; the other two choose for every joint.
   BvhJointPositions joint_positions = BvhJointPositions::automatic;
 };
 
