@@ -1,7 +1,7 @@
 // The host extensions that tell about the scene and its tasks: live.host.scene/1 (where
 // characters stand and face, and clip summaries, for decision scripts that plan with them) and
 // live.host.task-status/1 (a generator's word on one of its tasks, for the timeline) and
-// live.host.underlying-pose/1 (the blend of the other tasks under a task's bones).
+// live.host.underlying-pose/2 (this frame's blend of the other tasks under a task).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -161,7 +161,8 @@ std::pair<Scheduler*, uint32_t> Session::find_task(const char* task_id) const {
 }
 
 const live_host_underlying_pose* Session::underlying_pose_extension() {
-  static const live_host_underlying_pose extension = {&host_track_underlying, &host_get_underlying};
+  static const live_host_underlying_pose extension = {&host_track_underlying, &host_get_underlying,
+                                                      &host_get_underlying_pose};
   return &extension;
 }
 
@@ -186,6 +187,14 @@ live_status Session::host_get_underlying(const live_host* host, const char* task
   }
   if (root_translation != nullptr) *root_translation = to_live(root);
   return LIVE_OK;
+}
+
+live_status Session::host_get_underlying_pose(const live_host* host, const char* task_id,
+                                              live_pose_snapshot* out) {
+  if (host == nullptr || task_id == nullptr || out == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  const auto [scheduler, task] = self(host).find_task(task_id);
+  if (scheduler == nullptr) return LIVE_ERROR_NOT_FOUND;
+  return scheduler->underlying_snapshot(task, *out) ? LIVE_OK : LIVE_ERROR_NOT_FOUND;
 }
 
 const std::string* Session::task_status(const std::string& task_id) const {

@@ -234,54 +234,69 @@ void Scheduler::update_states(uint64_t frame, double time, double dt) {
   }
 }
 
+void Scheduler::evaluate_task(uint32_t task, const Pose& previous, uint64_t frame, double time,
+                              double dt) {
+  Slot& slot = tasks_[task];
+  // The view starts as the current pose of the task's bones: what a generator leaves alone
+  // stays where it is; unless it declared that it writes every rotation
+  // (live.mcm.full-pose/1), when the copy would be overwritten. Bones ascend without repeats
+  // (add_task()), so when the last is as far from the first as their count allows they are
+  // consecutive (a whole body, a limb): the copy is then one block.
+  const size_t count = slot.bones.size();
+  live_quat* buffer = settings_.step_buffers->task_rotations.data() + slot.buffer_offset;
+  if (!slot.writes_every_rotation) {
+    if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
+      std::memcpy(buffer, previous.local_rotations.data() + slot.bones[0],
+                  count * sizeof(live_quat));
+    } else {
+      for (size_t k = 0; k < count; ++k)
+        buffer[k] = previous.local_rotations[slot.bones[k]];
+    }
+  }
+  slot.root = previous.root_translation;
+  live_vec3 root = to_live(slot.root);
+  live_pose_view view{static_cast<uint32_t>(slot.bones.size()), slot.bones.data(), buffer,
+                      slot.drives_root ? &root : nullptr};
+  const live_eval_context ctx = context(slot, frame, time, dt);
+  live_error error{};
+  if (slot.mcm->evaluate(slot.mcm, slot.task_data, &ctx, &view, &error) != LIVE_OK) {
+    fail_task(task, error, "evaluate", frame, time);
+    return;
+  }
+  // The host never passes on what it cannot blend: a NaN or a zero quaternion ends the task.
+  bool valid = std::isfinite(root.x) && std::isfinite(root.y) && std::isfinite(root.z);
+  if (const size_t k = valid ? normalize_rotations({buffer, count}) : count; k < count) {
+    std::snprintf(error.message, sizeof error.message,
+                  "the generator wrote a non-finite or zero rotation for bone '%s'",
+                  settings_.skeleton->bone_name(slot.bones[k]).c_str());
+    valid = false;
+  }
+  if (!valid) {
+    if (error.message[0] == '\0') {
+      std::snprintf(error.message, sizeof error.message,
+                    "the generator wrote a non-finite root translation");
+    }
+    fail_task(task, error, "evaluate", frame, time);
+    return;
+  }
+  slot.root = to_glm(root);
+}
+
 void Scheduler::evaluate_tasks(uint64_t frame, double time, double dt) {
   const Pose& previous = pose();
   for (uint32_t i = 0; i < tasks_.size(); ++i) {
-    Slot& slot = tasks_[i];
-    if (!frames_[i].active || !drives_[i]) continue;
-    // The view starts as the current pose of the task's bones: what a generator leaves alone
-    // stays where it is; unless it declared that it writes every rotation
-    // (live.mcm.full-pose/1), when the copy would be overwritten. Bones ascend without repeats
-    // (add_task()), so when the last is as far from the first as their count allows they are
-    // consecutive (a whole body, a limb): the copy is then one block.
-    const size_t count = slot.bones.size();
-    live_quat* buffer = settings_.step_buffers->task_rotations.data() + slot.buffer_offset;
-    if (!slot.writes_every_rotation) {
-      if (count > 0 && slot.bones[count - 1] - slot.bones[0] == count - 1) {
-        std::memcpy(buffer, previous.local_rotations.data() + slot.bones[0],
-                    count * sizeof(live_quat));
-      } else {
-        for (size_t k = 0; k < count; ++k)
-          buffer[k] = previous.local_rotations[slot.bones[k]];
-      }
-    }
-    slot.root = previous.root_translation;
-    live_vec3 root = to_live(slot.root);
-    live_pose_view view{static_cast<uint32_t>(slot.bones.size()), slot.bones.data(), buffer,
-                        slot.drives_root ? &root : nullptr};
-    const live_eval_context ctx = context(slot, frame, time, dt);
-    live_error error{};
-    if (slot.mcm->evaluate(slot.mcm, slot.task_data, &ctx, &view, &error) != LIVE_OK) {
-      fail_task(i, error, "evaluate", frame, time);
-      continue;
-    }
-    // The host never passes on what it cannot blend: a NaN or a zero quaternion ends the task.
-    bool valid = std::isfinite(root.x) && std::isfinite(root.y) && std::isfinite(root.z);
-    if (const size_t k = valid ? normalize_rotations({buffer, count}) : count; k < count) {
-      std::snprintf(error.message, sizeof error.message,
-                    "the generator wrote a non-finite or zero rotation for bone '%s'",
-                    settings_.skeleton->bone_name(slot.bones[k]).c_str());
-      valid = false;
-    }
-    if (!valid) {
-      if (error.message[0] == '\0') {
-        std::snprintf(error.message, sizeof error.message,
-                      "the generator wrote a non-finite root translation");
-      }
-      fail_task(i, error, "evaluate", frame, time);
-      continue;
-    }
-    slot.root = to_glm(root);
+    if (!frames_[i].active || !drives_[i] || tasks_[i].tracking_rank != kNotTracking) continue;
+    evaluate_task(i, previous, frame, time, dt);
+  }
+  // The tracking tasks see this frame's outputs of the tasks above and of the tracking tasks
+  // before them (live.host.underlying-pose/2). By index: a generator may ask to track during
+  // its evaluate(), which changes the order only from the next step on.
+  const size_t trackers = tracking_order_.size();
+  for (size_t rank = 0; rank < trackers; ++rank) {
+    const uint32_t t = tracking_order_[rank];
+    if (!frames_[t].active || !drives_[t]) continue;
+    blend_without(t, previous);
+    evaluate_task(t, previous, frame, time, dt);
   }
 }
 
@@ -292,13 +307,15 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
   last_frame_ = frame;
   last_time_ = time;
   update_states(frame, time, dt);
+  // A task that started tracking (at its start, just now, or during the last evaluation).
+  if (tracking_order_dirty_) order_tracking_tasks();
 
   resolve(frames_, floor_levels_, drives_);
 
   // A task whose output a tracking task blends under its own bones is working, not waiting:
   // it is evaluated, and stays in RUN, even where that task hides it on every bone.
-  for (uint32_t t = 0; tracking_count_ > 0 && t < tasks_.size(); ++t) {
-    if (!tasks_[t].tracks_underlying || !frames_[t].active) continue;
+  for (const uint32_t t : tracking_order_) {
+    if (!frames_[t].active) continue;
     resolve_without(t);
     for (uint32_t i = 0; i < tasks_.size(); ++i)
       drives_[i] |= underlying_drives_[i];
@@ -326,17 +343,15 @@ void Scheduler::step(uint64_t frame, double time, double dt) {
     }
   }
 
-  evaluate_tasks(frame, time, dt);
-
   Pose& out = poses_[1 - current_];
   const Pose& previous = poses_[current_];
+  // Before the tracking tasks' blends too: a root no task drives keeps its last pose.
   if (!fallback_rotations_.empty()) fallback_rotations_[0] = previous.local_rotations[0];
+
+  evaluate_tasks(frame, time, dt);
+
   out.root_translation = previous.root_translation;
   blend(frames_, floor_levels_, out.local_rotations, out.root_translation);
-
-  for (uint32_t t = 0; tracking_count_ > 0 && t < tasks_.size(); ++t) {
-    if (tasks_[t].tracks_underlying && frames_[t].active) blend_without(t, previous);
-  }
 
   forward_kinematics(out);
 
@@ -385,15 +400,30 @@ bool Scheduler::track_underlying(uint32_t task) {
   Slot& slot = tasks_[task];
   if (slot.tracks_underlying) return true;
   slot.tracks_underlying = true;
-  slot.underlying_ready = false;
-  slot.underlying.assign(slot.bones.size(), kIdentityQuat);
+  slot.underlying = std::make_unique<Slot::Underlying>();
+  slot.underlying->pose.resize(settings_.skeleton->bone_count());
   ++tracking_count_;
+  // The order is rebuilt before the next evaluation (this one may be under way).
+  tracking_order_.reserve(tracking_count_);
+  tracking_order_dirty_ = true;
   const uint32_t bones = settings_.skeleton->bone_count();
   underlying_frames_.resize(frames_.size());
   underlying_drives_.resize(frames_.size());
   underlying_floor_.resize(bones);
-  underlying_rotations_.resize(bones);
   return true;
+}
+
+void Scheduler::order_tracking_tasks() {
+  tracking_order_.clear();
+  for (uint32_t t = 0; t < tasks_.size(); ++t)
+    if (tasks_[t].tracks_underlying) tracking_order_.push_back(t);
+  // Ascending priority; within one, the order the tasks were added (stable).
+  std::stable_sort(tracking_order_.begin(), tracking_order_.end(), [&](uint32_t a, uint32_t b) {
+    return frames_[a].priority < frames_[b].priority;
+  });
+  for (uint32_t rank = 0; rank < tracking_order_.size(); ++rank)
+    tasks_[tracking_order_[rank]].tracking_rank = rank;
+  tracking_order_dirty_ = false;
 }
 
 bool Scheduler::underlying_pose(uint32_t task, std::span<live_quat> rotations,
@@ -401,21 +431,26 @@ bool Scheduler::underlying_pose(uint32_t task, std::span<live_quat> rotations,
   if (task >= tasks_.size()) return false;
   const Slot& slot = tasks_[task];
   if (!slot.tracks_underlying || rotations.size() != slot.bones.size()) return false;
-  if (slot.underlying_ready) {
-    std::copy(slot.underlying.begin(), slot.underlying.end(), rotations.begin());
-    if (root_translation != nullptr) *root_translation = slot.underlying_root;
-    return true;
-  }
-  const Pose& previous = pose();
+  const Pose& under = slot.underlying->ready ? slot.underlying->pose : pose();
   for (size_t k = 0; k < slot.bones.size(); ++k)
-    rotations[k] = previous.local_rotations[slot.bones[k]];
-  if (root_translation != nullptr) *root_translation = previous.root_translation;
+    rotations[k] = under.local_rotations[slot.bones[k]];
+  if (root_translation != nullptr) *root_translation = under.root_translation;
+  return true;
+}
+
+bool Scheduler::underlying_snapshot(uint32_t task, live_pose_snapshot& out) const {
+  if (task >= tasks_.size() || !tasks_[task].tracks_underlying) return false;
+  const Slot& slot = tasks_[task];
+  out = (slot.underlying->ready ? slot.underlying->pose : pose()).snapshot();
   return true;
 }
 
 void Scheduler::resolve_without(uint32_t task) {
   std::copy(frames_.begin(), frames_.end(), underlying_frames_.begin());
   underlying_frames_[task].active = false;
+  // The tracking tasks evaluated after it have no output yet this frame.
+  for (size_t rank = tasks_[task].tracking_rank + 1; rank < tracking_order_.size(); ++rank)
+    underlying_frames_[tracking_order_[rank]].active = false;
   resolve(underlying_frames_, underlying_floor_, underlying_drives_);
 }
 
@@ -446,15 +481,14 @@ void Scheduler::blend(std::span<const TaskFrame> frames, std::span<const int8_t>
 }
 
 void Scheduler::blend_without(uint32_t task, const Pose& previous) {
-  // Again after the generators ran: one may have failed, which leaves it inactive in frames_.
+  // Again now that the tasks before it ran: one may have failed, which leaves it inactive.
   resolve_without(task);
-  glm::vec3 root = previous.root_translation;
-  blend(underlying_frames_, underlying_floor_, underlying_rotations_, root);
-  Slot& slot = tasks_[task];
-  for (size_t k = 0; k < slot.bones.size(); ++k)
-    slot.underlying[k] = underlying_rotations_[slot.bones[k]];
-  slot.underlying_root = root;
-  slot.underlying_ready = true;
+  Slot::Underlying& under = *tasks_[task].underlying;
+  under.pose.root_translation = previous.root_translation;
+  blend(underlying_frames_, underlying_floor_, under.pose.local_rotations,
+        under.pose.root_translation);
+  forward_kinematics(under.pose);
+  under.ready = true;
 }
 
 void Scheduler::bone_winners(uint32_t bone, std::vector<uint32_t>& out) const {

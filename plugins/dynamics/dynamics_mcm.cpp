@@ -11,10 +11,12 @@
 // from the body's motion lag one frame.
 //
 // `target: animated` follows the motion under the task: with the host extension
-// live.host.underlying-pose/1 (sdk/include/live/underlying.h), the task asks at its start for the
-// blend of every other task on its bones, and each frame its muscles pull towards that blend (the
-// previous frame's). A host without the extension gives the pose the bones had when the task took
-// them, held.
+// live.host.underlying-pose/2 (sdk/include/live/underlying.h), the task asks at its start for the
+// blend of the other tasks under it, and each frame its muscles pull towards that blend (this
+// frame's for the task whose evaluate() steps the world; a second dynamics task of the character
+// has its last, the previous frame's, since the host blends it just before that task's own
+// evaluate()). A host without the extension gives the pose the bones had when the task took them,
+// held.
 #include <live/underlying.h>
 #include <live/cpp/plugin.hpp>
 #include <live/cpp/skeleton.hpp>
@@ -121,7 +123,7 @@ class DynamicsTask final : public live::sdk::Task {
   void resume(const live_eval_context& context) override;
 
   const TaskSetup& setup() const { return setup_; }
-  // Whether the host blends the other tasks under this one (live.host.underlying-pose/1), and
+  // Whether the host blends the other tasks under this one (live.host.underlying-pose/2), and
   // where their pose of the task's bones is read each frame (one per bone, sized at the start).
   bool tracking() const { return tracking_; }
   void set_tracking(bool tracking) { tracking_ = tracking; }
@@ -215,8 +217,9 @@ class DynamicsMcm final : public live::sdk::Mcm {
     return started;
   }
 
-  // The targets of a tracking task's bones: the pose the other tasks give them (the previous
-  // frame's blend). Keeps the last targets when the host has none to give.
+  // The targets of a tracking task's bones: the pose the other tasks give them (their last blend
+  // for this task: this frame's while it is evaluated). Keeps the last targets when the host has
+  // none to give.
   void follow_underlying(DynamicsTask& task) {
     if (!task.tracking()) return;
     const live_host_underlying_pose* underlying = underlying_extension();

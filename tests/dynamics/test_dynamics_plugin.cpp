@@ -150,7 +150,7 @@ TEST_F(DynamicsSession, TheSameRunGivesTheSameBits) {
         << "frame " << f;
 }
 
-// `target: animated` follows the motion under the task (live.host.underlying-pose/1): the walk
+// `target: animated` follows the motion under the task (live.host.underlying-pose/2): the walk
 // clip keys the right arm at medium priority (the arm hanging and swinging 18 degrees either way,
 // the elbow folding between 12 and 28 degrees, once every 1.1 s) and a stiff dynamics task holds
 // the same bones at high priority, so what is drawn is the dynamic arm, pulled towards the keys
@@ -196,12 +196,13 @@ TEST_F(DynamicsSession, AnAnimatedTargetFollowsTheKeyframedMotionUnderTheTask) {
   }
   const double degree = 3.14159265358979323846 / 180.0;
   ASSERT_GT(keyed_swing, 25.0 * degree) << "the keys swing the arm (36 degrees end to end)";
-  // Following: the target is the previous frame's keys (the arm turns at most 18 deg x 2 pi /
-  // 1.1 s = 103 deg/s, 3.4 degrees a frame behind), and the shoulder's spring (capped at
-  // 105 N m/rad at 240 Hz) on the arm (some 0.3 kg m^2 about the shoulder: omega_n = 19 rad/s,
-  // damping ratio 0.4) lags the 0.9 Hz swing (0.3 of omega_n) by about 0.25 rad of phase, at most
-  // 4.5 degrees of the 18: within 8 degrees in all (3.7 measured).
-  EXPECT_LT(farthest, 8.0 * degree)
+  // Following: the target is this frame's keys (live.host.underlying-pose/2 blends them just
+  // before the dynamics task's evaluate(); with /1 it was the previous frame's, 3.4 degrees
+  // behind at the arm's 103 deg/s, and 3.7 degrees were measured in all), and the shoulder's
+  // spring (capped at 105 N m/rad at 240 Hz) on the arm (some 0.3 kg m^2 about the shoulder:
+  // omega_n = 19 rad/s, damping ratio 0.4) lags the 0.9 Hz swing (0.3 of omega_n) by about
+  // 0.25 rad of phase, at most 4.5 degrees of the 18: within 6 degrees (2.5 measured).
+  EXPECT_LT(farthest, 6.0 * degree)
       << "the dynamic arm strays " << farthest / degree << " degrees from the keys";
   // ... and moving as the keys do: not a pose taken once and held.
   EXPECT_GT(swing, 0.8 * keyed_swing) << "the dynamic arm swings " << swing / degree

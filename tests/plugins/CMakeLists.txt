@@ -84,6 +84,9 @@ live_add_test_plugin(crash_in_evaluate SOURCES ${_libs}/crash_in_evaluate.cpp)
 live_add_test_plugin(nan_in_evaluate SOURCES ${_libs}/nan_in_evaluate.cpp)
 live_add_test_plugin(false_full_pose SOURCES ${_libs}/false_full_pose.cpp)
 live_add_test_plugin(hang_in_start SOURCES ${_libs}/hang_in_start.cpp)
+# A sound plugin that tracks its underlying pose (live.host.underlying-pose/2): the scheduler's
+# tests see through it what a tracking task sees inside its evaluate().
+live_add_test_plugin(follow_underlying SOURCES ${_libs}/follow_underlying.cpp)
 
 live_add_test(live_plugin_tests
   test_run_process.cpp

@@ -63,6 +63,7 @@ inline const std::vector<SoundPlugin>& sound_plugins() {
       {"crash_in_evaluate", "org.live.test.crash-in-evaluate", "crash_in_evaluate"},
       {"duplicate_mcm_id", "org.live.test.duplicate-mcm-id", "pose"},
       {"duplicate_plugin_id", "org.live.pose", "duplicate_plugin_id"},
+      {"follow_underlying", "org.live.test.follow-underlying", "follow_underlying"},
       {"good_c", "org.live.test.good-c", "good_c"},
       {"hang_in_start", "org.live.test.hang-in-start", "hang_in_start"},
       {"nan_in_evaluate", "org.live.test.nan-in-evaluate", "nan_in_evaluate"},

@@ -66,6 +66,21 @@ inline TaskSpec pose_task(const PluginRegistry& registry, std::string id,
   return spec;
 }
 
+// A task of the test plugin follow_underlying (tests/plugins/libs/follow_underlying.cpp, in
+// test_plugin_dir()): it tracks its underlying pose and writes it turned by `add_deg` about X.
+inline TaskSpec follow_task(const PluginRegistry& registry, std::string id,
+                            std::vector<std::string> bones, live_priority priority,
+                            double add_deg = 0.0) {
+  TaskSpec spec;
+  spec.id = std::move(id);
+  spec.mcm = "follow_underlying";
+  spec.bones = std::move(bones);
+  spec.priority = priority;
+  spec.params = ParamSet::defaults(*registry.find_mcm("follow_underlying").descriptor);
+  spec.params.find("add_deg")->number = add_deg;
+  return spec;
+}
+
 }  // namespace live::test
 
 #endif  // LIVE_TESTS_LIVE_TEST_HPP

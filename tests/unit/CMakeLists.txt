@@ -14,10 +14,12 @@ live_add_test(live_unit_tests
   test_task_file.cpp
   test_task_extensions.cpp
   test_weight.cpp)
-# test_scheduler.cpp checks what the real playback plugin declares (live.mcm.full-pose/1).
-add_dependencies(live_unit_tests live_plugin_playback)
+# test_scheduler.cpp checks what the real playback plugin declares (live.mcm.full-pose/1), and
+# what a tracking task sees through the test plugin follow_underlying.
+add_dependencies(live_unit_tests live_plugin_playback live_test_plugin_follow_underlying)
 
 # A separate executable: it replaces the global operator new to count allocations, and exports
 # it so that the plugins it loads allocate through it too.
 live_add_test(live_no_allocation_test test_no_allocation.cpp)
 set_target_properties(live_no_allocation_test PROPERTIES ENABLE_EXPORTS ON)
+add_dependencies(live_no_allocation_test live_test_plugin_follow_underlying)

@@ -60,6 +60,32 @@ TEST(NoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
   }
 }
 
+// live.host.underlying-pose/2: the blend of the others before a tracking task, its forward
+// kinematics and the task's reads of it (get, get_pose) allocate nothing after the task's start.
+TEST(NoAllocation, TrackingAnUnderlyingPoseAllocatesNothingOnceTheTaskHasStarted) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  plugins.load_path(test::test_plugin_dir(), true);
+  ASSERT_NE(plugins.find_mcm("follow_underlying").descriptor, nullptr);
+  Session session(default_scene(), plugins, SessionSettings{});
+  TaskSpec base = test::pose_task(plugins, "base", {"all"}, 0, 20, LIVE_PRIORITY_LOW, {5, 10, 0});
+  TaskSpec arms =
+      test::pose_task(plugins, "arms", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {0, 40, 0});
+  arms.fade_in = 1.0;
+  TaskSpec follow = test::follow_task(plugins, "follow", {"right_arm"}, LIVE_PRIORITY_HIGH);
+  for (const TaskSpec* spec : {&base, &arms, &follow}) {
+    auto added = session.add_task(*spec);
+    ASSERT_TRUE(added) << added.error().message;
+  }
+  session.step();  // frame 0: the tasks start, track, and report their first figures
+  const long before = g_allocations.load();
+  for (int frame = 1; frame < 120; ++frame)
+    session.step();
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(session.scheduler(0).tracking_order().size(), 1u);
+  EXPECT_EQ(session.scheduler(0).task_state(2), LIVE_TASK_RUN) << "the follower ran throughout";
+}
+
 // live.host.task-metric/1: a generator may report a figure every frame; only the first report of
 // a name allocates.
 TEST(NoAllocation, ReportingATaskMetricAgainAllocatesNothing) {

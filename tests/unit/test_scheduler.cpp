@@ -3,9 +3,11 @@
 // pops, determinism.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <span>
 
 #include "live/host/session.hpp"
 #include "live_test.hpp"
@@ -403,8 +405,8 @@ TEST_F(SchedulerTest, HostServicesShowThePreviousFramesPose) {
   EXPECT_EQ(clock.fps, 10.0);
 }
 
-// live.host.underlying-pose/1: a task that tracks its underlying pose gets, one frame late, the
-// blend of every other task on its bones, as if it did not exist, through the host extension.
+// live.host.underlying-pose/2: a task that tracks its underlying pose gets the blend of every
+// other task on its bones, as if it did not exist, through the host extension.
 TEST_F(SchedulerTest, UnderlyingPoseIsTheBlendOfTheOtherTasks) {
   start(BlendMode::euler);
   const TaskRef low =
@@ -453,6 +455,109 @@ TEST_F(SchedulerTest, UnderlyingPoseIsTheBlendOfTheOtherTasks) {
   });
   EXPECT_GT(checked, 70);
   EXPECT_EQ(state(top), LIVE_TASK_RUN);
+}
+
+// What a tracking task's generator sees inside its evaluate() (the test plugin follow_underlying
+// reports it through live.host.task-metric/1).
+class UnderlyingPoseTest : public SchedulerTest {
+ protected:
+  void SetUp() override {
+    SchedulerTest::SetUp();
+    plugins_.load_path(test::test_plugin_dir(), true);
+    ASSERT_NE(plugins_.find_mcm("follow_underlying").descriptor, nullptr)
+        << "the test plugin follow_underlying was not built";
+  }
+
+  TaskSpec follow(std::string id, std::vector<std::string> bones, live_priority priority,
+                  double add_deg) {
+    return test::follow_task(plugins_, std::move(id), std::move(bones), priority, add_deg);
+  }
+
+  TaskSpec walk() {
+    TaskSpec spec;
+    spec.id = "walk";
+    spec.mcm = "playback";
+    spec.bones = {"all"};
+    spec.priority = LIVE_PRIORITY_MEDIUM;
+    spec.params = ParamSet::defaults(*plugins_.find_mcm("playback").descriptor);
+    spec.params.find("clip")->text = "walk";
+    spec.params.find("cyclic")->number = 1;
+    spec.params.find("root_motion")->number = 1;
+    return spec;
+  }
+
+  double metric(const std::string& task, const std::string& name) const {
+    const Session::TaskMetrics* metrics = session_->task_metrics(task);
+    if (metrics == nullptr) return std::nan("");
+    for (const auto& [key, value] : *metrics)
+      if (key == name) return value;
+    return std::nan("");
+  }
+};
+
+// Same frame: a tracking task sees the other tasks' outputs of the frame it is evaluated in, and
+// the world matrices of that pose. The walk moves every bone and the root at every frame, so the
+// previous frame's pose would be off by a frame of motion.
+TEST_F(UnderlyingPoseTest, ATrackingTaskSeesThisFramesOutputsOfTheOthersAndTheirWorldMatrices) {
+  start(BlendMode::quaternion, 30.0);
+  const TaskRef walking = add(walk());
+  add(follow("follow", {"RightForeArm"}, LIVE_PRIORITY_HIGH, 0.0));
+  const uint32_t forearm = bone("RightForeArm");
+  const Scheduler& scheduler = session_->scheduler(0);
+  const uint32_t slot = forearm;  // the walk drives every bone: its slots are the bone indices
+  live_quat last_forearm{0, 0, 0, 1};
+  glm::vec3 last_root(0.0f);
+  double largest_lag_angle = 0.0, largest_lag_root = 0.0;
+  int checked = 0;
+  run_until(4.0, [&] {
+    const live_quat walked = scheduler.task_frame(walking.task).rotations[slot];
+    // The follower wrote what it saw (add_deg 0): this frame's walk, not the last.
+    EXPECT_LT(test::angle_between(rotation("RightForeArm"), walked), 1e-5)
+        << "t = " << session_->time();
+    const glm::vec3 joint = scheduler.pose().world_position(forearm);
+    EXPECT_NEAR(metric("follow", "joint_x_m"), joint.x, 1e-5) << "t = " << session_->time();
+    EXPECT_NEAR(metric("follow", "joint_y_m"), joint.y, 1e-5) << "t = " << session_->time();
+    EXPECT_NEAR(metric("follow", "joint_z_m"), joint.z, 1e-5) << "t = " << session_->time();
+    EXPECT_NEAR(metric("follow", "root_z_m"), scheduler.pose().root_translation.z, 1e-5);
+    if (session_->frame() > 0) {
+      largest_lag_angle = std::max(largest_lag_angle, test::angle_between(walked, last_forearm));
+      largest_lag_root = std::max(
+          largest_lag_root, double(glm::length(scheduler.pose().root_translation - last_root)));
+    }
+    last_forearm = walked;
+    last_root = scheduler.pose().root_translation;
+    ++checked;
+  });
+  EXPECT_GT(checked, 100);
+  // The checks above could tell one frame from the next: the walk moves that much in a frame.
+  EXPECT_GT(largest_lag_angle, 0.01) << "the forearm turns a hundredth of a radian in a frame";
+  EXPECT_GT(largest_lag_root, 0.02) << "the root moves 2 cm in a frame";
+}
+
+// Which outputs: the tracking tasks come after the others in ascending priority, and each sees
+// the tracking tasks before it but none after it (not even their previous frame). `high` is
+// added before `medium`, yet evaluated after it.
+TEST_F(UnderlyingPoseTest, TrackingTasksSeeTheTrackingTasksOfLowerPriorityAndNoneAbove) {
+  start(BlendMode::quaternion, 30.0);
+  add(pose("keys", {"RightForeArm"}, 0, 10, LIVE_PRIORITY_LOW, {30, 0, 0}));
+  const TaskRef high = add(follow("high", {"RightForeArm"}, LIVE_PRIORITY_HIGH, 5.0));
+  const TaskRef medium = add(follow("medium", {"RightForeArm"}, LIVE_PRIORITY_MEDIUM, 10.0));
+  int checked = 0;
+  run_until(2.0, [&] {
+    const double t = session_->time();
+    // From the very first frame: the tasks track from their start.
+    EXPECT_NEAR(metric("medium", "seen_x_deg"), 30.0, 1e-3) << "the low keys alone, t = " << t;
+    EXPECT_NEAR(metric("high", "seen_x_deg"), 40.0, 1e-3) << "medium's output, t = " << t;
+    EXPECT_NEAR(test::to_degrees(rotation("RightForeArm")).x, 45.0, 1e-3) << "t = " << t;
+    ++checked;
+  });
+  EXPECT_GT(checked, 50);
+  const std::span<const uint32_t> order = session_->scheduler(0).tracking_order();
+  ASSERT_EQ(order.size(), 2u);
+  EXPECT_EQ(order[0], medium.task);
+  EXPECT_EQ(order[1], high.task);
+  // The low keys feed both underlying poses: they stay in RUN though hidden.
+  EXPECT_EQ(state(TaskRef{0, 0}), LIVE_TASK_RUN);
 }
 
 // Without a tracking task the same set-up puts the hidden low task in STANDBY, as before.

@@ -18,7 +18,7 @@
  *   recording.h records bones into a clip of the library (live.host.recording/1)
  *   scene.h    characters, their placement and clip summaries, for decision scripts
  *   status.h   a task's one-line status and its named figures (task-status/1, task-metric/1)
- *   underlying.h the blend of the other tasks under a task's bones (underlying-pose/1)
+ *   underlying.h this frame's blend of the other tasks under a task (underlying-pose/2)
  *
  * Nothing here allocates, throws or depends on C++: a plugin may be written in C.
  */

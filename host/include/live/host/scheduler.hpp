@@ -4,7 +4,9 @@
 // step() does, in this order and without allocating:
 //   1. states: WAIT -> START (start_task) ... -> KILL (end_task), kill commands, fades, weights;
 //   2. ResolveJob: which tasks drive at least one bone; the others go to STANDBY;
-//   3. one evaluate() per driving task, into the task's buffer (see StepBuffers);
+//   3. one evaluate() per driving task, into the task's buffer (see StepBuffers): first the tasks
+//      that do not track an underlying pose, then those that do, in ascending priority, each
+//      after a blend of the others for it (live.host.underlying-pose/2, see track_underlying());
 //   4. BlendJob: the final local pose;
 //   5. LocalToWorldJob: world transforms.
 #ifndef LIVE_HOST_SCHEDULER_HPP
@@ -144,10 +146,13 @@ class Scheduler {
   // The tasks that drove `bone` in the last step, ascending.
   void bone_winners(uint32_t bone, std::vector<uint32_t>& out) const;
 
-  // The underlying pose of a task (live.host.underlying-pose/1): from the next blend on, the
-  // scheduler also blends every task but `task` on the character, and keeps the result for the
-  // task's bones. Allocates; call it when the task starts. A task whose output feeds such a blend
-  // is evaluated (and in RUN) even where the tracking task hides it on every bone. False for an
+  // The underlying pose of a task (live.host.underlying-pose/2, sdk/include/live/underlying.h):
+  // from the next step on, the task is evaluated after every task that does not track, among the
+  // tracking ones in ascending priority (then in the order they were added), and just before its
+  // evaluate() the scheduler blends, from this step's outputs, every task of the character but
+  // `task` and the tracking tasks evaluated after it, and runs the forward kinematics of that
+  // pose. Allocates; call it when the task starts. A task whose output feeds such a blend is
+  // evaluated (and in RUN) even where the tracking task hides it on every bone. False for an
   // unknown task.
   bool track_underlying(uint32_t task);
   // The last underlying pose of `task`'s bones, in its bone order (the previous pose until the
@@ -155,8 +160,15 @@ class Scheduler {
   // Does not allocate.
   bool underlying_pose(uint32_t task, std::span<live_quat> rotations,
                        glm::vec3* root_translation) const;
+  // The last underlying pose of the whole character (every bone's local rotation and world
+  // matrix, the root), or the previous pose until the first blend; the arrays stay valid until
+  // the task's next blend. False when the task does not track it. Does not allocate.
+  bool underlying_snapshot(uint32_t task, live_pose_snapshot& out) const;
+  // The order in which the tracking tasks are evaluated (after all the others): task indices.
+  std::span<const uint32_t> tracking_order() const { return tracking_order_; }
 
  private:
+  static constexpr uint32_t kNotTracking = UINT32_MAX;
   struct Slot {
     TaskSpec spec;
     const live_mcm* mcm = nullptr;
@@ -175,9 +187,15 @@ class Scheduler {
     double end_time = kOpenEnd;   // when it ends: its end, or a kill plus its fade-out
     std::string error;
     bool tracks_underlying = false;
-    bool underlying_ready = false;
-    std::vector<live_quat> underlying;  // the blend of the other tasks, one rotation per bone
-    glm::vec3 underlying_root{0.0f};
+    // Where it comes in tracking_order_, or kNotTracking.
+    uint32_t tracking_rank = kNotTracking;
+    // The blend of the others under it and its world matrices, when it tracks: behind a pointer,
+    // so that the slots of the tasks that do not (nearly all) stay small in the cache.
+    struct Underlying {
+      Pose pose;
+      bool ready = false;  // blended at least once
+    };
+    std::unique_ptr<Underlying> underlying;
   };
 
   live_task_info task_info(const Slot& slot) const;
@@ -187,6 +205,10 @@ class Scheduler {
   void fail_task(uint32_t task, const live_error& error, const char* during, uint64_t frame,
                  double time);
   void update_states(uint64_t frame, double time, double dt);
+  // One evaluate() into the task's buffer, with the checks of its output (a failure ends it).
+  void evaluate_task(uint32_t task, const Pose& previous, uint64_t frame, double time, double dt);
+  // Every active, driving task that does not track an underlying pose; then, in tracking_order_,
+  // each tracking one after the blend of the others for it.
   void evaluate_tasks(uint64_t frame, double time, double dt);
   void refresh_frame_pointers();
   // The pose's world matrices from its local rotations and root, through the step buffers.
@@ -197,7 +219,10 @@ class Scheduler {
                std::span<uint8_t> drives) const;
   void blend(std::span<const TaskFrame> frames, std::span<const int8_t> floor_levels,
              std::span<live_quat> rotations, glm::vec3& root_translation);
-  // Blends every task but `task` into underlying_rotations_ (its resolve in underlying_drives_).
+  // tracking_order_ from the tasks that track, and each one's rank in it.
+  void order_tracking_tasks();
+  // Resolves every task but `task` and the tracking tasks evaluated after it (its resolve in
+  // underlying_drives_), and blends them into the task's underlying pose, with its world matrices.
   void resolve_without(uint32_t task);
   void blend_without(uint32_t task, const Pose& previous);
 
@@ -214,10 +239,11 @@ class Scheduler {
   std::vector<live_quat> fallback_rotations_;
   // Working memory of the underlying-pose blends, sized by the first track_underlying().
   uint32_t tracking_count_ = 0;
+  std::vector<uint32_t> tracking_order_;  // the tracking tasks, in the order they are evaluated
+  bool tracking_order_dirty_ = false;     // a task began to track since it was made
   std::vector<TaskFrame> underlying_frames_;
   std::vector<int8_t> underlying_floor_;
   std::vector<uint8_t> underlying_drives_;
-  std::vector<live_quat> underlying_rotations_;
   std::vector<TaskEvent> events_;
   Pose poses_[2];
   int current_ = 0;

@@ -122,11 +122,12 @@ class Session {
   static live_status host_find_clip(const live_host*, uint32_t, const char*, live_clip_view*);
   live_status clip_view(uint32_t character, const Clip& clip, live_clip_view* out);
 
-  // The host extension live.host.underlying-pose/1 (scene_extension.cpp).
+  // The host extension live.host.underlying-pose/2 (scene_extension.cpp).
   static const live_host_underlying_pose* underlying_pose_extension();
   static live_status host_track_underlying(const live_host*, const char*);
   static live_status host_get_underlying(const live_host*, const char*, live_quat*, uint32_t,
                                          live_vec3*);
+  static live_status host_get_underlying_pose(const live_host*, const char*, live_pose_snapshot*);
   // Whether the parameter `refused` of a task names a clip (LIVE_PARAM_HINT_CLIP) that an
   // earlier task of its character records (LIVE_PARAM_HINT_NEW_CLIP) before the task starts;
   // an error when it is recorded too late.
