@@ -3,6 +3,7 @@
 add_subdirectory(capture)
 add_subdirectory(ik)
 add_subdirectory(livescript)
+add_subdirectory(locomotion)
 add_subdirectory(lua)
 add_subdirectory(dynamics)
 add_subdirectory(playback)
