@@ -5,3 +5,14 @@ target_link_libraries(live_locomotion_test_support PUBLIC live_test_paths live_i
 live_add_test(live_locomotion_walk_test test_locomotion_walk.cpp)
 target_link_libraries(live_locomotion_walk_test PRIVATE live_locomotion_test_support)
 add_dependencies(live_locomotion_walk_test live_plugin_locomotion live_plugin_playback)
+
+# Replaces the global operator new to count allocations and exports it, so that the plugin it
+# loads allocates through it too (as tests/playback/test_playback_no_allocation.cpp).
+live_add_test(live_locomotion_no_allocation_test test_locomotion_no_allocation.cpp)
+target_link_libraries(live_locomotion_no_allocation_test PRIVATE live_locomotion_test_support)
+set_target_properties(live_locomotion_no_allocation_test PROPERTIES ENABLE_EXPORTS ON)
+add_dependencies(live_locomotion_no_allocation_test live_plugin_locomotion live_plugin_playback)
+
+live_add_test(live_locomotion_params_test test_locomotion_params.cpp)
+target_link_libraries(live_locomotion_params_test PRIVATE live_locomotion_test_support)
+add_dependencies(live_locomotion_params_test live_plugin_locomotion live_plugin_playback)
