@@ -75,7 +75,7 @@ Ground relative(const Ground& from, const Ground& to) {
   return Ground{turn(to.position - from.position, -from.yaw), to.yaw - from.yaw};
 }
 
-bool Database::sample_clip(const DatabaseSettings& settings, const live_clip_view& view,
+bool Database::sample_clip(const DatabaseSettings& settings, const live_clip_view& view, bool pose,
                            ClipData& out, std::string& error) {
   const live_skeleton& skeleton = *settings.skeleton;
   const uint32_t n = skeleton.bone_count;
@@ -93,7 +93,9 @@ bool Database::sample_clip(const DatabaseSettings& settings, const live_clip_vie
   out.rate = view.frame_rate > 0.0f ? view.frame_rate : 30.0f;
   const float duration = view.end_time - view.start_time;
   out.frame_count = static_cast<uint32_t>(std::floor(duration * out.rate + 1e-3f)) + 1;
-  if (out.frame_count < 8) {
+  // A standing pose may be a single key: two frames of it, so that it interpolates like a clip.
+  if (pose) out.frame_count = std::max(out.frame_count, 2u);
+  if (!pose && out.frame_count < 8) {
     error = "clip \"" + out.name + "\" is too short to walk with (" +
             std::to_string(out.frame_count) + " frames)";
     return false;
@@ -309,7 +311,13 @@ bool Database::find_loop(std::string& error) {
   return true;
 }
 
-bool Database::find_start(std::string& error) {
+bool Database::find_start(bool captured, std::string& error) {
+  if (!captured) {
+    // No start step: the walk begins in its loop, straight from the pose it starts from.
+    start_entry_ = start_onset_ = start_exit_ = loop_first_;
+    start_to_loop_ = Match{loop_first_, 0.0f};
+    return true;
+  }
   const ClipData& start = clips_[kStartClip];
   const uint32_t n = start.frame_count;
   uint32_t onset = 0;
@@ -368,6 +376,10 @@ bool Database::find_stop(uint32_t clip, std::string& error) {
   return true;
 }
 
+void Database::add_pose_stop(uint32_t clip) {
+  stops_.push_back(StopData{clip, 0, 0, 0, true});
+}
+
 void Database::match_stops() {
   // Every pose-matched entry of a stop's straight stretch (a local minimum of the cost, one a
   // step cycle or so), best first: entering earlier walks longer in the stop clip, which is how
@@ -382,6 +394,13 @@ void Database::match_stops() {
                                      : clips_[kWalkClip].frames[loop_first_ + w - in_start];
     for (uint32_t s = 0; s < stops_.size(); ++s) {
       const StopData& stop = stops_[s];
+      if (stop.pose) {
+        // Into a standing pose only from a frame with both feet on the ground.
+        const bool both = from.contact[0] && from.contact[1];
+        Match* out = &stop_matches_[(size_t{w} * stops_.size() + s) * kEntriesPerStop];
+        if (both) out[0] = Match{0, match_cost(from, clips_[stop.clip].frames[0])};
+        continue;
+      }
       costs.clear();
       for (uint32_t e = stop.first_entry; e <= stop.last_entry; ++e)
         costs.push_back(match_cost(from, clips_[stop.clip].frames[e]));
@@ -432,19 +451,27 @@ bool Database::next_walking(uint32_t& clip, uint32_t& frame) const {
 bool Database::build(const DatabaseSettings& settings, Database& out, std::string& error) {
   out = Database{};
   out.bone_count_ = settings.skeleton->bone_count;
-  std::vector<const live_clip_view*> views = {settings.start_clip, settings.walk_clip};
+  const bool captured_start = settings.start_clip != nullptr;
+  std::vector<const live_clip_view*> views = {
+      captured_start ? settings.start_clip : settings.walk_clip, settings.walk_clip};
   views.insert(views.end(), settings.stop_clips.begin(), settings.stop_clips.end());
+  if (settings.stand_clip != nullptr) views.push_back(settings.stand_clip);
   out.clips_.resize(views.size());
-  for (size_t c = 0; c < views.size(); ++c)
-    if (!out.sample_clip(settings, *views[c], out.clips_[c], error)) return false;
+  for (size_t c = 0; c < views.size(); ++c) {
+    const bool pose = settings.stand_clip != nullptr && c + 1 == views.size();
+    if (!out.sample_clip(settings, *views[c], pose, out.clips_[c], error)) return false;
+  }
   out.align_grounds();
   out.scale_features();
-  if (!out.find_loop(error) || !out.find_start(error)) return false;
+  if (!out.find_loop(error) || !out.find_start(captured_start, error)) return false;
+  const uint32_t stop_end =
+      static_cast<uint32_t>(views.size()) - (settings.stand_clip != nullptr ? 1 : 0);
   // A clip that does not stop is left out (the default list names every walking turn, and some
   // takes end walking); the walk needs one that does.
   std::string why;
-  for (uint32_t c = 2; c < out.clips_.size(); ++c)
+  for (uint32_t c = 2; c < stop_end; ++c)
     if (!out.find_stop(c, why)) out.skipped_.push_back(why);
+  if (out.stops_.empty() && settings.stand_clip != nullptr) out.add_pose_stop(stop_end);
   if (out.stops_.empty()) {
     error = "none of the stop clips stops";
     for (const std::string& reason : out.skipped_)

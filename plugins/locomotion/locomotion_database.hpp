@@ -96,14 +96,20 @@ struct StopData {
   uint32_t first_entry = 0;  // the straight stretch into the stop: entry frames [first, last]
   uint32_t last_entry = 0;
   uint32_t settle_frame = 0;  // where it has slowed below 0.1 m/s (then it stands)
+  // A standing pose rather than a captured stop (the fallback when no clip stops): entered from
+  // a frame where both feet are planted, where the walk then stands.
+  bool pose = false;
 };
 
 struct DatabaseSettings {
   const live_skeleton* skeleton = nullptr;
   // The clips, valid for as long as the database: the start, the walk, then the stops.
+  // Without a start clip the walk starts in its loop (inertialized from the current pose);
+  // when no stop clip stops, the walk stops into `stand_clip`'s first pose.
   const live_clip_view* start_clip = nullptr;
   const live_clip_view* walk_clip = nullptr;
   std::vector<const live_clip_view*> stop_clips;
+  const live_clip_view* stand_clip = nullptr;
   FootBones feet[2];                     // left, right
   uint32_t left_hip = 0, right_hip = 0;  // the up-leg joints, whose axis gives the facing
 };
@@ -152,15 +158,16 @@ class Database {
   const std::vector<std::string>& skipped_stops() const { return skipped_; }
 
  private:
-  bool sample_clip(const DatabaseSettings& settings, const live_clip_view& view, ClipData& out,
-                   std::string& error);
+  bool sample_clip(const DatabaseSettings& settings, const live_clip_view& view, bool pose,
+                   ClipData& out, std::string& error);
   void derive_motion(const std::vector<std::array<glm::vec3, 5>>& joints, float lift,
                      ClipData& out);
   void align_grounds();
   void scale_features();
-  bool find_start(std::string& error);
+  bool find_start(bool captured, std::string& error);
   bool find_loop(std::string& error);
   bool find_stop(uint32_t clip, std::string& error);
+  void add_pose_stop(uint32_t clip);
   void match_stops();
 
   uint32_t bone_count_ = 0;

@@ -26,8 +26,10 @@ using live::locomotion::WalkGoal;
 using live::locomotion::WalkPhase;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kOrigin[3] = {0, 0, 0};
 constexpr const char* kFacings[] = {"goal", "heading", "away"};
 // The humanoid's stops, in the order they are tried; those the library lacks are left out.
+constexpr const char* kDefaultStart = "stand_to_walk";
 constexpr const char* kDefaultStops[] = {
     "walk_to_stand",      "walk_long",          "walk_turn_left_45",  "walk_turn_left_90",
     "walk_turn_left_135", "walk_turn_right_45", "walk_turn_right_90", "walk_turn_right_135",
@@ -40,7 +42,7 @@ constexpr live_param_info kParams[] = {
     live::sdk::param::numbers("goal", "Goal point",
                               "Walk to this point (x, y, z; y is ignored) when no goal_object "
                               "is given.",
-                              3, 0, 1, -10000, 10000, nullptr, 0, "m"),
+                              3, 1, 1, -10000, 10000, kOrigin, 3, "m"),
     live::sdk::param::number("stop_distance", "Stop distance",
                              "Stop this far (horizontally) short of the goal, on the line from "
                              "where the walk starts.",
@@ -102,7 +104,8 @@ std::string format(double value, const char* spec) {
 
 // What a task asked for, resolved against the character.
 struct Request {
-  std::vector<live_clip_view> clips;  // start, walk, stops
+  std::vector<live_clip_view> clips;  // the start (if any), the walk, the stops, the stand (if any)
+  bool has_start = false, has_stand = false;
   live::locomotion::DatabaseSettings settings;
   std::string key;  // the clips and bones, to share one database between tasks
 };
@@ -204,22 +207,14 @@ class LocomotionMcm final : public live::sdk::Mcm {
     }
   }
 
-  live_status validate(const live_task_info& task, const live::sdk::Params& params,
+  live_status validate(const live_task_info&, const live::sdk::Params& params,
                        live::sdk::Error& error) override {
-    if (task.bone_count == 0 || task.bones[0] != 0) {
-      return error.invalid_parameter(
-          "goal_object", "the task walks the character, so its bones must include the root (" +
-                             quoted(character_.skeleton->bone_names[0]) + ")");
-    }
     live_scene_object object{};
     const std::string name = params.text("goal_object");
     if (!name.empty() && !host_.find_object(name.c_str(), object)) {
       return error.invalid_parameter(
           "goal_object",
           "expected an object of the scene (" + object_names() + "), found " + quoted(name));
-    }
-    if (name.empty() && params.value("goal").number_count == 0) {
-      return error.invalid_parameter("goal_object", "expected a goal_object or a goal point");
     }
     Request request;
     return resolve(params, request, error);
@@ -247,6 +242,12 @@ class LocomotionMcm final : public live::sdk::Mcm {
     if (!goal_of(params, ground, goal, error)) return nullptr;
     live::locomotion::WalkerSettings walker_settings;
     walker_settings.turn_rate = static_cast<float>(params.number("turn_rate_deg") * kPi / 180.0);
+    if (task.bone_count == 0 || task.bones[0] != 0) {
+      host_.log(LIVE_LOG_WARNING, "locomotion task " + quoted(task.id) +
+                                      ": its bones leave out the root (" +
+                                      quoted(character_.skeleton->bone_names[0]) +
+                                      "), so the walk's steps play where the character stands");
+    }
     std::vector<uint32_t> bones(task.bones, task.bones + task.bone_count);
     auto started = std::make_unique<LocomotionTask>(database, walker_settings, host_, task.id,
                                                     std::move(bones));
@@ -263,40 +264,49 @@ class LocomotionMcm final : public live::sdk::Mcm {
                                                       std::string(LIVE_HOST_CHARACTER_ID) + ")");
     }
     live_clip_view view{};
-    for (const char* id : {"start_clip", "walk_clip"}) {
-      const std::string name = params.text(id);
-      if (!find_clip(name, view)) {
-        return error.invalid_parameter(id, "expected a clip of character " +
-                                               quoted(character_.name) + " (" + clip_names() +
-                                               "), found " + quoted(name));
-      }
+    // The default start step may be missing (a library with a walk cycle only): the walk then
+    // starts in its loop. A start clip named otherwise must be there.
+    const std::string start = params.text("start_clip");
+    if (find_clip(start, view)) {
       request.clips.push_back(view);
-      request.key += name + "|";
+      request.has_start = true;
+      request.key += start + "|";
+    } else if (start != kDefaultStart) {
+      return refuse_clip("start_clip", start, error);
     }
+    const std::string walk = params.text("walk_clip");
+    if (!find_clip(walk, view)) return refuse_clip("walk_clip", walk, error);
+    request.clips.push_back(view);
+    request.key += walk + "|";
     const live_param_value& stops = params.value("stop_clips");
     for (uint32_t s = 0; s < stops.text_count; ++s) {
       if (!find_clip(stops.texts[s], view)) {
-        return error.invalid_parameter(
-            "stop_clips", "entry " + std::to_string(s) + ": expected a clip of character " +
-                              quoted(character_.name) + " (" + clip_names() + "), found " +
-                              quoted(stops.texts[s]));
+        return refuse_clip("stop_clips", stops.texts[s], error,
+                           "entry " + std::to_string(s) + ": ");
       }
       request.clips.push_back(view);
       request.key += std::string(stops.texts[s]) + "|";
     }
-    if (stops.text_count == 0) {
-      for (const char* name : kDefaultStops) {
-        if (!find_clip(name, view)) continue;
-        request.clips.push_back(view);
-        request.key += std::string(name) + "|";
-      }
-      if (request.clips.size() == 2) {
-        return error.invalid_parameter(
-            "stop_clips", "character " + quoted(character_.name) +
-                              " has none of the default stop clips (walk_to_stand, ...): name "
-                              "the clips that stop, of " +
-                              clip_names());
-      }
+    for (const char* name : kDefaultStops) {
+      if (stops.text_count > 0 || !find_clip(name, view)) continue;
+      request.clips.push_back(view);
+      request.key += std::string(name) + "|";
+    }
+    // A standing pose to stop into when no clip stops (a library with hand-keyed clips).
+    for (const char* name : {"idle", "stand"}) {
+      if (!find_clip(name, view)) continue;
+      request.clips.push_back(view);
+      request.has_stand = true;
+      request.key += std::string("stand:") + name + "|";
+      break;
+    }
+    const size_t walks = request.has_start ? 2 : 1;
+    if (request.clips.size() == walks) {
+      return error.invalid_parameter(
+          "stop_clips", "character " + quoted(character_.name) +
+                            " has none of the default stop clips (walk_to_stand, ...) and no "
+                            "\"idle\" or \"stand\" to stop into: name the clips that stop, of " +
+                            clip_names());
     }
     return resolve_feet(params, request, error);
   }
@@ -380,10 +390,13 @@ class LocomotionMcm final : public live::sdk::Mcm {
   std::shared_ptr<const Database> database_for(Request& request, live::sdk::Error& error) {
     for (const auto& [key, database] : databases_)
       if (key == request.key) return database;
-    request.settings.start_clip = &request.clips[0];
-    request.settings.walk_clip = &request.clips[1];
-    for (size_t c = 2; c < request.clips.size(); ++c)
+    const size_t walk = request.has_start ? 1 : 0;
+    const size_t stand = request.has_stand ? request.clips.size() - 1 : request.clips.size();
+    request.settings.start_clip = request.has_start ? &request.clips[0] : nullptr;
+    request.settings.walk_clip = &request.clips[walk];
+    for (size_t c = walk + 1; c < stand; ++c)
       request.settings.stop_clips.push_back(&request.clips[c]);
+    request.settings.stand_clip = request.has_stand ? &request.clips[stand] : nullptr;
     auto database = std::make_shared<Database>();
     std::string why;
     if (!Database::build(request.settings, *database, why)) {
@@ -394,6 +407,10 @@ class LocomotionMcm final : public live::sdk::Mcm {
       host_.log(LIVE_LOG_WARNING,
                 "locomotion: clip " + quoted(name) + " of character " + quoted(character_.name) +
                     " never brings a foot near the ground; it is lowered onto it");
+    }
+    if (!request.has_start) {
+      host_.log(LIVE_LOG_INFO, "locomotion: character " + quoted(character_.name) + " has no \"" +
+                                   kDefaultStart + "\" clip, so walks start in the walk's loop");
     }
     for (const std::string& why : database->skipped_stops())
       host_.log(LIVE_LOG_INFO, "locomotion: " + why + ", so it is not used as a stop");
@@ -453,6 +470,13 @@ class LocomotionMcm final : public live::sdk::Mcm {
                   : facing == "away" ? towards + static_cast<float>(kPi)
                                      : towards;
     return true;
+  }
+
+  live_status refuse_clip(const char* id, const std::string& name, live::sdk::Error& error,
+                          const std::string& where = "") const {
+    return error.invalid_parameter(id, where + "expected a clip of character " +
+                                           quoted(character_.name) + " (" + clip_names() +
+                                           "), found " + quoted(name));
   }
 
   bool find_clip(const std::string& name, live_clip_view& view) const {

@@ -203,7 +203,8 @@ Walker::Plan Walker::plan() const {
          ++candidate) {
       const uint32_t s = candidate / Database::kEntriesPerStop;
       const Match entry = db_.stop_entry(clip, frame, s, candidate % Database::kEntriesPerStop);
-      if (entry.cost > kMaxEntryCost) continue;
+      const bool pose = stops[s].pose;
+      if (entry.frame == UINT32_MAX || (entry.cost > kMaxEntryCost && !pose)) continue;
       const ClipData& stop = db_.clip(stops[s].clip);
       const Ground tail = relative(stop.frames[entry.frame].ground, stop.frames.back().ground);
       const Ground end = compose(ground_, compose(walked_ground, tail));
@@ -290,8 +291,9 @@ void Walker::step(float dt) {
       if (next.valid && next.steps == 0) {
         const float fraction = frame_ - std::floor(frame_);
         stop_ = next.stop;
-        jump(db_.stops()[next.stop].clip, static_cast<float>(next.entry) + fraction,
-             settings_.halflife);
+        const StopData& stop = db_.stops()[next.stop];
+        jump(stop.clip, stop.pose ? 0.0f : static_cast<float>(next.entry) + fraction,
+             stop.pose ? settings_.entry_halflife : settings_.halflife);
         phase_ = WalkPhase::stop;
       }
     }

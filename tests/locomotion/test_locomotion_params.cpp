@@ -20,8 +20,6 @@ TEST(LocomotionParams, BadParametersAreRefusedNamingTheParameter) {
   const BadCase cases[] = {
       {"an unknown object", [](TaskSpec& t) { t.params.find("goal_object")->text = "moon"; },
        "expected an object of the scene (\"red box\"), found \"moon\""},
-      {"no goal", [](TaskSpec& t) { t.params.find("goal")->numbers.clear(); },
-       "expected a goal_object or a goal point"},
       {"an unknown walk clip", [](TaskSpec& t) { t.params.find("walk_clip")->text = "run"; },
        "expected a clip of character \"male1\""},
       {"an unknown stop clip",
@@ -39,8 +37,6 @@ TEST(LocomotionParams, BadParametersAreRefusedNamingTheParameter) {
          t.params.find("feet")->texts = {"LeftFoot", "LeftToeBase", "RightFoot", "Paw"};
        },
        "entry 3: expected a bone of character \"male1\", found \"Paw\""},
-      {"no root", [](TaskSpec& t) { t.bones = {"left_arm"}; },
-       "its bones must include the root (\"Hips\")"},
       {"a start clip that never walks",
        [](TaskSpec& t) { t.params.find("start_clip")->text = "Male1_A1_Stand"; },
        "start clip \"Male1_A1_Stand\" does not reach the walk's speed"},
