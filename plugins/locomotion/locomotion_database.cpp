@@ -388,6 +388,11 @@ void Database::match_stops() {
   stop_matches_.assign(size_t{walking} * stops_.size() * kEntriesPerStop, Match{});
   std::vector<float> costs;
   std::vector<Match> minima;
+  bool double_support = false;
+  for (uint32_t f = loop_first_; f < loop_last_; ++f) {
+    const Frame& frame = clips_[kWalkClip].frames[f];
+    double_support = double_support || (frame.contact[0] && frame.contact[1]);
+  }
   for (uint32_t w = 0; w < walking; ++w) {
     const uint32_t in_start = start_exit_ - start_onset_ + 1;
     const Frame& from = w < in_start ? clips_[kStartClip].frames[start_onset_ + w]
@@ -395,10 +400,12 @@ void Database::match_stops() {
     for (uint32_t s = 0; s < stops_.size(); ++s) {
       const StopData& stop = stops_[s];
       if (stop.pose) {
-        // Into a standing pose only from a frame with both feet on the ground.
+        // Into a standing pose from a frame with both feet on the ground, when the walk has
+        // any (a keyed walk whose feet slide has none: then from any frame).
         const bool both = from.contact[0] && from.contact[1];
         Match* out = &stop_matches_[(size_t{w} * stops_.size() + s) * kEntriesPerStop];
-        if (both) out[0] = Match{0, match_cost(from, clips_[stop.clip].frames[0])};
+        if (both || !double_support)
+          out[0] = Match{0, match_cost(from, clips_[stop.clip].frames[0])};
         continue;
       }
       costs.clear();
