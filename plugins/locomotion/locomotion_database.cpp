@@ -21,6 +21,12 @@ constexpr float kFloatingFeet = 0.15f;
 constexpr float kFacingWindow = 0.5f;
 // Walking is at least this fraction of the loop's speed.
 constexpr float kSteadyFraction = 0.85f;
+// A turn on the spot: slower than kSlowSpeed, turning by at least kTurnAngle (it begins once the
+// facing has moved by kTurnOnset), left for the loop at a match cost below kTurnMatch.
+constexpr float kSlowSpeed = 0.5f;
+constexpr float kTurnAngle = 60.0f * 3.14159265358979323846f / 180.0f;
+constexpr float kTurnOnset = 10.0f * 3.14159265358979323846f / 180.0f;
+constexpr float kTurnMatch = 3.0f;
 // A stop's straight stretch turns by less than this before it stands.
 constexpr float kStraightAngle = 20.0f * kPi / 180.0f;
 
@@ -156,6 +162,8 @@ bool Database::sample_clip(const DatabaseSettings& settings, const live_clip_vie
         frame.feet[foot][j] = relative_joint(joints[f][1 + 2 * foot + j]);
   }
   derive_motion(joints, lift, out);
+  for (Frame& frame : out.frames)
+    frame.to_end = relative(frame.ground, out.frames.back().ground);
   return true;
 }
 
@@ -311,11 +319,31 @@ bool Database::find_loop(std::string& error) {
   return true;
 }
 
+// The steady frame of [first, last] of a clip that best matches a loop frame: where a start
+// leaves its clip for the loop.
+void Database::exit_into_loop(uint32_t clip, uint32_t first, uint32_t last, StartData& start) {
+  const ClipData& data = clips_[clip];
+  const ClipData& walk = clips_[kWalkClip];
+  start.to_loop = Match{};
+  for (uint32_t f = first; f <= last; ++f) {
+    for (uint32_t g = loop_first_; g < loop_last_; ++g) {
+      const float cost = match_cost(data.frames[f], walk.frames[g]);
+      if (cost < start.to_loop.cost) {
+        start.to_loop = Match{g, cost};
+        start.exit = f;
+      }
+    }
+  }
+}
+
 bool Database::find_start(bool captured, std::string& error) {
+  StartData plain;
   if (!captured) {
     // No start step: the walk begins in its loop, straight from the pose it starts from.
-    start_entry_ = start_onset_ = start_exit_ = loop_first_;
-    start_to_loop_ = Match{loop_first_, 0.0f};
+    plain.clip = kStartClip;
+    plain.entry = plain.onset = plain.exit = loop_first_;
+    plain.to_loop = Match{loop_first_, 0.0f};
+    starts_.push_back(plain);
     return true;
   }
   const ClipData& start = clips_[kStartClip];
@@ -331,23 +359,61 @@ bool Database::find_start(bool captured, std::string& error) {
             std::to_string(walk_speed_) + " m/s) from standing";
     return false;
   }
-  start_entry_ = onset > static_cast<uint32_t>(0.3f * start.rate)
-                     ? onset - static_cast<uint32_t>(0.3f * start.rate)
-                     : 0;
-  start_onset_ = onset;
-  const uint32_t last = std::min(n - 2, steady + static_cast<uint32_t>(1.5f * start.rate));
-  const ClipData& walk = clips_[kWalkClip];
-  start_to_loop_ = Match{};
-  for (uint32_t f = steady; f <= last; ++f) {
-    for (uint32_t g = loop_first_; g < loop_last_; ++g) {
-      const float cost = match_cost(start.frames[f], walk.frames[g]);
-      if (cost < start_to_loop_.cost) {
-        start_to_loop_ = Match{g, cost};
-        start_exit_ = f;
-      }
-    }
-  }
+  plain.clip = kStartClip;
+  plain.entry = onset > static_cast<uint32_t>(0.3f * start.rate)
+                    ? onset - static_cast<uint32_t>(0.3f * start.rate)
+                    : 0;
+  plain.onset = onset;
+  exit_into_loop(kStartClip, steady,
+                 std::min(n - 2, steady + static_cast<uint32_t>(1.5f * start.rate)), plain);
+  starts_.push_back(plain);
   return true;
+}
+
+void Database::find_turning_starts(uint32_t clip) {
+  // A turn on the spot: a stretch slower than kSlowSpeed over which the facing turns by more than
+  // kTurnAngle, walking away after it. Entered at its slowest frame before it turns, left for
+  // the loop from its steady walking after.
+  const ClipData& data = clips_[clip];
+  const uint32_t n = data.frame_count;
+  uint32_t f = 0;
+  while (f < n) {
+    if (data.frames[f].speed >= kSlowSpeed) {
+      ++f;
+      continue;
+    }
+    uint32_t g = f;
+    while (g + 1 < n && data.frames[g + 1].speed < kSlowSpeed)
+      ++g;
+    // The turn: from the region's start to where the facing settles after it.
+    const float begin_yaw = data.frames[f].ground.yaw;
+    uint32_t turning = f;
+    while (turning < g && std::abs(data.frames[turning].ground.yaw - begin_yaw) < kTurnOnset)
+      ++turning;
+    uint32_t entry = f;
+    for (uint32_t k = f; k <= turning; ++k)
+      if (data.frames[k].speed < data.frames[entry].speed) entry = k;
+    uint32_t steady = g;
+    while (steady < n && data.frames[steady].speed < kSteadyFraction * walk_speed_)
+      ++steady;
+    const uint32_t window = static_cast<uint32_t>(1.0f * data.rate);
+    if (steady + 2 < n && steady <= g + 2 * window) {
+      StartData start;
+      start.clip = clip;
+      start.entry = entry;
+      exit_into_loop(clip, steady, std::min(n - 2, steady + window), start);
+      start.turn = data.frames[start.exit].ground.yaw - data.frames[entry].ground.yaw;
+      // It walks (and may be stopped from) once the facing is within 15 degrees of its end.
+      start.onset = entry;
+      while (start.onset < start.exit &&
+             std::abs(data.frames[start.exit].ground.yaw - data.frames[start.onset].ground.yaw) >
+                 kTurnOnset * 1.5f)
+        ++start.onset;
+      if (std::abs(start.turn) >= kTurnAngle && start.to_loop.cost < kTurnMatch)
+        starts_.push_back(start);
+    }
+    f = g + 1;
+  }
 }
 
 bool Database::find_stop(uint32_t clip, std::string& error) {
@@ -384,7 +450,16 @@ void Database::match_stops() {
   // Every pose-matched entry of a stop's straight stretch (a local minimum of the cost, one a
   // step cycle or so), best first: entering earlier walks longer in the stop clip, which is how
   // a stop lands on a goal at any distance.
-  const uint32_t walking = (start_exit_ - start_onset_ + 1) + (loop_last_ - loop_first_);
+  walking_frames_.clear();
+  for (StartData& start : starts_) {
+    start.first_walking = static_cast<uint32_t>(walking_frames_.size());
+    for (uint32_t f = start.onset; f <= start.exit; ++f)
+      walking_frames_.emplace_back(start.clip, f);
+  }
+  loop_walking_ = static_cast<uint32_t>(walking_frames_.size());
+  for (uint32_t f = loop_first_; f < loop_last_; ++f)
+    walking_frames_.emplace_back(kWalkClip, f);
+  const uint32_t walking = static_cast<uint32_t>(walking_frames_.size());
   stop_matches_.assign(size_t{walking} * stops_.size() * kEntriesPerStop, Match{});
   std::vector<float> costs;
   std::vector<Match> minima;
@@ -394,9 +469,7 @@ void Database::match_stops() {
     double_support = double_support || (frame.contact[0] && frame.contact[1]);
   }
   for (uint32_t w = 0; w < walking; ++w) {
-    const uint32_t in_start = start_exit_ - start_onset_ + 1;
-    const Frame& from = w < in_start ? clips_[kStartClip].frames[start_onset_ + w]
-                                     : clips_[kWalkClip].frames[loop_first_ + w - in_start];
+    const Frame& from = clips_[walking_frames_[w].first].frames[walking_frames_[w].second];
     for (uint32_t s = 0; s < stops_.size(); ++s) {
       const StopData& stop = stops_[s];
       if (stop.pose) {
@@ -428,31 +501,46 @@ void Database::match_stops() {
   }
 }
 
+uint32_t Database::walking_index(uint32_t clip, uint32_t frame) const {
+  if (clip == kWalkClip && frame >= loop_first_ && frame < loop_last_)
+    return loop_walking_ + frame - loop_first_;
+  for (const StartData& start : starts_)
+    if (start.clip == clip && frame >= start.onset && frame <= start.exit)
+      return start.first_walking + frame - start.onset;
+  return UINT32_MAX;
+}
+
 bool Database::walking(uint32_t clip, uint32_t frame) const {
-  if (clip == kStartClip) return frame >= start_onset_ && frame <= start_exit_;
-  return clip == kWalkClip && frame >= loop_first_ && frame < loop_last_;
+  return walking_index(clip, frame) != UINT32_MAX;
 }
 
 Match Database::stop_entry(uint32_t clip, uint32_t frame, uint32_t stop, uint32_t k) const {
-  if (!walking(clip, frame) || stop >= stops_.size() || k >= kEntriesPerStop) return Match{};
-  const uint32_t w = clip == kStartClip ? frame - start_onset_
-                                        : (start_exit_ - start_onset_ + 1) + frame - loop_first_;
+  const uint32_t w = walking_index(clip, frame);
+  if (w == UINT32_MAX || stop >= stops_.size() || k >= kEntriesPerStop) return Match{};
   return stop_matches_[(size_t{w} * stops_.size() + stop) * kEntriesPerStop + k];
 }
 
+const Match* Database::stop_entries(uint32_t clip, uint32_t frame) const {
+  const uint32_t w = walking_index(clip, frame);
+  return w == UINT32_MAX ? nullptr : &stop_matches_[size_t{w} * stops_.size() * kEntriesPerStop];
+}
+
 bool Database::next_walking(uint32_t& clip, uint32_t& frame) const {
-  if (clip == kStartClip) {
-    if (frame < start_exit_) {
+  if (clip == kWalkClip && frame >= loop_first_ && frame < loop_last_) {
+    frame = frame + 1 >= loop_last_ ? loop_first_ : frame + 1;
+    return true;
+  }
+  for (const StartData& start : starts_) {
+    if (start.clip != clip || frame < start.entry || frame > start.exit) continue;
+    if (frame < start.exit) {
       ++frame;
     } else {
       clip = kWalkClip;
-      frame = start_to_loop_.frame;
+      frame = start.to_loop.frame;
     }
     return true;
   }
-  if (clip != kWalkClip) return false;
-  frame = frame + 1 >= loop_last_ ? loop_first_ : frame + 1;
-  return true;
+  return false;
 }
 
 bool Database::build(const DatabaseSettings& settings, Database& out, std::string& error) {
@@ -479,6 +567,8 @@ bool Database::build(const DatabaseSettings& settings, Database& out, std::strin
   for (uint32_t c = 2; c < stop_end; ++c)
     if (!out.find_stop(c, why)) out.skipped_.push_back(why);
   if (out.stops_.empty() && settings.stand_clip != nullptr) out.add_pose_stop(stop_end);
+  for (uint32_t c = 2; c < stop_end; ++c)
+    out.find_turning_starts(c);
   if (out.stops_.empty()) {
     error = "none of the stop clips stops";
     for (const std::string& reason : out.skipped_)

@@ -67,6 +67,7 @@ struct Frame {
   Ground ground;                // in the clip's own space; yaw unwrapped along the clip
   float speed = 0.0f;           // of the ground position, m/s
   float distance = 0.0f;        // of the ground position, travelled since the clip's first frame
+  Ground to_end;                // the clip's last ground frame, seen from this one
   glm::vec3 hips_offset{0.0f};  // the hips' joint relative to the ground frame
   // The feet's joints relative to the ground frame, [foot][heel, toe] (feet: left, right).
   glm::vec3 feet[2][2];
@@ -101,6 +102,17 @@ struct StopData {
   bool pose = false;
 };
 
+// A way to start walking: from the standing frame `entry` of clip `clip`, walking from `onset`
+// (a stop may be entered from then on), into the loop after `exit` (at `to_loop`). The plain
+// start (starts()[0]) goes straight; the others turn on the spot by `turn` first (rad, about +Y).
+struct StartData {
+  uint32_t clip = 0;
+  uint32_t entry = 0, onset = 0, exit = 0;
+  Match to_loop;
+  float turn = 0.0f;
+  uint32_t first_walking = 0;  // its frames' place in the walking frames
+};
+
 struct DatabaseSettings {
   const live_skeleton* skeleton = nullptr;
   // The clips, valid for as long as the database: the start, the walk, then the stops.
@@ -133,13 +145,11 @@ class Database {
     return rotations_.data() + clips_[clip].first_rotation + size_t{frame} * bone_count_;
   }
 
-  uint32_t start_entry() const { return start_entry_; }      // frame of the start clip
-  uint32_t start_onset() const { return start_onset_; }      // where it starts to move
-  uint32_t start_exit() const { return start_exit_; }        // its last frame before the loop
-  uint32_t loop_first() const { return loop_first_; }        // frames of the walk clip
-  uint32_t loop_last() const { return loop_last_; }          // continues at loop_first()
-  Match start_exit_match() const { return start_to_loop_; }  // the loop frame after the exit
-  float walk_speed() const { return walk_speed_; }           // mean speed over the loop, m/s
+  // The plain start first, then the turns on the spot found in the clips.
+  const std::vector<StartData>& starts() const { return starts_; }
+  uint32_t loop_first() const { return loop_first_; }  // frames of the walk clip
+  uint32_t loop_last() const { return loop_last_; }    // continues at loop_first()
+  float walk_speed() const { return walk_speed_; }     // mean speed over the loop, m/s
 
   // Whether (clip, frame) is a walking frame from which a stop may be entered.
   bool walking(uint32_t clip, uint32_t frame) const;
@@ -147,6 +157,9 @@ class Database {
   // kEntriesPerStop (an empty Match when there are fewer).
   static constexpr uint32_t kEntriesPerStop = 6;
   Match stop_entry(uint32_t clip, uint32_t frame, uint32_t stop, uint32_t k) const;
+  // All of them at once, [stop][k] (stops().size() * kEntriesPerStop), or null where (clip,
+  // frame) is not a walking frame.
+  const Match* stop_entries(uint32_t clip, uint32_t frame) const;
   // The walking frame that follows (clip, frame) in the graph (the next frame, the loop's wrap,
   // the start's exit into the loop): returns false at a frame with no successor.
   bool next_walking(uint32_t& clip, uint32_t& frame) const;
@@ -165,6 +178,9 @@ class Database {
   void align_grounds();
   void scale_features();
   bool find_start(bool captured, std::string& error);
+  void exit_into_loop(uint32_t clip, uint32_t first, uint32_t last, StartData& start);
+  void find_turning_starts(uint32_t clip);
+  uint32_t walking_index(uint32_t clip, uint32_t frame) const;
   bool find_loop(std::string& error);
   bool find_stop(uint32_t clip, std::string& error);
   void add_pose_stop(uint32_t clip);
@@ -174,13 +190,14 @@ class Database {
   std::vector<ClipData> clips_;
   std::vector<glm::quat> rotations_;
   std::vector<StopData> stops_;
-  uint32_t start_entry_ = 0, start_onset_ = 0, start_exit_ = 0;
+  std::vector<StartData> starts_;
   uint32_t loop_first_ = 0, loop_last_ = 0;
-  Match start_to_loop_;
   float walk_speed_ = 0.0f;
-  // [walking frame][stop][k]: the walking frames are the start clip's [start_onset_, start_exit_]
+  // [walking frame][stop][k]: the walking frames are each start's [onset, exit]
   // then the loop's [loop_first_, loop_last_].
   std::vector<Match> stop_matches_;
+  std::vector<std::pair<uint32_t, uint32_t>> walking_frames_;  // (clip, frame)
+  uint32_t loop_walking_ = 0;  // where the loop's frames begin in walking_frames_
   std::vector<std::string> lifted_;
   std::vector<std::string> skipped_;
 };

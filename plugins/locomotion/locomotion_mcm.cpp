@@ -5,6 +5,7 @@
 // in locomotion_walker.hpp; this file is the SDK face: the parameters and their checks, the
 // database shared by the instance's tasks, the start from the current pose, the report.
 #include <live/cpp/plugin.hpp>
+#include <live/cpp/skeleton.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -214,7 +215,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
     if (!name.empty() && !host_.find_object(name.c_str(), object)) {
       return error.invalid_parameter(
           "goal_object",
-          "expected an object of the scene (" + object_names() + "), found " + quoted(name));
+          "expected an object of the scene (" + host_.object_names() + "), found " + quoted(name));
     }
     Request request;
     return resolve(params, request, error);
@@ -306,7 +307,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
           "stop_clips", "character " + quoted(character_.name) +
                             " has none of the default stop clips (walk_to_stand, ...) and no "
                             "\"idle\" or \"stand\" to stop into: name the clips that stop, of " +
-                            clip_names());
+                            host_.clip_names(character_.index));
     }
     return resolve_feet(params, request, error);
   }
@@ -322,7 +323,9 @@ class LocomotionMcm final : public live::sdk::Mcm {
                       std::to_string(feet.text_count));
     }
     for (uint32_t j = 0; j < feet.text_count; ++j) {
-      if (!find_bone(feet.texts[j], joints[j])) {
+      const int found = live::sdk::find_bone(*character_.skeleton, feet.texts[j]);
+      joints[j] = found >= 0 ? static_cast<uint32_t>(found) : 0;
+      if (found < 0) {
         return error.invalid_parameter(
             "feet", "entry " + std::to_string(j) + ": expected a bone of character " +
                         quoted(character_.name) + ", found " + quoted(feet.texts[j]));
@@ -370,17 +373,6 @@ class LocomotionMcm final : public live::sdk::Mcm {
         if (lower(skeleton.bone_names[c]).find("toe") == std::string::npos) continue;
         heel = b;
         toe = c;
-        return true;
-      }
-    }
-    return false;
-  }
-
-  bool find_bone(const char* name, uint32_t& index) const {
-    const live_skeleton& skeleton = *character_.skeleton;
-    for (uint32_t b = 0; b < skeleton.bone_count; ++b) {
-      if (std::string(skeleton.bone_names[b]) == name) {
-        index = b;
         return true;
       }
     }
@@ -447,7 +439,8 @@ class LocomotionMcm final : public live::sdk::Mcm {
       live_scene_object object{};
       if (!host_.find_object(name.c_str(), object)) {
         error.invalid_parameter("goal_object", "expected an object of the scene (" +
-                                                   object_names() + "), found " + quoted(name));
+                                                   host_.object_names() + "), found " +
+                                                   quoted(name));
         return false;
       }
       target = glm::vec2(object.position.x, object.position.z);
@@ -474,39 +467,14 @@ class LocomotionMcm final : public live::sdk::Mcm {
 
   live_status refuse_clip(const char* id, const std::string& name, live::sdk::Error& error,
                           const std::string& where = "") const {
-    return error.invalid_parameter(id, where + "expected a clip of character " +
-                                           quoted(character_.name) + " (" + clip_names() +
-                                           "), found " + quoted(name));
+    return error.invalid_parameter(
+        id, where + "expected a clip of character " + quoted(character_.name) + " (" +
+                host_.clip_names(character_.index) + "), found " + quoted(name));
   }
 
   bool find_clip(const std::string& name, live_clip_view& view) const {
     return !name.empty() &&
            library_->find_clip(host_.c_host(), character_.index, name.c_str(), &view) == LIVE_OK;
-  }
-
-  std::string clip_names() const {
-    std::string names;
-    const uint32_t count = library_->clip_count != nullptr
-                               ? library_->clip_count(host_.c_host(), character_.index)
-                               : 0;
-    for (uint32_t c = 0; c < count; ++c) {
-      live_clip_view view{};
-      if (library_->get_clip(host_.c_host(), character_.index, c, &view) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(view.name);
-    }
-    return names.empty() ? "it has none" : names;
-  }
-
-  std::string object_names() const {
-    const live_host* host = host_.c_host();
-    std::string names;
-    const uint32_t count = host->object_count != nullptr ? host->object_count(host) : 0;
-    for (uint32_t o = 0; o < count; ++o) {
-      live_scene_object object{};
-      if (host->get_object(host, o, &object) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(object.name);
-    }
-    return names.empty() ? "it has none" : names;
   }
 
   live::sdk::Host host_;

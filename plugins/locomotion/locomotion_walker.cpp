@@ -13,6 +13,9 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kPlanHorizon = 4.0f;
 // A stop is entered only from a pose this close to its entry (see Database::match_cost).
 constexpr float kMaxEntryCost = 3.0f;
+// The farthest from the stop point (along the way, and across it) a planned stop may end for
+// the walker to enter it; the arrival correction takes up the rest.
+constexpr float kEntryReach = 0.6f;
 // The stride correction: at most this fraction of the walk's length.
 constexpr float kStrideRange = 0.15f;
 // Plans are made once the walk heads within this of the stop point.
@@ -23,6 +26,11 @@ constexpr float kDoubleSupportTurn = 0.1f;
 // The stop's position correction is at most this fraction of the distance the clip travels in
 // the same frame, so that a planted foot slides no more than that fraction of the root's motion.
 constexpr float kArrivalShare = 0.6f;
+// A turn on the spot is taken for goals more than kTurnFrom to a side, when it leaves kTurnGain
+// less to steer than the plain start; its captured turn is scaled by at most kTurnScale.
+constexpr float kTurnFrom = 60.0f * kPi / 180.0f;
+constexpr float kTurnGain = 20.0f * kPi / 180.0f;
+constexpr float kTurnScale = 1.6f;
 // rad/s: the fastest any bone of the output turns (the bound is 720 deg/s; the ground's
 // own turn, at most slow_turn_rate, comes on top of the hips').
 constexpr float kMaxAngularSpeed = 600.0f * kPi / 180.0f;
@@ -106,7 +114,9 @@ void Walker::start(const glm::quat* current_rotations, const glm::vec3& current_
   const glm::vec2 xz =
       turn(glm::vec2(current_root.x, current_root.z) - ground.position, -ground.yaw);
   output_hips_ = glm::vec3(xz.x, current_root.y, xz.y);
-  jump(Database::kStartClip, static_cast<float>(db_.start_entry()), settings_.entry_halflife);
+  choose_start();
+  const StartData& start = db_.starts()[start_];
+  jump(start.clip, static_cast<float>(start.entry), settings_.entry_halflife);
   update_output(0.0f);
 }
 
@@ -133,10 +143,11 @@ void Walker::jump(uint32_t clip, float frame, float halflife) {
 Ground Walker::advance(float frames) {
   const Ground before = ground_at(clip_, frame_);
   const float target = frame_ + frames;
-  if (phase_ == WalkPhase::start && target >= static_cast<float>(db_.start_exit())) {
-    const float exit = static_cast<float>(db_.start_exit());
+  const StartData& start = db_.starts()[start_];
+  if (phase_ == WalkPhase::start && target >= static_cast<float>(start.exit)) {
+    const float exit = static_cast<float>(start.exit);
     const Ground to_exit = relative(before, ground_at(clip_, exit));
-    const float entry = static_cast<float>(db_.start_exit_match().frame);
+    const float entry = static_cast<float>(start.to_loop.frame);
     const float over = target - exit;
     jump(Database::kWalkClip, entry + over, settings_.halflife);
     phase_ = WalkPhase::loop;
@@ -184,6 +195,28 @@ void Walker::steer(float dt, float speed) {
   pivot(std::clamp(3.0f * error, -limit, limit) * dt);
 }
 
+void Walker::choose_start() {
+  // A turn on the spot when the goal is well to a side or behind and a captured turn comes near
+  // enough (its turn scaled by at most kTurnScale), else the plain start, steering as it goes.
+  start_ = 0;
+  turn_scale_ = 1.0f;
+  const glm::vec2 to = goal_.stop_point - ground_.position;
+  if (glm::length(to) < 0.3f) return;
+  const float angle = wrap_angle(std::atan2(to.x, to.y) - ground_.yaw);
+  if (std::abs(angle) < kTurnFrom) return;
+  float best = std::abs(angle) - kTurnGain;
+  const std::vector<StartData>& starts = db_.starts();
+  for (uint32_t s = 1; s < starts.size(); ++s) {
+    const float needed = starts[s].turn + wrap_angle(angle - starts[s].turn);
+    const float scale = needed / starts[s].turn;
+    const float left = std::abs(needed - starts[s].turn);
+    if (scale < 1.0f / kTurnScale || scale > kTurnScale || left >= best) continue;
+    best = left;
+    start_ = s;
+    turn_scale_ = scale;
+  }
+}
+
 Walker::Plan Walker::plan() const {
   Plan best;
   uint32_t clip = clip_, frame = static_cast<uint32_t>(frame_);
@@ -196,18 +229,25 @@ Walker::Plan Walker::plan() const {
       distance > 1e-3f ? to / distance : glm::vec2(std::sin(ground_.yaw), std::cos(ground_.yaw));
   const uint32_t horizon = static_cast<uint32_t>(kPlanHorizon * db_.clip(clip).rate);
   const std::vector<StopData>& stops = db_.stops();
+  const uint32_t candidates = static_cast<uint32_t>(stops.size()) * Database::kEntriesPerStop;
   Ground walked_ground;
   float walked = 0.0f, best_cost = HUGE_VALF;
   for (uint32_t step = 0; step <= horizon; ++step) {
-    for (uint32_t candidate = 0; candidate < stops.size() * Database::kEntriesPerStop;
-         ++candidate) {
+    // Where this step of the walk stands, and its turn, once for every stop entry.
+    const Ground base = compose(ground_, walked_ground);
+    const float c = std::cos(base.yaw), s_yaw = std::sin(base.yaw);
+    const Match* entries = db_.stop_entries(clip, frame);
+    for (uint32_t candidate = 0; entries != nullptr && candidate < candidates; ++candidate) {
       const uint32_t s = candidate / Database::kEntriesPerStop;
-      const Match entry = db_.stop_entry(clip, frame, s, candidate % Database::kEntriesPerStop);
+      const Match entry = entries[candidate];
       const bool pose = stops[s].pose;
       if (entry.frame == UINT32_MAX || (entry.cost > kMaxEntryCost && !pose)) continue;
       const ClipData& stop = db_.clip(stops[s].clip);
-      const Ground tail = relative(stop.frames[entry.frame].ground, stop.frames.back().ground);
-      const Ground end = compose(ground_, compose(walked_ground, tail));
+      const Frame& from = stop.frames[entry.frame];
+      const Ground end{
+          base.position + glm::vec2(from.to_end.position.x * c + from.to_end.position.y * s_yaw,
+                                    -from.to_end.position.x * s_yaw + from.to_end.position.y * c),
+          base.yaw + from.to_end.yaw};
       const glm::vec2 error = goal_.stop_point - end.position;
       const float along = glm::dot(error, along_axis);
       const float lateral = error.x * along_axis.y - error.y * along_axis.x;
@@ -267,10 +307,15 @@ void Walker::step(float dt) {
     Ground delta = advance(dt * db_.clip(clip_).rate);
     if (phase_ != WalkPhase::stop) delta.position.y *= stride_;
     ground_ = compose(ground_, delta);
+    const bool turning = phase_ == WalkPhase::start && start_ > 0 &&
+                         frame_ < static_cast<float>(db_.starts()[start_].onset);
     if (phase_ == WalkPhase::stop) {
       correct_stop(delta, dt);
       if (frame_ >= static_cast<float>(db_.clip(clip_).frame_count - 1))
         phase_ = WalkPhase::arrived;
+    } else if (turning) {
+      // The captured turn on the spot, scaled to the goal's side, about the planted foot.
+      pivot((turn_scale_ - 1.0f) * delta.yaw);
     } else {
       steer(dt, glm::length(delta.position) / dt);
       const Plan next = plan();
@@ -288,7 +333,10 @@ void Walker::step(float dt) {
         stride_ =
             std::clamp(1.0f + next.along / next.walked, 1.0f - kStrideRange, 1.0f + kStrideRange);
       }
-      if (next.valid && next.steps == 0) {
+      // A stop is entered only when it lands near enough for the arrival to take up the rest:
+      // a goal beyond the horizon, or still behind, is walked on towards.
+      if (next.valid && next.steps == 0 && std::abs(next.along) < kEntryReach &&
+          std::abs(next.lateral) < kEntryReach) {
         const float fraction = frame_ - std::floor(frame_);
         stop_ = next.stop;
         const StopData& stop = db_.stops()[next.stop];

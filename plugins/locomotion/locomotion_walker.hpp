@@ -70,7 +70,8 @@ class Walker {
   // The horizontal distance from the root to the stop point, and the facing error (rad).
   float stop_error() const { return glm::length(goal_.stop_point - ground_.position); }
   float facing_error() const { return std::abs(wrap_angle(goal_.facing - ground_.yaw)); }
-  uint32_t stop_taken() const { return stop_; }  // the stop entered, once phase() is stop
+  uint32_t stop_taken() const { return stop_; }    // the stop entered, once phase() is stop
+  uint32_t start_taken() const { return start_; }  // the start it began with
 
  private:
   struct Plan {
@@ -91,6 +92,7 @@ class Walker {
   void jump(uint32_t clip, float frame, float halflife);
   void steer(float dt, float speed);
   void pivot(float yaw);
+  void choose_start();
   Plan plan() const;
   void correct_stop(const Ground& delta, float dt);
   void decay(float dt);
@@ -104,6 +106,8 @@ class Walker {
   uint32_t clip_ = Database::kStartClip;
   float frame_ = 0.0f;
   uint32_t stop_ = 0;
+  uint32_t start_ = 0;       // db_.starts()[start_] began the walk
+  float turn_scale_ = 1.0f;  // its turn on the spot, scaled to the goal
   float stride_ = 1.0f;
   glm::vec2 aim_offset_{0.0f};  // steering aims this far beside the stop point
   float halflife_ = 0.15f;

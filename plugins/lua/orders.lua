@@ -3,7 +3,8 @@
 -- tasks.
 
 local REACH = 0.4      -- m: a walk stops with the root this far from the object's centre
-local WALK_FADE = 0.3  -- s: the walk's fade-out, and the stand's overlap and fade-in
+local WALK_FADE = 0.3  -- s: the walk's fade-out into the stand
+local WALK_BOUND = 6   -- s: what a walk may take beyond twice its distance at the walk's speed
 
 local sqrt = math.sqrt
 
@@ -15,24 +16,22 @@ local function walk_to(o)
   local distance = sqrt(dx * dx + dz * dz)
   local d = live.clip("walk").root_displacement
   local speed = sqrt(d.x * d.x + d.z * d.z) / live.clip("walk").duration
-  local walk_time = (distance - REACH) / speed
-  -- While the walk fades out, the root eases to a stop: about half the way at full speed.
-  local walk_end = walk_time + WALK_FADE / 2
+  -- The walk ends itself once it stands at the goal: its end only bounds it.
+  local walk_bound = WALK_BOUND + 2 * distance / speed
   if distance - REACH <= 0 then
     live.info("already within reach of " .. object.name)
     return
   end
   live.task{
-    name = "walk", mcm = "playback", bones = {"lower_body", "arms"},
-    start = 0, ["end"] = walk_end, priority = "medium", fade_out = WALK_FADE,
-    params = {clip = "walk", cyclic = true, init_time = 0.4, root_motion = true,
-              heading_object = object.name},
+    name = "walk", mcm = "locomotion", bones = {"all"},
+    start = 0, ["end"] = walk_bound, priority = "medium", fade_out = WALK_FADE,
+    params = {goal_object = object.name, stop_distance = REACH},
   }
-  -- The stand leaves the hips to nobody, so the root stays where the walk left it.
+  -- Under the walk, and what it fades into; the hips are left to nobody, so the root stays
+  -- where the walk stopped, facing the object.
   live.task{
     name = "stand", mcm = "playback", bones = {"legs", "upper_body"},
-    after = "walk", start = -WALK_FADE, priority = "low", fade_in = WALK_FADE,
-    params = {clip = "stand"},
+    start = 0, priority = "low", params = {clip = "stand"},
   }
 end
 

@@ -163,9 +163,9 @@ class PlaybackMcm final : public live::sdk::Mcm {
     const std::string object = params.text("heading_object");
     live_scene_object found{};
     if (!object.empty() && !host_.find_object(object.c_str(), found)) {
-      return error.invalid_parameter(
-          "heading_object",
-          "expected an object of the scene (" + object_names() + "), found " + quoted(object));
+      return error.invalid_parameter("heading_object", "expected an object of the scene (" +
+                                                           host_.object_names() + "), found " +
+                                                           quoted(object));
     }
     // Last: a clip that an earlier task of the run records is not in the library yet, and the
     // host accepts a refusal of this parameter alone for it (LIVE_PARAM_HINT_NEW_CLIP).
@@ -225,9 +225,9 @@ class PlaybackMcm final : public live::sdk::Mcm {
       live_scene_object target{};
       if (!object.empty()) {
         if (!host_.find_object(object.c_str(), target)) {
-          error.invalid_parameter(
-              "heading_object",
-              "expected an object of the scene (" + object_names() + "), found " + quoted(object));
+          error.invalid_parameter("heading_object", "expected an object of the scene (" +
+                                                        host_.object_names() + "), found " +
+                                                        quoted(object));
           return nullptr;
         }
         const glm::vec3 to = to_glm(target.position) - settings.root_start;
@@ -258,41 +258,16 @@ class PlaybackMcm final : public live::sdk::Mcm {
           "clip", "this host offers no clip library (" + std::string(LIVE_HOST_CHARACTER_ID) + ")");
     }
     if (name.empty()) {
-      return error.invalid_parameter("clip", "expected a clip of character " +
-                                                 quoted(character_.name) + " (" + clip_names() +
-                                                 "), found none");
+      return error.invalid_parameter(
+          "clip", "expected a clip of character " + quoted(character_.name) + " (" +
+                      host_.clip_names(character_.index) + "), found none");
     }
     if (library_->find_clip(host_.c_host(), character_.index, name.c_str(), &clip) != LIVE_OK) {
-      return error.invalid_parameter("clip", "expected a clip of character " +
-                                                 quoted(character_.name) + " (" + clip_names() +
-                                                 "), found " + quoted(name));
+      return error.invalid_parameter(
+          "clip", "expected a clip of character " + quoted(character_.name) + " (" +
+                      host_.clip_names(character_.index) + "), found " + quoted(name));
     }
     return LIVE_OK;
-  }
-
-  std::string clip_names() const {
-    std::string names;
-    const uint32_t count = library_->clip_count != nullptr
-                               ? library_->clip_count(host_.c_host(), character_.index)
-                               : 0;
-    for (uint32_t c = 0; c < count; ++c) {
-      live_clip_view view{};
-      if (library_->get_clip(host_.c_host(), character_.index, c, &view) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(view.name);
-    }
-    return names.empty() ? "it has none" : names;
-  }
-
-  std::string object_names() const {
-    const live_host* host = host_.c_host();
-    std::string names;
-    const uint32_t count = host->object_count != nullptr ? host->object_count(host) : 0;
-    for (uint32_t o = 0; o < count; ++o) {
-      live_scene_object object{};
-      if (host->get_object(host, o, &object) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(object.name);
-    }
-    return names.empty() ? "it has none" : names;
   }
 
   live::sdk::Host host_;

@@ -30,3 +30,11 @@ target_link_libraries(bench_dynamics PRIVATE live_test_paths live_dynamics_core 
 add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=0.01)
 set_tests_properties(bench_dynamics_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
+
+# The locomotion MCM per frame, against playback of the same walk (both through a session).
+add_executable(bench_locomotion bench_locomotion.cpp)
+target_link_libraries(bench_locomotion PRIVATE live_locomotion_test_support benchmark::benchmark_main)
+add_dependencies(bench_locomotion live_plugin_locomotion live_plugin_playback)
+add_test(NAME bench_locomotion_guards COMMAND bench_locomotion --benchmark_min_time=0.01)
+set_tests_properties(bench_locomotion_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)

@@ -14,7 +14,7 @@ namespace live {
 namespace {
 
 constexpr const char* kUnits[] = {"livescript", "lua"};
-constexpr double kReach = 0.4, kWalkFade = 0.3;
+constexpr double kReach = 0.4, kWalkFade = 0.3, kWalkBound = 6.0;
 
 class DecisionLanguagesTest : public ::testing::Test {
  protected:
@@ -120,36 +120,32 @@ TEST_F(DecisionLanguagesTest, EveryOrderGivesTheSameTasksInBothLanguages) {
   }
 }
 
-TEST_F(DecisionLanguagesTest, WalkToTheRedBoxIsTheContractsWalkThenStand) {
+TEST_F(DecisionLanguagesTest, WalkToTheRedBoxIsTheContractsWalkOverAStand) {
   const glm::dvec3 box = object_position("red box");
   const double distance = std::sqrt(box.x * box.x + box.z * box.z);  // from the origin
-  const double walk_time = (distance - kReach) / walk_speed();
-  const double walk_end = walk_time + kWalkFade / 2;
+  const double walk_bound = kWalkBound + 2 * distance / walk_speed();
   for (const OrderOutcome& outcome : both("walk to the red box")) {
     ASSERT_EQ(outcome.tasks.size(), 2u);
     const TaskSpec &walk = outcome.tasks[0], &stand = outcome.tasks[1];
     EXPECT_EQ(walk.id, "walk");
-    EXPECT_EQ(walk.mcm, "playback");
-    EXPECT_EQ(walk.bones, (std::vector<std::string>{"lower_body", "arms"}));
+    EXPECT_EQ(walk.mcm, "locomotion");
+    EXPECT_EQ(walk.bones, (std::vector<std::string>{"all"}));
     EXPECT_EQ(walk.start, 0.0);
-    EXPECT_NEAR(walk.end, walk_end, 1e-9);
+    EXPECT_NEAR(walk.end, walk_bound, 1e-9);
     EXPECT_EQ(walk.priority, LIVE_PRIORITY_MEDIUM);
     EXPECT_EQ(walk.weight.shape, LIVE_WEIGHT_CONSTANT);
     EXPECT_EQ(walk.weight.value, 1.0);
     EXPECT_EQ(walk.fade_in, 0.0);
     EXPECT_DOUBLE_EQ(walk.fade_out, kWalkFade);
-    EXPECT_EQ(param(walk, "clip").text, "walk");
-    EXPECT_EQ(param(walk, "cyclic").number, 1.0);
-    EXPECT_DOUBLE_EQ(param(walk, "init_time").number, 0.4);
-    EXPECT_EQ(param(walk, "root_motion").number, 1.0);
-    EXPECT_EQ(param(walk, "heading_object").text, "red box");
+    EXPECT_EQ(param(walk, "goal_object").text, "red box");
+    EXPECT_DOUBLE_EQ(param(walk, "stop_distance").number, kReach);
 
     EXPECT_EQ(stand.id, "stand");
     EXPECT_EQ(stand.bones, (std::vector<std::string>{"legs", "upper_body"}));
-    EXPECT_NEAR(stand.start, walk_end - kWalkFade, 1e-9);
+    EXPECT_EQ(stand.start, 0.0);
     EXPECT_TRUE(std::isinf(stand.end));
     EXPECT_EQ(stand.priority, LIVE_PRIORITY_LOW);
-    EXPECT_DOUBLE_EQ(stand.fade_in, kWalkFade);
+    EXPECT_EQ(stand.fade_in, 0.0);
     EXPECT_EQ(param(stand, "clip").text, "stand");
   }
 }
@@ -282,17 +278,24 @@ TEST_F(DecisionLanguagesTest, OrdersInSequenceStartWhenTheFiniteTasksBeforeThemE
     ASSERT_TRUE(queue.update(0.0));
     ASSERT_EQ(queue.history().size(), 1u);
     EXPECT_EQ(queue.history()[0].order, "go to the chair");
-    const double walk_end = queue.history()[0].tasks[0].end;
-    double sit_start = -1.0;
-    for (int frame = 0; frame < 30 * 6 && sit_start < 0.0; ++frame) {
+    const double walk_bound = queue.history()[0].tasks[0].end;
+    const TaskRef walk = queue.history()[0].refs[0];
+    double walk_end = -1.0, sit_start = -1.0;
+    for (int frame = 0; frame < 30 * 12 && sit_start < 0.0; ++frame) {
       session.step();
+      if (walk_end < 0.0 &&
+          session.scheduler(walk.character).task_state(walk.task) == LIVE_TASK_KILL)
+        walk_end = session.time();
       auto started = queue.update((frame + 1) / 30.0);
       ASSERT_TRUE(started) << started.error().message;
       if (started.value()) sit_start = (frame + 1) / 30.0;
     }
     ASSERT_EQ(queue.history().size(), 2u) << unit;
     EXPECT_EQ(queue.history()[1].order, "sit down");
-    // The walk is over at its end: the sit comes at the first frame after it.
+    // The walk ends itself once it has arrived, before its bound: the sit comes at the first
+    // frame after it is over.
+    ASSERT_GT(walk_end, 0.0);
+    EXPECT_LT(walk_end, walk_bound);
     EXPECT_GE(sit_start, walk_end);
     EXPECT_LT(sit_start, walk_end + 2.0 / 30.0);
     EXPECT_TRUE(queue.done());

@@ -31,9 +31,17 @@ TEST_F(CliTest, TheMainCommandWalksToTheRedBoxAndGraspsIt) {
   const long last = poses.last_frame();
   const glm::dvec3 hips = poses.at(last, "Hips").p;
   EXPECT_NEAR(horizontal_distance(hips, kRedBox), kReach, 0.06) << hips.x << " " << hips.z;
-  // The hand at the box while the grasp holds it: the walk ends at (distance - REACH) / speed,
-  // the grasp's IK is fully in 1 s after the grasp order starts, and holds for 1 s more.
-  const double walk_end = (std::hypot(kRedBox.x, kRedBox.z) - kReach) / (1.4 / 1.1) + 0.3 / 2;
+  // The hand at the box while the grasp holds it: the walk ends itself once it has arrived
+  // (its KILL in the timeline), the grasp's IK is fully in 1 s after the grasp order starts,
+  // and holds for 1 s more.
+  double walk_end = -1.0;
+  const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
+  for (const auto& task : timeline["tasks"])
+    if (task["id"] == "walk")
+      for (const auto& state : task["states"])
+        if (state["state"] == "KILL") walk_end = state["from"].get<double>();
+  ASSERT_GT(walk_end, 0.0) << "the walk ended";
+  EXPECT_LT(walk_end, 4.0) << "the walk ended itself well before its bound";
   const long frame = static_cast<long>(std::ceil((walk_end + 1.5) * 30.0));
   const glm::dvec3 wrist = poses.at(frame, "RightHand").p;
   // The effector is the palm, 8 cm past the wrist: the wrist is within 8 cm + the threshold.

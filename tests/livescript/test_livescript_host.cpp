@@ -18,7 +18,7 @@ namespace live {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kReach = 0.4, kWalkFade = 0.3;  // docs/orders.md, "Constants"
+constexpr double kReach = 0.4, kWalkFade = 0.3, kWalkBound = 6.0;  // docs/orders.md, "Constants"
 
 std::string read_text(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -114,9 +114,8 @@ TEST_F(LivescriptHostTest, WalkToTheRedBoxGivesTheContractsTasksFromTheHostsNumb
   const double distance = std::sqrt(dx * dx + dz * dz);
   const double rx = walk_clip.root_displacement.x, rz = walk_clip.root_displacement.z;
   const double speed = std::sqrt(rx * rx + rz * rz) / walk_clip.duration;
-  const double walk_time = (distance - kReach) / speed;
-  const double walk_end = walk_time + kWalkFade / 2;
-  ASSERT_GT(walk_time, 0.0);
+  const double walk_bound = kWalkBound + 2 * distance / speed;
+  ASSERT_GT(distance - kReach, 0.0);
 
   const double now = 1.5;
   auto outcome = unit_->handle("Walk to the Red Box.", now);
@@ -124,30 +123,27 @@ TEST_F(LivescriptHostTest, WalkToTheRedBoxGivesTheContractsTasksFromTheHostsNumb
   ASSERT_EQ(outcome.value().tasks.size(), 2u);
   const TaskSpec &walk = outcome.value().tasks[0], &stand = outcome.value().tasks[1];
   EXPECT_EQ(walk.id, "walk");
-  EXPECT_EQ(walk.mcm, "playback");
+  EXPECT_EQ(walk.mcm, "locomotion");
   EXPECT_EQ(walk.character, "");
-  EXPECT_EQ(walk.bones, (std::vector<std::string>{"lower_body", "arms"}));
+  EXPECT_EQ(walk.bones, (std::vector<std::string>{"all"}));
   EXPECT_EQ(walk.start, now);
-  EXPECT_EQ(walk.end, now + walk_end);
+  EXPECT_EQ(walk.end, now + walk_bound);
   EXPECT_EQ(walk.priority, LIVE_PRIORITY_MEDIUM);
   EXPECT_EQ(walk.weight.shape, LIVE_WEIGHT_CONSTANT);
   EXPECT_EQ(walk.weight.value, 1.0);
   EXPECT_EQ(walk.fade_in, 0.0);
   EXPECT_EQ(walk.fade_out, kWalkFade);
-  EXPECT_EQ(param(walk, "clip").text, "walk");
-  EXPECT_EQ(param(walk, "cyclic").number, 1.0);
-  EXPECT_EQ(param(walk, "init_time").number, 0.4);
-  EXPECT_EQ(param(walk, "root_motion").number, 1.0);
-  EXPECT_EQ(param(walk, "heading_object").text, "red box");
-  EXPECT_EQ(param(walk, "speed").number, 1.0);  // not given: the declared default
+  EXPECT_EQ(param(walk, "goal_object").text, "red box");
+  EXPECT_EQ(param(walk, "stop_distance").number, kReach);
+  EXPECT_EQ(param(walk, "facing").text, "goal");  // not given: the declared default
 
   EXPECT_EQ(stand.id, "stand");
   EXPECT_EQ(stand.bones, (std::vector<std::string>{"legs", "upper_body"}));
-  // After the walk, overlapping it by the fade: its end plus -WALK_FADE.
-  EXPECT_EQ(stand.start, (now + walk_end) + -kWalkFade);
+  // Under the walk from its start: the walk ends itself and fades into it.
+  EXPECT_EQ(stand.start, now);
   EXPECT_TRUE(std::isinf(stand.end));
   EXPECT_EQ(stand.priority, LIVE_PRIORITY_LOW);
-  EXPECT_EQ(stand.fade_in, kWalkFade);
+  EXPECT_EQ(stand.fade_in, 0.0);
   EXPECT_EQ(stand.fade_out, 0.0);
   EXPECT_EQ(param(stand, "clip").text, "stand");
   EXPECT_EQ(param(stand, "cyclic").number, 0.0);

@@ -103,7 +103,7 @@ void expect_defaults_but(const TaskRequest& task) {
 
 // ---- the order library
 
-TEST(LivescriptOrders, WalkToAnObjectWalksTheContractsTimeThenStands) {
+TEST(LivescriptOrders, WalkToAnObjectWalksWithLocomotionOverAStand) {
   for (const char* order : {"walk to the red box", "walk to red box", "go to the red box",
                             "  Walk to the  Red Box. "}) {
     SCOPED_TRACE(order);
@@ -116,38 +116,34 @@ TEST(LivescriptOrders, WalkToAnObjectWalksTheContractsTimeThenStands) {
     const double dx = 3.0 - 1.0, dz = 6.0 - 2.0;
     const double distance = std::sqrt(dx * dx + dz * dz);
     const double speed = std::sqrt(0.3 * 0.3 + 1.2 * 1.2) / 1.2;
-    const double walk_time = (distance - 0.4) / speed;
-    const double walk_end = walk_time + 0.3 / 2;
+    const double walk_bound = 6 + 2 * distance / speed;
     const TaskRequest& walk = result.scene.tasks[0];
     expect_defaults_but(walk);
     EXPECT_EQ(walk.name, "walk");
-    EXPECT_EQ(walk.mcm, "playback");
-    EXPECT_EQ(walk.bones, (std::vector<std::string>{"lower_body", "arms"}));
+    EXPECT_EQ(walk.mcm, "locomotion");
+    EXPECT_EQ(walk.bones, (std::vector<std::string>{"all"}));
     EXPECT_EQ(walk.start, 0.0);
-    EXPECT_EQ(walk.end, walk_end);
-    // (sqrt(20) - 0.4) / (sqrt(1.53) / 1.2) + 0.15 by hand
-    EXPECT_NEAR(walk.end, 4.1006, 1e-4);
+    EXPECT_EQ(walk.end, walk_bound);
+    // 6 + 2 sqrt(20) / (sqrt(1.53) / 1.2) by hand
+    EXPECT_NEAR(walk.end, 14.6772, 1e-4);
     EXPECT_EQ(walk.after, "");
     EXPECT_EQ(walk.priority, LIVE_PRIORITY_MEDIUM);
     EXPECT_EQ(walk.fade_in, 0.0);
     EXPECT_EQ(walk.fade_out, 0.3);
-    EXPECT_EQ(walk.params.size(), 5u);
-    expect_text(walk, "clip", "walk");
-    expect_bool(walk, "cyclic", true);
-    expect_number(walk, "init_time", 0.4);
-    expect_bool(walk, "root_motion", true);
-    expect_text(walk, "heading_object", "red box");
+    EXPECT_EQ(walk.params.size(), 2u);
+    expect_text(walk, "goal_object", "red box");
+    expect_number(walk, "stop_distance", 0.4);
 
     const TaskRequest& stand = result.scene.tasks[1];
     expect_defaults_but(stand);
     EXPECT_EQ(stand.name, "stand");
     EXPECT_EQ(stand.mcm, "playback");
     EXPECT_EQ(stand.bones, (std::vector<std::string>{"legs", "upper_body"}));
-    EXPECT_EQ(stand.after, "walk");
-    EXPECT_EQ(stand.start, -0.3);
+    EXPECT_EQ(stand.after, "");
+    EXPECT_EQ(stand.start, 0.0);
     EXPECT_EQ(stand.end, HUGE_VAL);
     EXPECT_EQ(stand.priority, LIVE_PRIORITY_LOW);
-    EXPECT_EQ(stand.fade_in, 0.3);
+    EXPECT_EQ(stand.fade_in, 0.0);
     EXPECT_EQ(stand.fade_out, 0.0);
     EXPECT_EQ(stand.params.size(), 1u);
     expect_text(stand, "clip", "stand");
@@ -166,8 +162,7 @@ TEST(LivescriptOrders, WalkComputesTheContractsFormulasInTheirOrderBitForBit) {
   const double dz = -4.9 - 0.7;
   const double distance = std::sqrt(dx * dx + dz * dz);
   const double speed = std::sqrt(0.0123 * 0.0123 + 1.4567 * 1.4567) / 1.0333333333333334;
-  const double walk_time = (distance - 0.4) / speed;
-  EXPECT_EQ(result.scene.tasks[0].end, walk_time + 0.3 / 2);
+  EXPECT_EQ(result.scene.tasks[0].end, 6 + 2 * distance / speed);
 }
 
 TEST(LivescriptOrders, WalkWithinReachSaysSoAndMakesNoTask) {
@@ -375,7 +370,7 @@ TEST(LivescriptOrders, AWalkClipThatDoesNotMoveIsADivisionByZeroAtItsLine) {
   EXPECT_EQ(result.outcome, Outcome::failed);
   ASSERT_EQ(result.scene.diagnostics.size(), 1u);
   expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR,
-                    library_place("let walk_time =", "/"),
+                    library_place("let walk_bound =", "/"),
                     "expected a divisor other than 0 after '/', found 0 (division by zero)");
 }
 

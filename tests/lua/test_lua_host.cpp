@@ -13,7 +13,7 @@ namespace live::test {
 namespace {
 
 // docs/orders.md.
-constexpr double kReach = 0.4, kWalkFade = 0.3;
+constexpr double kReach = 0.4, kWalkFade = 0.3, kWalkBound = 6.0;
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 class LuaHostTest : public ::testing::Test {
@@ -125,24 +125,20 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       ASSERT_EQ(scene().get_clip_summary(session_->host(), 0, "walk", &walk), LIVE_OK);
       const live_vec3 d = walk.root_displacement;
       const double speed = std::sqrt(double(d.x) * d.x + double(d.z) * d.z) / walk.duration;
-      const double walk_time = (distance - kReach) / speed;
-      const double walk_end = walk_time + kWalkFade / 2;
+      const double walk_bound = kWalkBound + 2 * distance / speed;
       ASSERT_GT(distance - kReach, 0.0);
 
       const TaskSpec& w = outcome.tasks[0];
-      expect_task(w, "walk", "playback", {"lower_body", "arms"}, now, now + walk_end,
-                  LIVE_PRIORITY_MEDIUM, 0.0, kWalkFade);
-      ParamSet walk_params = defaults("playback");
-      walk_params.find("clip")->text = "walk";
-      walk_params.find("cyclic")->number = 1;
-      walk_params.find("init_time")->number = 0.4;
-      walk_params.find("root_motion")->number = 1;
-      walk_params.find("heading_object")->text = object_name;
+      expect_task(w, "walk", "locomotion", {"all"}, now, now + walk_bound, LIVE_PRIORITY_MEDIUM,
+                  0.0, kWalkFade);
+      ParamSet walk_params = defaults("locomotion");
+      walk_params.find("goal_object")->text = object_name;
+      walk_params.find("stop_distance")->number = kReach;
       expect_params(w, walk_params);
 
       const TaskSpec& s = outcome.tasks[1];
-      expect_task(s, "stand", "playback", {"legs", "upper_body"}, now + walk_end - kWalkFade,
-                  kOpenEnd, LIVE_PRIORITY_LOW, kWalkFade, 0.0);
+      expect_task(s, "stand", "playback", {"legs", "upper_body"}, now, kOpenEnd, LIVE_PRIORITY_LOW,
+                  0.0, 0.0);
       ParamSet stand_params = defaults("playback");
       stand_params.find("clip")->text = "stand";
       expect_params(s, stand_params);

@@ -56,6 +56,38 @@ class Host {
     return clock;
   }
 
+  // The scene's object names, quoted and separated by commas ("it has none" when there are
+  // none): what a message refusing an object lists. Allocates.
+  std::string object_names() const {
+    std::string names;
+    const uint32_t count =
+        host_ != nullptr && host_->object_count != nullptr ? host_->object_count(host_) : 0;
+    for (uint32_t o = 0; o < count; ++o) {
+      live_scene_object object{};
+      if (host_->get_object(host_, o, &object) != LIVE_OK) continue;
+      names += (names.empty() ? "\"" : ", \"") + std::string(object.name) + "\"";
+    }
+    return names.empty() ? "it has none" : names;
+  }
+
+  // The same of the clips in character `character`'s library (live.host.character/1).
+  std::string clip_names(uint32_t character) const {
+    const auto* library = host_ != nullptr && host_->get_extension != nullptr
+                              ? static_cast<const live_host_character*>(
+                                    host_->get_extension(host_, LIVE_HOST_CHARACTER_ID))
+                              : nullptr;
+    std::string names;
+    const uint32_t count = library != nullptr && library->clip_count != nullptr
+                               ? library->clip_count(host_, character)
+                               : 0;
+    for (uint32_t c = 0; c < count; ++c) {
+      live_clip_view view{};
+      if (library->get_clip(host_, character, c, &view) != LIVE_OK) continue;
+      names += (names.empty() ? "\"" : ", \"") + std::string(view.name) + "\"";
+    }
+    return names.empty() ? "it has none" : names;
+  }
+
  private:
   const live_host* host_;
 };
