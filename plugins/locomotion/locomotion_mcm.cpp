@@ -72,7 +72,7 @@ constexpr live_param_info kParams[] = {
                             0, 32, LIVE_PARAM_HINT_CLIP),
     live::sdk::param::texts("feet", "Feet",
                             "The feet's joints: left heel (ankle), left toe, right heel, right "
-                            "toe (empty: found by name).",
+                            "toe (empty: the groups left_foot and right_foot, else by name).",
                             0, 4, LIVE_PARAM_HINT_BONE),
 };
 
@@ -332,6 +332,8 @@ class LocomotionMcm final : public live::sdk::Mcm {
       }
     }
     if (feet.text_count == 0 &&
+        !(foot_group("left_foot", joints[0], joints[1]) &&
+          foot_group("right_foot", joints[2], joints[3])) &&
         !(guess_foot("left", joints[0], joints[1]) && guess_foot("right", joints[2], joints[3]))) {
       return error.invalid_parameter(
           "feet", "character " + quoted(character_.name) +
@@ -358,6 +360,20 @@ class LocomotionMcm final : public live::sdk::Mcm {
     for (uint32_t j : joints)
       request.key += std::to_string(j) + ",";
     return LIVE_OK;
+  }
+
+  // The character's foot group `name` ([heel, toe], the convention of the host's characters),
+  // when it has one of two bones.
+  bool foot_group(const char* name, uint32_t& heel, uint32_t& toe) const {
+    const live_skeleton& skeleton = *character_.skeleton;
+    for (uint32_t g = 0; g < skeleton.group_count; ++g) {
+      const live_bone_group& group = skeleton.groups[g];
+      if (std::string(group.name) != name || group.bone_count != 2) continue;
+      heel = group.bones[0];
+      toe = group.bones[1];
+      return true;
+    }
+    return false;
   }
 
   // A foot of this side: the heel a bone named "<side>...foot", the toe its child named "toe".
