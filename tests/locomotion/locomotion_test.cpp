@@ -109,14 +109,17 @@ TaskSpec walk_spec(const PluginRegistry& plugins, const glm::vec2& goal) {
   return walk;
 }
 
-WalkFigures walk_to(const glm::vec2& goal, Standing* standing_out) {
+WalkFigures walk_to(const glm::vec2& goal, Standing* standing_out,
+                    const std::function<void(TaskSpec&)>& adjust) {
   WalkFigures figures;
   Standing standing;
   WalkSession run = stand_session(standing);
   if (!run.session) return figures;
   if (standing_out != nullptr) *standing_out = standing;
   Session& session = *run.session;
-  auto walk = session.add_task(walk_spec(*run.plugins, goal));
+  TaskSpec spec = walk_spec(*run.plugins, goal);
+  if (adjust) adjust(spec);
+  auto walk = session.add_task(spec);
   EXPECT_TRUE(walk) << walk.error().message;
   if (!walk) return figures;
 

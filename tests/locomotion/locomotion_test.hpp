@@ -3,6 +3,7 @@
 #ifndef LIVE_TESTS_LOCOMOTION_LOCOMOTION_TEST_HPP
 #define LIVE_TESTS_LOCOMOTION_LOCOMOTION_TEST_HPP
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,7 +52,9 @@ struct WalkFigures {
   double metric_stop_error = -1.0, metric_facing_error = -1.0;
 };
 
-WalkFigures walk_to(const glm::vec2& goal, Standing* standing = nullptr);
+// Walks to `goal` (with `adjust` applied to the task's spec first, when given).
+WalkFigures walk_to(const glm::vec2& goal, Standing* standing = nullptr,
+                    const std::function<void(TaskSpec&)>& adjust = {});
 
 }  // namespace live::test
 

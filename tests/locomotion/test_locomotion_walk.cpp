@@ -57,6 +57,26 @@ TEST_P(WalkToTarget, StopsOnThePointFacingItAndEndsItself) {
   EXPECT_LT(walk.worst_slide, 0.35f);
 }
 
+TEST(WalkFacing, StopsFacingAGivenHeading) {
+  // 4 m straight ahead, to stand facing 60 degrees to the left of the way there: the stop turns
+  // the rest pivoting about its planted foot.
+  Standing standing;
+  WalkSession probe = stand_session(standing);
+  ASSERT_TRUE(probe.session);
+  const glm::vec2 goal =
+      standing.position + 4.0f * glm::vec2(std::sin(standing.yaw), std::cos(standing.yaw));
+  const float facing = standing.yaw + 60.0f * kPi / 180.0f;
+  const WalkFigures walk = walk_to(goal, nullptr, [&](TaskSpec& spec) {
+    spec.params.find("facing")->text = "heading";
+    spec.params.find("facing_deg")->number = facing * 180.0 / kPi;
+  });
+  ASSERT_TRUE(walk.arrived);
+  EXPECT_LT(walk.stop_error, 0.05f);
+  EXPECT_LT(std::abs(std::remainder(walk.facing - facing, 2 * kPi)), 5.0f * kPi / 180.0f);
+  EXPECT_LT(walk.metric_facing_error, 5.0);
+  EXPECT_LE(walk.max_angular_speed, 720.0f * kPi / 180.0f);
+}
+
 INSTANTIATE_TEST_SUITE_P(DistancesAndHeadings, WalkToTarget,
                          ::testing::Values(Target{2, 0}, Target{2, 90}, Target{2, -90},
                                            Target{2, 180}, Target{3, 45}, Target{3, 135},
