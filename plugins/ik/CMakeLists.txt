@@ -1,6 +1,6 @@
 # The inverse-kinematics MCM. The solvers are a small static library of their own, so that the
 # tests and the benchmark drive them directly; the plugin links it like any other library.
-add_library(live_ik_solver STATIC ik_solver.cpp)
+add_library(live_ik_solver STATIC ik_limits.cpp ik_solver.cpp ik_ccd.cpp ik_two_bone.cpp ik_dls.cpp)
 target_include_directories(live_ik_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(live_ik_solver PUBLIC LiveSDK::sdk glm::glm)
 target_compile_features(live_ik_solver PUBLIC cxx_std_20)

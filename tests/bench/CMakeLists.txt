@@ -19,7 +19,11 @@ add_executable(bench_io_gltf bench_io_gltf.cpp)
 target_link_libraries(bench_io_gltf PRIVATE live_test_paths live_io_gltf_import
                       benchmark::benchmark_main)
 add_executable(bench_ik bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver benchmark::benchmark_main)
+target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver benchmark::benchmark)
+# Its guard stops when a solve that must reach misses (a DLS or CCD regression).
+add_test(NAME bench_ik_guards COMMAND bench_ik --benchmark_min_time=0.01)
+set_tests_properties(bench_ik_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
 add_executable(bench_playback bench_playback.cpp)
 target_link_libraries(bench_playback PRIVATE live_test_paths benchmark::benchmark_main)
 add_dependencies(bench_playback live_plugin_playback)

@@ -14,3 +14,6 @@ live_add_test(live_ik_cli_tests test_ik_cli.cpp)
 target_include_directories(live_ik_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_link_libraries(live_ik_cli_tests PRIVATE util live_ik_solver)
 add_dependencies(live_ik_cli_tests live_plugin_ik)
+
+live_add_test(live_ik_reach_tests test_ik_reach.cpp)
+target_link_libraries(live_ik_reach_tests PRIVATE live_ik_solver live_io)

@@ -1,0 +1,126 @@
+// The analytic two-bone solver (an arm or a leg), with the bend plane the pole, the current pose
+// or the middle joint's limits choose, and DLS steps where the limits stop the analytic answer.
+#include <algorithm>
+#include <cmath>
+
+#include "ik_solver.hpp"
+#include "ik_solver_internal.hpp"
+
+namespace live::ik {
+
+// Puts the middle joint at the apex of the triangle shoulder-middle-target on the side `up`
+// (unit, across `direction`), then aims the lower segment at the target.
+void Solver::place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction) {
+  const glm::dvec3 a = positions_[0];
+  const double l1 = glm::length(positions_[1] - a), l2 = glm::length(tip() - positions_[1]);
+  const double cos_root =
+      reachable > kTiny
+          ? std::clamp((l1 * l1 + reachable * reachable - l2 * l2) / (2.0 * l1 * reachable), -1.0,
+                       1.0)
+          : 0.0;
+  const double sin_root = std::sqrt(std::max(0.0, 1.0 - cos_root * cos_root));
+  const glm::dvec3 middle = a + l1 * (cos_root * direction + sin_root * up);
+  set_world_rotation(0, rotation_between(positions_[1] - a, middle - a) * world_[0]);
+  const glm::dvec3 aim = a + reachable * direction;
+  set_world_rotation(1, rotation_between(tip() - positions_[1], aim - positions_[1]) * world_[1]);
+}
+
+// The side the middle joint's limits bend it to: its parameter that bends the lower segment
+// furthest from where it is (a hinge's axis), turned the way its range allows most. Bending by
+// a positive turn about that axis N moves the lower segment towards N x segment, so the middle
+// joint itself goes to the side direction x N of the line to the target. False when the limit
+// prefers no side (a cone, or no limit).
+bool Solver::preferred_bend_side(glm::dvec3& up, const glm::dvec3& direction) const {
+  const ChainJoint& middle = chain_.joints[1];
+  if (middle.limit.kind != JointLimit::Kind::euler) return false;
+  const LimitParams& limit = limits_[1];
+  const glm::dvec3 p = limit.from_rotation(glm::conjugate(middle.rest_rotation) * local_[1]);
+  glm::dvec3 axes[3];
+  limit.axes(p, parent_world(1) * middle.rest_rotation, axes);
+  const glm::dvec3 segment = tip() - positions_[1];
+  if (glm::length(segment) < kTiny) return false;
+  const glm::dvec3 s = glm::normalize(segment);
+  double best = 0.0;
+  glm::dvec3 hinge(0.0);
+  for (int k = 0; k < 3; ++k) {
+    const double leverage = glm::length(glm::cross(axes[k], s));
+    const double room_up = middle.limit.euler_max[k] - p[k];
+    const double room_down = p[k] - middle.limit.euler_min[k];
+    const double room = std::max(room_up, room_down) * leverage;
+    if (room > best) {
+      best = room;
+      hinge = room_up >= room_down ? axes[k] : -axes[k];
+    }
+  }
+  if (!(best > 1e-6)) return false;
+  const glm::dvec3 side = glm::cross(direction, hinge);
+  if (glm::length(side) < 1e-9) return false;
+  up = glm::normalize(side);
+  return true;
+}
+
+SolveResult Solver::two_bone() {
+  iteration_ = 1;
+  const glm::dvec3 a = positions_[0];
+  const glm::dvec3 b = positions_[1];
+  const glm::dvec3 c = tip();
+  const double l1 = glm::length(b - a), l2 = glm::length(c - b);
+  if (l1 < kTiny || l2 < kTiny) {
+    // One segment has no length: the other is simply aimed at the target.
+    const uint32_t j = l1 < kTiny ? 1 : 0;
+    set_world_rotation(j, rotation_between(c - positions_[j], target_ - positions_[j]) * world_[j]);
+  } else {
+    const glm::dvec3 to_target = target_ - a;
+    const double distance = glm::length(to_target);
+    glm::dvec3 direction;
+    if (distance > kTiny) {
+      direction = to_target / distance;
+    } else {
+      direction = glm::length(c - a) > kTiny ? glm::normalize(c - a) : glm::normalize(b - a);
+    }
+    const double reachable = std::clamp(distance, std::fabs(l1 - l2), l1 + l2);
+    // The side the middle joint goes to: the pole, else where it is now, else any.
+    glm::dvec3 up(0.0);
+    const glm::dvec3 candidates[3] = {settings_.has_pole ? settings_.pole : b - a, c - b,
+                                      perpendicular(direction)};
+    for (const glm::dvec3& candidate : candidates) {
+      up = candidate - direction * glm::dot(candidate, direction);
+      if (glm::length(up) > 1e-6 * std::max(1.0, glm::length(candidate))) break;
+    }
+    up = glm::normalize(up);
+    glm::dvec3 preferred;
+    const bool limited = limits_[0].limited() || limits_[1].limited();
+    if (!settings_.has_pole && limited && preferred_bend_side(preferred, direction) &&
+        glm::dot(preferred, up) < 1.0 - 1e-9) {
+      // The current side and the limits' side may differ: both are tried from the same start,
+      // and the one that comes nearer is kept (the current one when they tie).
+      const glm::dquat start[2] = {local_[0], local_[1]};
+      place_two_bone(up, reachable, direction);
+      const double current = glm::length(tip() - target_);
+      local_[0] = start[0];
+      local_[1] = start[1];
+      forward_from(0);
+      place_two_bone(preferred, reachable, direction);
+      if (glm::length(tip() - target_) >= current - 1e-9) {
+        local_[0] = start[0];
+        local_[1] = start[1];
+        forward_from(0);
+        place_two_bone(up, reachable, direction);
+      }
+    } else {
+      place_two_bone(up, reachable, direction);
+    }
+  }
+  orient_end();
+  SolveResult result = result_now(iteration_);
+  if (!result.reached && settings_.max_iterations > 1) {
+    // The limits stopped the analytic answer (a hinge that cannot bend in the plane it chose):
+    // DLS steps, from where it got to, use the iterations left. No restarts: an arm or a leg
+    // keeps the bend plane it was given.
+    dls_descent(settings_.max_iterations - 1);
+    result = result_now(iteration_);
+  }
+  return result;
+}
+
+}  // namespace live::ik
