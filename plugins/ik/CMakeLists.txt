@@ -1,6 +1,7 @@
 # The inverse-kinematics MCM. The solvers are a small static library of their own, so that the
 # tests and the benchmark drive them directly; the plugin links it like any other library.
-add_library(live_ik_solver STATIC ik_limits.cpp ik_solver.cpp ik_ccd.cpp ik_two_bone.cpp ik_dls.cpp)
+add_library(live_ik_solver STATIC ik_limits.cpp ik_solver.cpp ik_ccd.cpp ik_two_bone.cpp ik_dls.cpp
+  ik_surface.cpp)
 target_include_directories(live_ik_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(live_ik_solver PUBLIC LiveSDK::sdk glm::glm)
 target_compile_features(live_ik_solver PUBLIC cxx_std_20)
@@ -11,7 +12,7 @@ set_target_properties(live_ik_solver PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 
 live_add_plugin(live_plugin_ik
-  SOURCES ik_mcm.cpp
+  SOURCES ik_mcm.cpp ik_task.cpp
   OUTPUT_NAME ik
   OUTPUT_DIRECTORY ${LIVE_PLUGIN_OUTPUT_DIRECTORY})
 target_link_libraries(live_plugin_ik PRIVATE live_ik_solver)

@@ -21,6 +21,8 @@ namespace {
 
 // The largest turn one step gives a joint, radians: beyond it the linear model is a poor guide.
 constexpr double kMaxStep = 0.5;
+// The most steps one restart may take.
+constexpr uint32_t kStepsPerRestart = 30;
 // A parameter this close to its bound counts as on it.
 constexpr double kBoundSlack = 1e-7;
 // The rotation vector that turns unit `axis` to the direction of `to`, and its angle.
@@ -43,8 +45,8 @@ Solver::Residual Solver::residual() const {
   const uint32_t n = joint_count();
   const glm::dquat& end = world_[n - 1];
   if (goal_.aim) {
-    r.angle = direction_error(glm::normalize(end * goal_.aim_axis),
-                              goal_.position - positions_[n], r.angle_error);
+    r.angle = direction_error(glm::normalize(end * goal_.aim_axis), goal_.position - positions_[n],
+                              r.angle_error);
     return r;
   }
   r.position = goal_.position - positions_[n];
@@ -53,8 +55,8 @@ Solver::Residual Solver::residual() const {
     r.angle = rotation_log(goal_.rotation * glm::conjugate(end));
     r.angle_error = glm::length(r.angle);
   } else if (goal_.has_direction) {
-    r.angle = direction_error(glm::normalize(end * goal_.direction_axis), goal_.direction,
-                              r.angle_error);
+    r.angle =
+        direction_error(glm::normalize(end * goal_.direction_axis), goal_.direction, r.angle_error);
   }
   return r;
 }
@@ -68,7 +70,8 @@ void Solver::read_params() {
   for (uint32_t j = 0; j < joint_count(); ++j) {
     params_[j] = glm::dvec3(0.0);
     if (!limits_[j].limited()) continue;
-    params_[j] = limits_[j].from_rotation(glm::conjugate(chain_.joints[j].rest_rotation) * local_[j]);
+    params_[j] =
+        limits_[j].from_rotation(glm::conjugate(chain_.joints[j].rest_rotation) * local_[j]);
     limits_[j].clamp(params_[j]);
   }
 }
@@ -321,8 +324,12 @@ void Solver::dls_descent(uint32_t max_steps) {
       const Residual trial = residual();
       const double trial_cost = cost(trial);
 #ifdef LIVE_IK_TRACE
-      std::fprintf(stderr, "  it %u cost %.6f trial %.6f damping %.3g largest %.4f\n", iteration_, std::sqrt(current), std::sqrt(trial_cost), damping, largest);
-      for (uint32_t j = 0; j < joint_count(); ++j) std::fprintf(stderr, "    j%u p %.3f %.3f %.3f step %.4f %.4f %.4f blk %d%d%d\n", j, params_[j].x, params_[j].y, params_[j].z, step_[j].x, step_[j].y, step_[j].z, blocked_[3*j], blocked_[3*j+1], blocked_[3*j+2]);
+      std::fprintf(stderr, "  it %u cost %.6f trial %.6f damping %.3g largest %.4f\n", iteration_,
+                   std::sqrt(current), std::sqrt(trial_cost), damping, largest);
+      for (uint32_t j = 0; j < joint_count(); ++j)
+        std::fprintf(stderr, "    j%u p %.3f %.3f %.3f step %.4f %.4f %.4f blk %d%d%d\n", j,
+                     params_[j].x, params_[j].y, params_[j].z, step_[j].x, step_[j].y, step_[j].z,
+                     blocked_[3 * j], blocked_[3 * j + 1], blocked_[3 * j + 2]);
 #endif
       if (trial_cost < current) {
         if (current - trial_cost <= 2.0 * std::sqrt(current) * settled) {
@@ -391,8 +398,10 @@ bool Solver::dls_bend() {
       const int bound = limits_[j].at_bound(params_[j], k, 1e-6);
       if (bound == 0 && !chain_straight) continue;
       const double leverage = glm::length(glm::cross(glm::normalize(w[k]), line));
-      const double low = limit.kind == JointLimit::Kind::euler ? limit.euler_min[k] : limit.twist_min;
-      const double high = limit.kind == JointLimit::Kind::euler ? limit.euler_max[k] : limit.twist_max;
+      const double low =
+          limit.kind == JointLimit::Kind::euler ? limit.euler_min[k] : limit.twist_min;
+      const double high =
+          limit.kind == JointLimit::Kind::euler ? limit.euler_max[k] : limit.twist_max;
       const double up = high - params_[j][k], down = params_[j][k] - low;
       const double room = bound > 0 ? down : bound < 0 ? up : std::max(up, down);
       if (room * leverage > best) {
@@ -407,9 +416,9 @@ bool Solver::dls_bend() {
   if (best_joint == n || (best_param >= 0 && !(best > 1e-3))) return false;
   if (best_param < 0) {
     const glm::dvec3 line = glm::normalize(end - root);
-    local_[best_joint] = unit_or_identity(
-        glm::conjugate(parent_world(best_joint)) * axis_angle(perpendicular(line), kBendAngle) *
-        world_[best_joint]);
+    local_[best_joint] =
+        unit_or_identity(glm::conjugate(parent_world(best_joint)) *
+                         axis_angle(perpendicular(line), kBendAngle) * world_[best_joint]);
   } else {
     params_[best_joint][best_param] += best_turn;
     limits_[best_joint].clamp(params_[best_joint]);
@@ -497,7 +506,11 @@ SolveResult Solver::dls() {
     stretch();
     orient_end();
   }
-  descend(settings_.max_iterations - std::min(iteration_, settings_.max_iterations));
+  // The first descent may take half the budget (or 30 steps, of a small one), the restarts
+  // share what it leaves.
+  const uint32_t first_steps =
+      std::min(settings_.max_iterations, std::max(settings_.max_iterations / 2, kStepsPerRestart));
+  descend(first_steps - std::min(iteration_, first_steps));
   SolveResult result = result_now(iteration_);
   if (result.reached || settings_.restarts == 0 || iteration_ >= settings_.max_iterations)
     return result;
@@ -507,7 +520,9 @@ SolveResult Solver::dls() {
   for (uint32_t start = 0; start < settings_.restarts && iteration_ < settings_.max_iterations;
        ++start) {
     seed(start);
-    descend(settings_.max_iterations - iteration_);
+    // A start that is going to reach mostly does so within a few dozen steps; one that is not
+    // would spend the whole budget creeping, which other starts use better.
+    descend(std::min<uint32_t>(settings_.max_iterations - iteration_, kStepsPerRestart));
     if (restart_better(best)) {
       best = cost(residual());
       read_params();

@@ -93,9 +93,11 @@ glm::dquat axis_angle(const glm::dvec3& unit_axis, double angle) {
 }
 
 glm::dquat unit_or_identity(const glm::dquat& q) {
-  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  if (!(n > kTiny) || !std::isfinite(n)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
-  return glm::dquat(q.w / n, q.x / n, q.y / n, q.z / n);
+  const double n2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+  if (std::fabs(n2 - 1.0) < 1e-15) return q;  // unit to rounding already: the common case
+  if (!(n2 > kTiny * kTiny) || !(n2 < 1e300)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
+  const double inverse = 1.0 / std::sqrt(n2);
+  return glm::dquat(q.w * inverse, q.x * inverse, q.y * inverse, q.z * inverse);
 }
 
 double rotation_angle(const glm::dquat& q) {
@@ -229,14 +231,15 @@ bool within_limit(const JointLimit& limit, const glm::dquat& delta, double toler
 }
 
 glm::dquat rotation_between(const glm::dvec3& from, const glm::dvec3& to) {
-  const double lf = glm::length(from), lt = glm::length(to);
-  if (!(lf > kTiny) || !(lt > kTiny)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
-  const glm::dvec3 f = from / lf, t = to / lt;
-  const double d = glm::dot(f, t);
-  const glm::dvec3 c = glm::cross(f, t);
-  if (d < 0.0 && glm::length(c) < 1e-12) return axis_angle(perpendicular(f), kPi);
-  // Half-way quaternion: (1 + cos, sin * axis), normalised; stable except for opposite vectors.
-  return unit_or_identity(glm::dquat(1.0 + d, c.x, c.y, c.z));
+  // Half-way quaternion: (|f||t| + f.t, f x t), normalised; stable except for opposite vectors.
+  const double lengths2 = glm::dot(from, from) * glm::dot(to, to);
+  if (!(lengths2 > kTiny * kTiny * kTiny * kTiny)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
+  const double lengths = std::sqrt(lengths2);
+  const double w = lengths + glm::dot(from, to);
+  const glm::dvec3 c = glm::cross(from, to);
+  if (w <= 1e-12 * lengths) return axis_angle(perpendicular(from), kPi);
+  const double n = 1.0 / std::sqrt(w * w + glm::dot(c, c));
+  return glm::dquat(w * n, c.x * n, c.y * n, c.z * n);
 }
 
 LimitParams::LimitParams(const JointLimit& limit) : limit_(limit) {

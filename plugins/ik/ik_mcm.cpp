@@ -1,40 +1,40 @@
-// The ik MCM: inverse kinematics on a chain of bones towards a goal.
+// The ik MCM: inverse kinematics on a chain of bones towards a goal, or aiming one of its axes.
 //
-// Each frame starts from the previous frame's blended pose (what the pose view holds on entry),
-// so the chain adapts what the other tasks are doing and moves coherently from frame to frame.
-// The goal is a point, a scene object (read every frame, it may move) or a path of points
-// followed over the task's normalised time; the solvers are in ik_solver.hpp. Joint limits come
-// from the host's character extension when it has one. Only the chain's bones are written; any
-// other bone of the task keeps the pose it was given.
+// The goal is a point, a scene object (read every frame, it may move; its surface with contact
+// "surface") or a path of points followed over the task's normalised time; the solvers are in
+// ik_solver.hpp, the running task in ik_task.hpp. Joint limits come from the host's character
+// extension when it has one. Only the chain's bones are written; any other bone of the task keeps
+// the pose it was given.
 #include <live/cpp/plugin.hpp>
 #include <live/cpp/skeleton.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "ik_path.hpp"
-#include "ik_solver.hpp"
+#include "ik_task.hpp"
 
 namespace {
 
 using live::ik::kPi;
 
 constexpr double kZero3[3] = {0, 0, 0};
-constexpr const char* kSolvers[] = {"ccd", "two_bone"};
+constexpr double kPalmDown[3] = {0, -1, 0};
+constexpr const char* kSolvers[] = {"dls", "ccd", "two_bone"};
+constexpr const char* kContacts[] = {"point", "surface"};
 
 // The chain comes last: the SDK checks values in this order, and a check of any other parameter
 // must not stop first at a chain that a caller left empty.
 constexpr live_param_info kParams[] = {
     live::sdk::param::numbers("goal", "Goal",
-                              "The point the effector reaches, [x, y, z] in world metres.", 3, 0, 1,
-                              -1000, 1000, nullptr, 0, "m"),
+                              "The point the effector reaches (or an aim looks at), [x, y, z] in "
+                              "world metres.",
+                              3, 0, 1, -1000, 1000, nullptr, 0, "m"),
     live::sdk::param::text("goal_object", "Goal object",
                            "A scene object whose position (plus goal_offset) is the goal, read "
-                           "every frame.",
+                           "every frame; with contact \"surface\", its surface.",
                            "", LIVE_PARAM_HINT_OBJECT),
     live::sdk::param::numbers("goal_offset", "Goal offset",
                               "With goal_object: the goal in the object's frame.", 3, 1, 1, -100,
@@ -48,32 +48,66 @@ constexpr live_param_info kParams[] = {
                               "order, in world axes (in the object's axes with goal_object).",
                               3, 0, 1, -360, 360, nullptr, 0, "deg"),
     live::sdk::param::numbers("effector_offset", "Effector offset",
-                              "The effector in the end bone's frame (the palm from the wrist).", 3,
-                              1, 1, -100, 100, kZero3, 3, "m"),
+                              "The effector in the end bone's frame (the palm from the wrist; "
+                              "the eyes, for an aim).",
+                              3, 1, 1, -100, 100, kZero3, 3, "m"),
+    live::sdk::param::numbers("aim_axis", "Aim axis",
+                              "Aim instead of reach: this axis of the end bone (its frame), from "
+                              "the effector, points at the goal.",
+                              3, 0, 1, -1, 1, nullptr, 0, ""),
+    live::sdk::param::choice("contact", "Contact",
+                             "point (the goal is the object's position) or surface (the palm on "
+                             "the face of goal_object that looks at the chain's root).",
+                             kContacts, 2, "point"),
+    live::sdk::param::numbers("surface_offset", "Surface offset",
+                              "contact surface: the effector this far off the surface (default: "
+                              "the end bone's solid's half thickness along palm_normal).",
+                              1, 0, 1, 0, 1, nullptr, 0, "m"),
+    live::sdk::param::numbers("palm_normal", "Palm normal",
+                              "contact surface: the direction the palm faces, in the end bone's "
+                              "frame (the built-in humanoid's right hand: -Y).",
+                              3, 1, 1, -1, 1, kPalmDown, 3, ""),
     live::sdk::param::choice("solver", "Solver",
-                             "ccd (cyclic coordinate descent) or two_bone (analytic, for an arm or "
-                             "a leg).",
-                             kSolvers, 2, "ccd"),
+                             "dls (damped least squares, within the limits), ccd (cyclic "
+                             "coordinate descent) or two_bone (analytic, for an arm or a leg).",
+                             kSolvers, 3, "dls"),
     live::sdk::param::numbers("pole", "Pole",
-                              "two_bone: the world direction the middle joint (elbow, knee) goes "
-                              "to; without one, it stays on the side where it is.",
-                              3, 0, 1, -1000, 1000, nullptr, 0, ""),
+                              "two_bone: a world point the middle joint (elbow, knee) points "
+                              "towards; without one, the side the pose and the limits prefer. "
+                              "Other solvers ignore it.",
+                              3, 0, 1, -1000, 1000, nullptr, 0, "m"),
+    live::sdk::param::text("pole_object", "Pole object",
+                           "two_bone: a scene object the middle joint points towards.", "",
+                           LIVE_PARAM_HINT_OBJECT),
+    live::sdk::param::numbers("joint_weights", "Joint weights",
+                              "One per chain bone, root first: how readily each moves (0 holds "
+                              "it; a stiff spine 0.2 against an arm's 1). Default: all 1.",
+                              1, 0, 64, 0, 10, nullptr, 0, ""),
     live::sdk::param::number("threshold", "Threshold",
                              "The solve stops when the effector is this close to the goal.", 0, 10,
                              0.001, "m"),
+    live::sdk::param::number("angle_threshold", "Angle threshold",
+                             "An orientation or an aim is met within this angle.", 0, 90, 0.5,
+                             "deg"),
     live::sdk::param::integer("max_iterations", "Iteration cap",
-                              "The most CCD sweeps (end to root) per frame.", 1, 1000, 20),
+                              "The most solver steps per frame (CCD sweeps, DLS steps over every "
+                              "start); a reachable goal mostly takes 5 to 20.",
+                              1, 1000, 150),
+    live::sdk::param::integer("restarts", "Restarts",
+                              "dls: other starts tried on a frame that ends short of the goal.", 0,
+                              64, 8),
     live::sdk::param::required(live::sdk::param::texts(
         "chain", "Chain",
-        "The bones from the chain's root to its end effector, parent to child, or one group "
-        "whose bones form such a line (\"right_arm\"). The task's bones must include them.",
+        "The bones from the chain's root to its end, parent to child; two names are the chain's "
+        "ends (\"RightArm\", \"RightHand\": the bones between are filled in); or one group whose "
+        "bones form such a line (\"right_arm\"). The task's bones must include them.",
         1, 64, LIVE_PARAM_HINT_BONE)),
 };
 
 constexpr live_plugin_descriptor kPluginDescriptor = {
     "org.live.ik", "Inverse kinematics", "LIVE", "1.0.0",
-    "Moves a chain of bones so that its end reaches a goal: CCD or two-bone IK, joint limits, "
-    "paths."};
+    "Moves a chain of bones so that its end reaches or aims at a goal: damped least squares, CCD "
+    "or two-bone IK, within the joint limits; points, objects, surfaces, paths."};
 
 std::string quoted(const std::string& text) {
   return "'" + text + "'";
@@ -89,8 +123,18 @@ const live_bone_group* find_group(const live_skeleton& skeleton, const char* nam
   return nullptr;
 }
 
-// The chain's bones, root first, from the `chain` value: bone names, or one group. Returns an
-// empty text on success, else why not.
+// The bones from `top` down to `bottom`, root first, when bottom is below top; else empty.
+std::vector<uint32_t> line_between(const live_skeleton& skeleton, uint32_t top, uint32_t bottom) {
+  std::vector<uint32_t> line;
+  for (int32_t b = static_cast<int32_t>(bottom); b >= 0; b = skeleton.parents[b]) {
+    line.insert(line.begin(), static_cast<uint32_t>(b));
+    if (static_cast<uint32_t>(b) == top) return line;
+  }
+  return {};
+}
+
+// The chain's bones, root first, from the `chain` value: bone names (two: the chain's ends), or
+// one group. Returns an empty text on success, else why not.
 std::string resolve_chain(const live_skeleton& skeleton, const live_param_value& chain,
                           std::vector<uint32_t>& bones) {
   bones.clear();
@@ -100,7 +144,8 @@ std::string resolve_chain(const live_skeleton& skeleton, const live_param_value&
       if (bones.empty()) return "the group " + quoted(chain.texts[0]) + " has no bones";
     }
   }
-  if (bones.empty()) {
+  const bool from_group = !bones.empty();
+  if (!from_group) {
     for (uint32_t i = 0; i < chain.text_count; ++i) {
       const int bone = find_bone(skeleton, chain.texts[i]);
       const std::string where = "chain[" + std::to_string(i) + "]: ";
@@ -114,7 +159,17 @@ std::string resolve_chain(const live_skeleton& skeleton, const live_param_value&
       }
     }
   }
-  const bool from_group = bones.size() > chain.text_count;
+  if (!from_group && bones.size() == 2) {
+    // The chain's two ends: the line from the first down to the second.
+    const std::vector<uint32_t> line = line_between(skeleton, bones[0], bones[1]);
+    if (line.empty() || bones[0] == bones[1]) {
+      return "two bones name the chain's ends, the second below the first, but " +
+             quoted(skeleton.bone_names[bones[1]]) + " is not below " +
+             quoted(skeleton.bone_names[bones[0]]);
+    }
+    bones = line;
+    return "";
+  }
   for (size_t k = 1; k < bones.size(); ++k) {
     if (skeleton.parents[bones[k]] != static_cast<int32_t>(bones[k - 1])) {
       return (from_group ? "the group " + quoted(chain.texts[0]) + ": " : std::string()) +
@@ -141,175 +196,24 @@ glm::dquat to_dquat(const live_quat& q) {
   return glm::dquat(q.w, q.x, q.y, q.z);
 }
 
-// The rotation of a rigid bone-to-world matrix.
-glm::dquat rotation_of(const live_mat4& m) {
-  const glm::dmat3 r(m.m[0], m.m[1], m.m[2], m.m[4], m.m[5], m.m[6], m.m[8], m.m[9], m.m[10]);
-  return glm::normalize(glm::quat_cast(r));
+bool has_value(const live::sdk::Params& params, const char* id) {
+  const live_param_value& value = params.value(id);
+  return value.number_count > 0 || (value.text != nullptr && value.text[0] != '\0');
 }
 
-enum class GoalKind { point, object, path };
-
-struct TaskSetup {
-  std::string id;
-  uint32_t character = 0;
-  std::vector<uint32_t> chain;       // skeleton bones, root first
-  std::vector<uint32_t> view_slots;  // where each chain bone is in the task's pose view
-  uint32_t view_bone_count = 0;
-  int32_t base_parent = -1;       // the chain root's parent bone
-  live::ik::ChainBase rest_base;  // where the chain hangs at rest, if the host has no pose
-  live::ik::ChainSettings chain_settings;
-  live::ik::SolveSettings solve;
-  GoalKind goal_kind = GoalKind::point;
-  glm::dvec3 goal{0.0};
-  std::string goal_object;
-  glm::dvec3 goal_offset{0.0};
-  live::ik::HermitePath path;
-  bool has_goal_rotation = false;
-  glm::dquat goal_rotation{1.0, 0.0, 0.0, 0.0};
-};
-
-class IkTask final : public live::sdk::Task {
- public:
-  IkTask(const live::sdk::Host& host, TaskSetup setup)
-      : host_(host),
-        setup_(std::move(setup)),
-        solver_(setup_.chain_settings),
-        locals_(setup_.chain.size()) {
-    last_goal_.position = setup_.goal;
-  }
-
-  live_status evaluate(const live_eval_context& context, live_pose_view& pose,
-                       live::sdk::Error& error) override {
-    if (pose.bone_count != setup_.view_bone_count || pose.rotations == nullptr) {
-      return error.failed("the pose view does not hold the task's bones");
-    }
-    const live::ik::ChainBase base = chain_base();
-    for (size_t k = 0; k < locals_.size(); ++k)
-      locals_[k] = to_dquat(pose.rotations[setup_.view_slots[k]]);
-    update_goal(context);
-    last_ = solver_.solve(base, last_goal_, setup_.solve, locals_);
-    for (size_t k = 0; k < locals_.size(); ++k) {
-      const glm::quat q = glm::normalize(glm::quat(locals_[k]));
-      pose.rotations[setup_.view_slots[k]] = live_quat{q.x, q.y, q.z, q.w};
-    }
-    report(context);
-    return LIVE_OK;
-  }
-
-  void end(live_end_reason, const live_eval_context& context) override {
-    if (evaluated_ && !last_.reached) {
-      log(LIVE_LOG_WARNING,
-          "ik task '%s' ended %.3f m from its goal (the goal is out of reach), at %.3f s",
-          context.time);
-      std::snprintf(message_, sizeof message_, "ended %.3f m from its goal", last_.distance);
-      set_status(message_);
-    }
-  }
-
- private:
-  // Where the chain hangs this frame: from the previous frame's blended pose.
-  live::ik::ChainBase chain_base() const {
-    live_pose_snapshot snapshot{};
-    const uint32_t root = setup_.chain.front();
-    if (!host_.previous_pose(setup_.character, snapshot) || snapshot.world_matrices == nullptr ||
-        snapshot.bone_count <= root) {
-      return setup_.rest_base;
-    }
-    live::ik::ChainBase base;
-    const live_mat4& m = snapshot.world_matrices[root];
-    base.position = glm::dvec3(m.m[12], m.m[13], m.m[14]);
-    if (setup_.base_parent >= 0) {
-      base.parent_rotation = rotation_of(snapshot.world_matrices[setup_.base_parent]);
-    }
-    return base;
-  }
-
-  void update_goal(const live_eval_context& context) {
-    switch (setup_.goal_kind) {
-      case GoalKind::point:
-        last_goal_.position = setup_.goal;
-        last_goal_.rotation = setup_.goal_rotation;
-        break;
-      case GoalKind::path:
-        last_goal_.position = setup_.path.at(context.u);
-        last_goal_.rotation = setup_.goal_rotation;
-        break;
-      case GoalKind::object: {
-        // The object may move, or go: without it the last goal it gave stays.
-        live_scene_object object{};
-        if (host_.find_object(setup_.goal_object.c_str(), object)) {
-          const glm::dquat rotation = glm::normalize(to_dquat(object.rotation));
-          last_goal_.position =
-              glm::dvec3(object.position.x, object.position.y, object.position.z) +
-              rotation * setup_.goal_offset;
-          last_goal_.rotation = rotation * setup_.goal_rotation;
-        }
-        break;
-      }
-    }
-    last_goal_.has_rotation = setup_.has_goal_rotation;
-  }
-
-  // Says when the goal goes out of reach, and again only when the distance left has doubled
-  // since it last said so: a few lines per task at most, never one per frame.
-  // The timeline shows the same (live.host.task-status/1), and "reached" once it is.
-  void report(const live_eval_context& context) {
-    evaluated_ = true;
-    if (last_.reached) {
-      if (reported_distance_ > 0.0 || !said_reached_) set_status("goal reached");
-      reported_distance_ = 0.0;
-      said_reached_ = true;
-      return;
-    }
-    if (last_.distance <= 2.0 * reported_distance_) return;
-    reported_distance_ = last_.distance;
-    said_reached_ = false;
-    log(LIVE_LOG_WARNING,
-        "ik task '%s': the goal is out of reach, %.3f m from the effector, at %.3f s",
-        context.time);
-    std::snprintf(message_, sizeof message_, "goal out of reach: %.3f m left", last_.distance);
-    set_status(message_);
-  }
-
-  void set_status(const char* text) {
-    const live_host* host = host_.c_host();
-    if (host == nullptr || host->get_extension == nullptr) return;
-    if (status_ == nullptr) {
-      status_ = static_cast<const live_host_task_status*>(
-          host->get_extension(host, LIVE_HOST_TASK_STATUS_ID));
-    }
-    if (status_ != nullptr && status_->set_task_status != nullptr)
-      status_->set_task_status(host, setup_.id.c_str(), text);
-  }
-
-  // Writes into a fixed buffer: evaluate() allocates nothing.
-  void log(live_log_level level, const char* format, double time) {
-    const live_host* host = host_.c_host();
-    if (host == nullptr || host->log == nullptr) return;
-    std::snprintf(message_, sizeof message_, format, setup_.id.c_str(), last_.distance, time);
-    host->log(host, level, message_);
-  }
-
-  live::sdk::Host host_;
-  TaskSetup setup_;
-  live::ik::Solver solver_;
-  std::vector<glm::dquat> locals_;
-  live::ik::SolveGoal last_goal_;
-  live::ik::SolveResult last_;
-  bool evaluated_ = false;
-  double reported_distance_ = 0;  // the distance last logged as out of reach
-  bool said_reached_ = false;
-  const live_host_task_status* status_ = nullptr;
-  char message_[LIVE_ERROR_MESSAGE_CAPACITY] = {};
-};
+bool is_zero(const live::sdk::Params& params, const char* id) {
+  const live_param_value& value = params.value(id);
+  return value.number_count >= 3 && !(glm::length(vec3_of(value.numbers)) > 0);
+}
 
 class IkMcm final : public live::sdk::Mcm {
  public:
   static const live_mcm_descriptor& descriptor() {
     static constexpr live_mcm_descriptor kDescriptor = live::sdk::mcm_descriptor(
         "ik", "Inverse kinematics", "LIVE", "1.0.0",
-        "Moves a chain of bones so that its end effector reaches a point, a scene object or a "
-        "path (CCD or two-bone IK, within the joint limits).",
+        "Moves a chain of bones so that its end effector reaches a point, a scene object, its "
+        "surface or a path, or aims an axis at one (damped least squares, CCD or two-bone IK, "
+        "within the joint limits).",
         kParams);
     return kDescriptor;
   }
@@ -335,8 +239,56 @@ class IkMcm final : public live::sdk::Mcm {
       return error.invalid_parameter("threshold", "expected a distance above 0 m, found " +
                                                       live::sdk::format_number(threshold));
     }
+    if (!(params.number("angle_threshold") > 0)) {
+      return error.invalid_parameter("angle_threshold", "expected an angle above 0 deg, found 0");
+    }
+    if (live_status s = validate_goal(task, params, error); s != LIVE_OK) return s;
+    if (live_status s = validate_solver(chain, params, error); s != LIVE_OK) return s;
+    const live_param_value& weights = params.value("joint_weights");
+    if (weights.number_count > 0 && weights.number_count != chain.size()) {
+      return error.invalid_parameter("joint_weights", "expected one weight per chain bone (" +
+                                                          std::to_string(chain.size()) + ": " +
+                                                          bone_list(chain) + "), found " +
+                                                          std::to_string(weights.number_count));
+    }
+    return LIVE_OK;
+  }
+
+  std::unique_ptr<live::sdk::Task> start(const live_task_info& task,
+                                         const live::sdk::Params& params, const live_eval_context&,
+                                         live::sdk::Error& error) override {
+    live::ik::TaskSetup setup;
+    setup.id = task.id != nullptr ? task.id : "";
+    setup.character = character_.index;
+    const std::string chain_error = resolve_chain(skeleton_, params.value("chain"), setup.chain);
+    if (!chain_error.empty()) {
+      error.invalid_parameter("chain", chain_error);
+      return nullptr;
+    }
+    setup.view_bone_count = task.bone_count;
+    for (uint32_t bone : setup.chain)
+      setup.view_slots.push_back(static_cast<uint32_t>(task_slot(task, bone)));
+    setup.base_parent = skeleton_.parents[setup.chain.front()];
+    setup.rest_base = rest_base(setup.chain.front());
+    setup_chain(params, setup);
+    setup_solve(params, setup);
+    setup_goal(params, setup);
+    return std::make_unique<live::ik::IkTask>(host_, std::move(setup));
+  }
+
+ private:
+  std::string bone_list(const std::vector<uint32_t>& chain) const {
+    std::string names;
+    for (uint32_t bone : chain)
+      names += (names.empty() ? "" : ", ") + std::string(skeleton_.bone_names[bone]);
+    return names;
+  }
+
+  // Exactly one goal, and the goal kinds that go together.
+  live_status validate_goal(const live_task_info& task, const live::sdk::Params& params,
+                            live::sdk::Error& error) const {
     const bool has_point = params.value("goal").number_count > 0;
-    const bool has_object = params.value("goal_object").text[0] != '\0';
+    const bool has_object = has_value(params, "goal_object");
     const bool has_path = params.value("path").number_count > 0;
     if (!has_point && !has_object && !has_path) {
       return error.invalid_parameter(
@@ -353,93 +305,134 @@ class IkMcm final : public live::sdk::Mcm {
       return error.invalid_parameter(
           "path", "a path is followed over the task's normalised time, so the task needs an end");
     }
-    if (has_object) {
+    for (const char* id : {"goal_object", "pole_object"}) {
       live_scene_object object{};
-      const char* name = params.value("goal_object").text;
-      if (!host_.find_object(name, object)) {
+      const char* name = params.value(id).text;
+      if (has_value(params, id) && !host_.find_object(name, object)) {
         return error.invalid_parameter(
-            "goal_object", "expected an object of the scene, found \"" + std::string(name) + "\"");
+            id, "expected an object of the scene, found \"" + std::string(name) + "\"");
       }
     }
-    const bool two_bone = std::strcmp(params.value("solver").text, "two_bone") == 0;
     const bool has_rotation = params.value("goal_rotation").number_count > 0;
+    const bool aim = params.value("aim_axis").number_count > 0;
+    const bool surface = std::strcmp(params.value("contact").text, "surface") == 0;
+    if (aim && is_zero(params, "aim_axis"))
+      return error.invalid_parameter("aim_axis", "expected a direction, found the zero vector");
+    if (aim && has_rotation) {
+      return error.invalid_parameter("goal_rotation",
+                                     "an aim sets the direction of aim_axis; give aim_axis or "
+                                     "goal_rotation, not both");
+    }
+    if (surface && !has_object) {
+      return error.invalid_parameter("contact",
+                                     "contact \"surface\" puts the palm on goal_object's surface, "
+                                     "so it needs a goal_object");
+    }
+    if (surface && (aim || has_rotation)) {
+      return error.invalid_parameter(aim ? "aim_axis" : "goal_rotation",
+                                     "contact \"surface\" turns the palm against the surface "
+                                     "itself; it takes no aim_axis and no goal_rotation");
+    }
+    if (surface && !is_zero(params, "goal_offset")) {
+      return error.invalid_parameter("goal_offset",
+                                     "contact \"surface\" finds its point on the surface; "
+                                     "goal_offset moves a point contact only");
+    }
+    if (surface && is_zero(params, "palm_normal"))
+      return error.invalid_parameter("palm_normal", "expected a direction, found the zero vector");
+    return LIVE_OK;
+  }
+
+  live_status validate_solver(const std::vector<uint32_t>& chain, const live::sdk::Params& params,
+                              live::sdk::Error& error) const {
+    const bool two_bone = std::strcmp(params.value("solver").text, "two_bone") == 0;
+    const bool has_rotation = params.value("goal_rotation").number_count > 0 ||
+                              std::strcmp(params.value("contact").text, "surface") == 0;
     if (two_bone && (chain.size() < 2 || chain.size() > 3)) {
       return error.invalid_parameter(
           "chain",
-          "the two_bone solver takes 2 or 3 bones (upper, lower, and an optional end), "
-          "found " +
+          "the two_bone solver takes 2 or 3 bones (upper, lower, and an optional end), found " +
               std::to_string(chain.size()));
     }
     if (two_bone && has_rotation && chain.size() != 3) {
       return error.invalid_parameter(
           "goal_rotation",
-          "with the two_bone solver, a goal rotation needs a third, end bone "
-          "in the chain (upper, lower, end)");
+          "with the two_bone solver, a goal rotation needs a third, end bone in the chain "
+          "(upper, lower, end)");
     }
-    const live_param_value& pole = params.value("pole");
-    if (pole.number_count > 0 && !(glm::length(vec3_of(pole.numbers)) > 0)) {
-      return error.invalid_parameter("pole", "expected a direction, found the zero vector");
+    if (two_bone && params.value("aim_axis").number_count > 0) {
+      return error.invalid_parameter("aim_axis",
+                                     "the two_bone solver reaches, it does not aim: use dls or "
+                                     "ccd for an aim");
+    }
+    const bool pole = params.value("pole").number_count > 0;
+    const bool pole_object = has_value(params, "pole_object");
+    if (pole && pole_object) {
+      return error.invalid_parameter("pole_object",
+                                     "expected one pole: give pole or pole_object, not both");
     }
     return LIVE_OK;
   }
 
-  std::unique_ptr<live::sdk::Task> start(const live_task_info& task,
-                                         const live::sdk::Params& params, const live_eval_context&,
-                                         live::sdk::Error& error) override {
-    TaskSetup setup;
-    setup.id = task.id != nullptr ? task.id : "";
-    setup.character = character_.index;
-    const std::string chain_error = resolve_chain(skeleton_, params.value("chain"), setup.chain);
-    if (!chain_error.empty()) {
-      error.invalid_parameter("chain", chain_error);
-      return nullptr;
-    }
-    setup.view_bone_count = task.bone_count;
-    for (uint32_t bone : setup.chain)
-      setup.view_slots.push_back(static_cast<uint32_t>(task_slot(task, bone)));
-    setup.base_parent = skeleton_.parents[setup.chain.front()];
-    setup.rest_base = rest_base(setup.chain.front());
-
-    const live_host_character* character = character_extension();
-    for (uint32_t bone : setup.chain) {
+  // The chain's joints: offsets, rest rotations, limits and weights.
+  void setup_chain(const live::sdk::Params& params, live::ik::TaskSetup& setup) const {
+    const live_param_value& weights = params.value("joint_weights");
+    for (size_t k = 0; k < setup.chain.size(); ++k) {
+      const uint32_t bone = setup.chain[k];
       live::ik::ChainJoint joint;
       const live_vec3& offset = skeleton_.rest_offsets[bone];
       joint.offset = glm::dvec3(offset.x, offset.y, offset.z);
       joint.rest_rotation = to_dquat(skeleton_.rest_rotations[bone]);
       live_bone_properties properties{};
-      if (character != nullptr && character->get_bone_properties != nullptr &&
-          character->get_bone_properties(host_.c_host(), character_.index, bone, &properties) ==
-              LIVE_OK) {
-        joint.limit = live::ik::limit_from(properties);
-      }
+      if (bone_properties(bone, properties)) joint.limit = live::ik::limit_from(properties);
+      if (weights.number_count == setup.chain.size()) joint.weight = weights.numbers[k];
       setup.chain_settings.joints.push_back(joint);
     }
     setup.chain_settings.effector_offset = vec3_of(params.value("effector_offset").numbers);
+  }
 
-    setup.solve.solver = std::strcmp(params.value("solver").text, "two_bone") == 0
-                             ? live::ik::SolverKind::two_bone
-                             : live::ik::SolverKind::ccd;
+  void setup_solve(const live::sdk::Params& params, live::ik::TaskSetup& setup) const {
+    const char* solver = params.value("solver").text;
+    setup.solve.solver = std::strcmp(solver, "two_bone") == 0 ? live::ik::SolverKind::two_bone
+                         : std::strcmp(solver, "ccd") == 0    ? live::ik::SolverKind::ccd
+                                                              : live::ik::SolverKind::dls;
     setup.solve.threshold = params.number("threshold");
+    setup.solve.angle_threshold = params.number("angle_threshold") * kPi / 180.0;
     setup.solve.max_iterations = static_cast<uint32_t>(params.number("max_iterations"));
+    setup.solve.restarts = static_cast<uint32_t>(params.number("restarts"));
     const live_param_value& pole = params.value("pole");
-    setup.solve.has_pole = pole.number_count > 0;
-    if (setup.solve.has_pole) setup.solve.pole = vec3_of(pole.numbers);
+    setup.has_pole_point = pole.number_count > 0;
+    setup.solve.has_pole = setup.has_pole_point;
+    if (setup.has_pole_point) setup.pole_point = vec3_of(pole.numbers);
+    setup.pole_object = params.value("pole_object").text;
+  }
 
+  void setup_goal(const live::sdk::Params& params, live::ik::TaskSetup& setup) const {
     const live_param_value& rotation = params.value("goal_rotation");
     setup.has_goal_rotation = rotation.number_count > 0;
     if (setup.has_goal_rotation) setup.goal_rotation = rotation_of_degrees(rotation.numbers);
+    const live_param_value& aim = params.value("aim_axis");
+    setup.aim = aim.number_count > 0;
+    if (setup.aim) setup.aim_axis = glm::normalize(vec3_of(aim.numbers));
+    setup.surface = std::strcmp(params.value("contact").text, "surface") == 0;
+    if (setup.surface) {
+      setup.palm_normal = glm::normalize(vec3_of(params.value("palm_normal").numbers));
+      const live_param_value& offset = params.value("surface_offset");
+      setup.surface_offset =
+          offset.number_count > 0 ? offset.numbers[0] : solid_half_thickness(setup);
+    }
 
     const live_param_value& path = params.value("path");
     const std::string object = params.value("goal_object").text;
     if (path.number_count > 0) {
-      setup.goal_kind = GoalKind::path;
+      setup.goal_kind = live::ik::GoalKind::path;
       std::vector<glm::dvec3> points;
       for (uint32_t k = 0; k + 2 < path.number_count; k += 3)
         points.push_back(vec3_of(path.numbers + k));
       setup.path = live::ik::HermitePath(std::move(points));
       setup.goal = setup.path.at(0.0);
     } else if (!object.empty()) {
-      setup.goal_kind = GoalKind::object;
+      setup.goal_kind = live::ik::GoalKind::object;
       setup.goal_object = object;
       setup.goal_offset = vec3_of(params.value("goal_offset").numbers);
       live_scene_object found{};
@@ -451,15 +444,26 @@ class IkMcm final : public live::sdk::Mcm {
     } else {
       setup.goal = vec3_of(params.value("goal").numbers);
     }
-    return std::make_unique<IkTask>(host_, std::move(setup));
   }
 
- private:
-  const live_host_character* character_extension() const {
+  // How far the end bone's solid reaches from its axis along the palm normal: a capsule's
+  // radius, a box's half extent that way; 2 cm when the host describes no solid.
+  double solid_half_thickness(const live::ik::TaskSetup& setup) const {
+    live_bone_properties properties{};
+    if (!bone_properties(setup.chain.back(), properties)) return 0.02;
+    if (properties.shape == LIVE_SHAPE_CAPSULE) return properties.shape_size.x;
+    const glm::dvec3 half =
+        0.5 * glm::dvec3(properties.shape_size.x, properties.shape_size.y, properties.shape_size.z);
+    return glm::dot(glm::abs(setup.palm_normal), half);
+  }
+
+  bool bone_properties(uint32_t bone, live_bone_properties& properties) const {
     const live_host* host = host_.c_host();
-    if (host == nullptr || host->get_extension == nullptr) return nullptr;
-    return static_cast<const live_host_character*>(
-        host->get_extension(host, LIVE_HOST_CHARACTER_ID));
+    if (host == nullptr || host->get_extension == nullptr) return false;
+    const auto* character =
+        static_cast<const live_host_character*>(host->get_extension(host, LIVE_HOST_CHARACTER_ID));
+    return character != nullptr && character->get_bone_properties != nullptr &&
+           character->get_bone_properties(host, character_.index, bone, &properties) == LIVE_OK;
   }
 
   // The chain's root joint and its parent's rotation in the rest pose, by forward kinematics.

@@ -65,13 +65,15 @@ glm::dquat Solver::allowed_local(uint32_t j, const glm::dquat& wanted) const {
 }
 
 double Solver::set_world_rotation(uint32_t j, const glm::dquat& world) {
-  const glm::dquat allowed =
-      allowed_local(j, unit_or_identity(glm::conjugate(parent_world(j)) * world));
-  const double moved = angle_between(local_[j], allowed);
-  local_[j] = allowed;
+  const glm::dquat before = local_[j];
+  turn_to(j, world);
+  return angle_between(before, local_[j]);
+}
+
+void Solver::turn_to(uint32_t j, const glm::dquat& world) {
+  local_[j] = allowed_local(j, unit_or_identity(glm::conjugate(parent_world(j)) * world));
   forward_from(j);
   notify(j);
-  return moved;
 }
 
 glm::dvec3 Solver::tip() const {
@@ -94,7 +96,7 @@ bool Solver::met(double distance, double angle) const {
 }
 
 void Solver::orient_end() {
-  if (goal_.has_rotation) set_world_rotation(joint_count() - 1, goal_.rotation);
+  if (goal_.has_rotation) turn_to(joint_count() - 1, goal_.rotation);
 }
 
 // Points each segment, root first, along the line to the target: the straight chain that comes
@@ -140,7 +142,7 @@ SolveResult Solver::solve(const ChainBase& base, const SolveGoal& goal,
   base_ = base;
   base_.parent_rotation = unit_or_identity(base.parent_rotation);
   goal_ = goal;
-  goal_.rotation = unit_or_identity(goal.rotation);
+  if (goal_.has_rotation) goal_.rotation = unit_or_identity(goal.rotation);
   settings_ = settings;
   if (!(settings_.angle_threshold >= 0.0)) settings_.angle_threshold = 0.0;
   if (settings_.has_pole && !(glm::length(settings_.pole) > kTiny)) settings_.has_pole = false;
@@ -156,8 +158,8 @@ SolveResult Solver::solve(const ChainBase& base, const SolveGoal& goal,
 
   if (goal_.aim) {
     goal_.has_rotation = goal_.has_direction = false;
-    goal_.aim_axis = glm::length(goal_.aim_axis) > kTiny ? glm::normalize(goal_.aim_axis)
-                                                         : glm::dvec3(0, 0, 1);
+    goal_.aim_axis =
+        glm::length(goal_.aim_axis) > kTiny ? glm::normalize(goal_.aim_axis) : glm::dvec3(0, 0, 1);
   } else if (goal_.has_rotation) {
     goal_.has_direction = false;
   } else if (goal_.has_direction) {

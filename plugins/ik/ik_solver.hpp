@@ -91,10 +91,13 @@ struct SolveSettings {
   SolverKind solver = SolverKind::dls;
   double threshold = 0.001;                  // metres
   double angle_threshold = 0.5 * kPi / 180;  // radians: an orientation or an aim is met within it
-  uint32_t max_iterations = 20;  // CCD sweeps, or DLS steps per start
-  // DLS (and two_bone's DLS steps): how many other starts a solve that ends short of its goal
-  // tries; 0 keeps the first descent's answer.
-  uint32_t restarts = 4;
+  // The most iterations of one solve: CCD sweeps, or DLS steps over every start (the first
+  // descent takes at most half of them, each restart at most 30). A reachable goal mostly needs
+  // 5 to 20; the cap matters for goals out of reach or hard to find.
+  uint32_t max_iterations = 150;
+  // DLS: how many other starts a solve that ends short of its goal tries; 0 keeps the first
+  // descent's answer. two_bone's DLS steps never restart.
+  uint32_t restarts = 8;
   // two_bone: the side the middle joint goes to, a world direction (the pole point less the
   // chain's root); without one, the side the current pose or the limits prefer.
   bool has_pole = false;
@@ -158,6 +161,8 @@ class Solver {
   glm::dquat allowed_local(uint32_t j, const glm::dquat& wanted) const;
   // Gives joint `j` the world rotation `world`, clamped to its limit; returns the angle it moved.
   double set_world_rotation(uint32_t j, const glm::dquat& world);
+  // The same, without measuring the angle.
+  void turn_to(uint32_t j, const glm::dquat& world);
   // The point the positional joints move and where it should go: the effector and the goal, or,
   // with a goal rotation, the end bone's joint and the goal less the rotated effector offset.
   glm::dvec3 tip() const;
@@ -175,7 +180,8 @@ class Solver {
   double ccd_aim(uint32_t j);
   // two bone (ik_two_bone.cpp).
   SolveResult two_bone();
-  void place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction);
+  void place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction,
+                      double l1, double l2);
   bool preferred_bend_side(glm::dvec3& up, const glm::dvec3& direction) const;
   // DLS (ik_dls.cpp).
   SolveResult dls();
@@ -216,10 +222,10 @@ class Solver {
   // DLS: each joint's limit parameters (for an unlimited joint, the step just taken), its
   // parameters' world axes and Jacobian columns, the step, and poses kept across starts.
   std::vector<glm::dvec3> params_, step_;
-  std::vector<glm::dvec3> axes_;   // [3n]
-  std::vector<Column> columns_;    // [3n]
-  std::vector<uint8_t> blocked_;   // [3n] a parameter held at its bound for this step
-  int step_rows_ = 0;              // the last step's rows: its error and the model's residual
+  std::vector<glm::dvec3> axes_;  // [3n]
+  std::vector<Column> columns_;   // [3n]
+  std::vector<uint8_t> blocked_;  // [3n] a parameter held at its bound for this step
+  int step_rows_ = 0;             // the last step's rows: its error and the model's residual
   double step_error_[6] = {}, step_model_[6] = {};
   std::vector<glm::dquat> frames_;  // [n] each joint's parent world rotation at the last Jacobian
   std::vector<glm::dvec3> saved_params_, best_params_;

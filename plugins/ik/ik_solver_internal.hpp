@@ -20,24 +20,28 @@ inline constexpr double kBendAngle = 0.3;
 inline bool solve_spd(double* a, double* b, int m) {
   for (int j = 0; j < m; ++j) {
     double d = a[j * m + j];
-    for (int k = 0; k < j; ++k) d -= a[j * m + k] * a[j * m + k];
+    for (int k = 0; k < j; ++k)
+      d -= a[j * m + k] * a[j * m + k];
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
     a[j * m + j] = d;
     for (int i = j + 1; i < m; ++i) {
       double s = a[i * m + j];
-      for (int k = 0; k < j; ++k) s -= a[i * m + k] * a[j * m + k];
+      for (int k = 0; k < j; ++k)
+        s -= a[i * m + k] * a[j * m + k];
       a[i * m + j] = s / d;
     }
   }
   for (int i = 0; i < m; ++i) {  // L y = b
     double s = b[i];
-    for (int k = 0; k < i; ++k) s -= a[i * m + k] * b[k];
+    for (int k = 0; k < i; ++k)
+      s -= a[i * m + k] * b[k];
     b[i] = s / a[i * m + i];
   }
   for (int i = m; i-- > 0;) {  // L^T x = y
     double s = b[i];
-    for (int k = i + 1; k < m; ++k) s -= a[k * m + i] * b[k];
+    for (int k = i + 1; k < m; ++k)
+      s -= a[k * m + i] * b[k];
     b[i] = s / a[i * m + i];
   }
   return true;

@@ -10,9 +10,9 @@ namespace live::ik {
 
 // Puts the middle joint at the apex of the triangle shoulder-middle-target on the side `up`
 // (unit, across `direction`), then aims the lower segment at the target.
-void Solver::place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction) {
+void Solver::place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction,
+                            double l1, double l2) {
   const glm::dvec3 a = positions_[0];
-  const double l1 = glm::length(positions_[1] - a), l2 = glm::length(tip() - positions_[1]);
   const double cos_root =
       reachable > kTiny
           ? std::clamp((l1 * l1 + reachable * reachable - l2 * l2) / (2.0 * l1 * reachable), -1.0,
@@ -20,9 +20,9 @@ void Solver::place_two_bone(const glm::dvec3& up, double reachable, const glm::d
           : 0.0;
   const double sin_root = std::sqrt(std::max(0.0, 1.0 - cos_root * cos_root));
   const glm::dvec3 middle = a + l1 * (cos_root * direction + sin_root * up);
-  set_world_rotation(0, rotation_between(positions_[1] - a, middle - a) * world_[0]);
+  turn_to(0, rotation_between(positions_[1] - a, middle - a) * world_[0]);
   const glm::dvec3 aim = a + reachable * direction;
-  set_world_rotation(1, rotation_between(tip() - positions_[1], aim - positions_[1]) * world_[1]);
+  turn_to(1, rotation_between(tip() - positions_[1], aim - positions_[1]) * world_[1]);
 }
 
 // The side the middle joint's limits bend it to: its parameter that bends the lower segment
@@ -68,7 +68,7 @@ SolveResult Solver::two_bone() {
   if (l1 < kTiny || l2 < kTiny) {
     // One segment has no length: the other is simply aimed at the target.
     const uint32_t j = l1 < kTiny ? 1 : 0;
-    set_world_rotation(j, rotation_between(c - positions_[j], target_ - positions_[j]) * world_[j]);
+    turn_to(j, rotation_between(c - positions_[j], target_ - positions_[j]) * world_[j]);
   } else {
     const glm::dvec3 to_target = target_ - a;
     const double distance = glm::length(to_target);
@@ -81,13 +81,17 @@ SolveResult Solver::two_bone() {
     const double reachable = std::clamp(distance, std::fabs(l1 - l2), l1 + l2);
     // The side the middle joint goes to: the pole, else where it is now, else any.
     glm::dvec3 up(0.0);
-    const glm::dvec3 candidates[3] = {settings_.has_pole ? settings_.pole : b - a, c - b,
-                                      perpendicular(direction)};
-    for (const glm::dvec3& candidate : candidates) {
+    bool found = false;
+    for (const glm::dvec3& candidate : {settings_.has_pole ? settings_.pole : b - a, c - b}) {
       up = candidate - direction * glm::dot(candidate, direction);
-      if (glm::length(up) > 1e-6 * std::max(1.0, glm::length(candidate))) break;
+      const double length2 = glm::dot(up, up);
+      if (length2 > 1e-12 * std::max(1.0, glm::dot(candidate, candidate))) {
+        up /= std::sqrt(length2);
+        found = true;
+        break;
+      }
     }
-    up = glm::normalize(up);
+    if (!found) up = perpendicular(direction);
     glm::dvec3 preferred;
     const bool limited = limits_[0].limited() || limits_[1].limited();
     if (!settings_.has_pole && limited && preferred_bend_side(preferred, direction) &&
@@ -95,20 +99,20 @@ SolveResult Solver::two_bone() {
       // The current side and the limits' side may differ: both are tried from the same start,
       // and the one that comes nearer is kept (the current one when they tie).
       const glm::dquat start[2] = {local_[0], local_[1]};
-      place_two_bone(up, reachable, direction);
+      place_two_bone(up, reachable, direction, l1, l2);
       const double current = glm::length(tip() - target_);
       local_[0] = start[0];
       local_[1] = start[1];
       forward_from(0);
-      place_two_bone(preferred, reachable, direction);
+      place_two_bone(preferred, reachable, direction, l1, l2);
       if (glm::length(tip() - target_) >= current - 1e-9) {
         local_[0] = start[0];
         local_[1] = start[1];
         forward_from(0);
-        place_two_bone(up, reachable, direction);
+        place_two_bone(up, reachable, direction, l1, l2);
       }
     } else {
-      place_two_bone(up, reachable, direction);
+      place_two_bone(up, reachable, direction, l1, l2);
     }
   }
   orient_end();

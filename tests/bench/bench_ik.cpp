@@ -211,11 +211,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const char* pairs[][3] = {
-        {"BM_CcdColdStart/3", "BM_DlsColdStart/3", "cold start, 3 bones"},
-        {"BM_CcdColdStart/10", "BM_DlsColdStart/10", "cold start, 10 bones"},
-        {"BM_CcdTracking/3", "BM_DlsTracking/3", "tracking, 3 bones"},
-        {"BM_CcdTracking/10", "BM_DlsTracking/10", "tracking, 10 bones"}};
+    const char* pairs[][3] = {{"BM_CcdColdStart/3", "BM_DlsColdStart/3", "cold start, 3 bones"},
+                              {"BM_CcdColdStart/10", "BM_DlsColdStart/10", "cold start, 10 bones"},
+                              {"BM_CcdTracking/3", "BM_DlsTracking/3", "tracking, 3 bones"},
+                              {"BM_CcdTracking/10", "BM_DlsTracking/10", "tracking, 10 bones"}};
     std::printf("\nCCD time / DLS time, this run:\n");
     for (const auto& pair : pairs) {
       const auto ccd = cpu_.find(pair[0]), dls = cpu_.find(pair[1]);

@@ -37,8 +37,8 @@ inline glm::dquat dquat_of(const live_quat& q) {
 struct CharacterChain {
   std::vector<uint32_t> bones;
   live::ik::ChainSettings settings;
-  live::ik::ChainBase base;         // at rest
-  std::vector<glm::dquat> rest;     // the rest pose's local rotations
+  live::ik::ChainBase base;      // at rest
+  std::vector<glm::dquat> rest;  // the rest pose's local rotations
 };
 
 // The chain of `bones` (a parent-child line); the effector is the end bone's first child joint,
@@ -51,7 +51,8 @@ inline CharacterChain character_chain(const Character& character,
   for (const std::string& name : bones) {
     const auto bone = skeleton.find_bone(name);
     if (!bone) throw std::invalid_argument("no bone " + name);
-    if (!chain.bones.empty() && skeleton.parents()[*bone] != static_cast<int32_t>(chain.bones.back()))
+    if (!chain.bones.empty() &&
+        skeleton.parents()[*bone] != static_cast<int32_t>(chain.bones.back()))
       throw std::invalid_argument(name + " is not a child of the bone before it");
     chain.bones.push_back(*bone);
     live::ik::ChainJoint joint;
@@ -93,7 +94,8 @@ inline std::vector<glm::dquat> random_in_limit_pose(const live::ik::ChainSetting
   for (const live::ik::ChainJoint& joint : chain.joints) {
     const live::ik::LimitParams limit(joint.limit);
     const double r1 = unit(random), r2 = unit(random), r3 = unit(random);
-    pose.push_back(glm::normalize(joint.rest_rotation * limit.to_rotation(limit.sample(r1, r2, r3))));
+    pose.push_back(
+        glm::normalize(joint.rest_rotation * limit.to_rotation(limit.sample(r1, r2, r3))));
   }
   return pose;
 }

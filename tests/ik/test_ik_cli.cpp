@@ -325,7 +325,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadIkFile{"bad_chain_not_a_line.json",
                   "params.chain: ",
-                  {"parent-child line", "'RightHand' (entry 1) is not a child of 'RightArm'"}},
+                  {"parent-child line", "'RightHand' (entry 2) is not a child of 'RightArm'"}},
+        BadIkFile{"bad_chain_ends_not_a_line.json",
+                  "params.chain: ",
+                  {"two bones name the chain's ends", "'LeftHand' is not below 'RightArm'"}},
         BadIkFile{"bad_chain_unknown_bone.json",
                   "params.chain: ",
                   {"chain[1]: expected a bone of the character, found \"RightForArm\""}},

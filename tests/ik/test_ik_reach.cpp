@@ -2,6 +2,7 @@
 // (positions, and rotations) that the default solver must reach.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 
 #include "ik_characters.hpp"
@@ -15,8 +16,8 @@ namespace {
 using live::ik::SolveGoal;
 using live::ik::Solver;
 using live::ik::SolveResult;
-using live::ik::SolveSettings;
 using live::ik::SolverKind;
+using live::ik::SolveSettings;
 
 struct Tally {
   int reached = 0, total = 0;
@@ -25,7 +26,8 @@ struct Tally {
 
 glm::dquat end_world(const CharacterChain& c, const std::vector<glm::dquat>& locals) {
   glm::dquat w = c.base.parent_rotation;
-  for (const auto& q : locals) w = w * q;
+  for (const auto& q : locals)
+    w = w * q;
   return w;
 }
 
@@ -52,21 +54,31 @@ Tally measure(const CharacterChain& chain, int count, const SolveSettings& setti
 }
 
 void report(const char* name, const CharacterChain& chain) {
-  for (uint32_t cap : {200u, 400u}) { for (uint32_t rs : {8u, 16u}) {
-  for (SolverKind kind : {SolverKind::dls}) {
-    for (bool rotation : {true}) {
-      for (bool previous : {false, true}) {
-        SolveSettings settings;
-        settings.solver = kind;
-        settings.max_iterations = cap; settings.restarts = rs;
-        const Tally t = measure(chain, 300, settings, rotation, previous, 7);
-        std::printf("rs %u cap %u %-12s n=%zu %s rot=%d prev=%d: %d/%d worst %.4f it %.1f\n", rs, cap, name,
-                    chain.settings.joints.size(), kind == SolverKind::dls ? "dls" : "ccd", rotation,
-                    previous, t.reached, t.total, t.worst, t.iterations / t.total);
+  for (uint32_t cap : {100u, 150u, 200u}) {
+    for (uint32_t rs : {8u}) {
+      for (SolverKind kind : {SolverKind::dls}) {
+        for (bool rotation : {false, true}) {
+          for (bool previous : {false, true}) {
+            SolveSettings settings;
+            settings.solver = kind;
+            settings.max_iterations = cap;
+            settings.restarts = rs;
+            const auto t0 = std::chrono::steady_clock::now();
+            const Tally t = measure(chain, 300, settings, rotation, previous, 7);
+            const double us =
+                std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                    .count() /
+                300;
+            std::printf(
+                "rs %u cap %u %-12s n=%zu %s rot=%d prev=%d: %d/%d worst %.4f it %.1f %.1f us\n",
+                rs, cap, name, chain.settings.joints.size(),
+                kind == SolverKind::dls ? "dls" : "ccd", rotation, previous, t.reached, t.total,
+                t.worst, t.iterations / t.total, us);
+          }
+        }
       }
     }
   }
-  }}
 }
 
 TEST(IkReachExperiment, Humanoid) {
@@ -75,8 +87,12 @@ TEST(IkReachExperiment, Humanoid) {
   report("arm3", character_chain(*humanoid, {"RightArm", "RightForeArm", "RightHand"}));
   const glm::dvec3 palm(-0.085, 0, 0);
   report("arm3palm", character_chain(*humanoid, {"RightArm", "RightForeArm", "RightHand"}, &palm));
-  report("spine5", character_chain(*humanoid, {"Spine", "Chest", "RightShoulder", "RightArm", "RightForeArm"}));
-  report("hips7", character_chain(*humanoid, {"Hips", "Spine", "Chest", "RightShoulder", "RightArm", "RightForeArm", "RightHand"}, &palm));
+  report("spine5", character_chain(
+                       *humanoid, {"Spine", "Chest", "RightShoulder", "RightArm", "RightForeArm"}));
+  report("hips7", character_chain(*humanoid,
+                                  {"Hips", "Spine", "Chest", "RightShoulder", "RightArm",
+                                   "RightForeArm", "RightHand"},
+                                  &palm));
 }
 
 }  // namespace
