@@ -497,41 +497,51 @@ void Solver::seed(uint32_t start) {
 }
 
 SolveResult Solver::dls() {
-  const uint32_t n = joint_count();
-  if (!goal_.aim && settings_.max_iterations > 0 &&
-      glm::length(target_ - positions_[0]) >= reach() && distance_to_goal() > settings_.threshold) {
-    // Beyond the chain's reach: straight towards the goal is the nearest an unlimited chain
-    // comes, and a good start for a limited one. It counts as a step.
-    iteration_ = 1;
-    stretch();
-    orient_end();
-  }
   // The first descent may take half the budget (or 30 steps, of a small one), the restarts
   // share what it leaves.
   const uint32_t first_steps =
       std::min(settings_.max_iterations, std::max(settings_.max_iterations / 2, kStepsPerRestart));
-  descend(first_steps - std::min(iteration_, first_steps));
+  descend(first_steps);
   SolveResult result = result_now(iteration_);
-  if (result.reached || settings_.restarts == 0 || iteration_ >= settings_.max_iterations)
-    return result;
+  if (result.reached || iteration_ >= settings_.max_iterations) return result;
   read_params();
   save_pose(best_params_, best_locals_);
   double best = cost(residual());
+  auto keep_if_better = [&] {
+    if (!restart_better(best)) return false;
+    best = cost(residual());
+    read_params();
+    save_pose(best_params_, best_locals_);
+    return result_now(iteration_).reached;
+  };
+  if (!goal_.aim && glm::length(target_ - positions_[0]) >= reach()) {
+    // Beyond the chain's reach: the chain stretched straight towards the goal is the nearest an
+    // unlimited chain comes, which a descent only approaches. Stretching the descent's answer
+    // finishes it when that comes nearer (a limited chain's answer it only spoils), and
+    // stretching a straight chain changes nothing, so a settled chain stays where it is.
+    ++iteration_;
+    const double before = cost(residual());
+    stretch();
+    orient_end();
+    if (cost(residual()) <= before) {
+      best = cost(residual());
+      read_params();
+      save_pose(best_params_, best_locals_);
+      if (result_now(iteration_).reached) return result_now(iteration_);
+    } else {
+      load_pose(best_params_, best_locals_);
+    }
+  }
   for (uint32_t start = 0; start < settings_.restarts && iteration_ < settings_.max_iterations;
        ++start) {
+    load_pose(best_params_, best_locals_);
     seed(start);
     // A start that is going to reach mostly does so within a few dozen steps; one that is not
     // would spend the whole budget creeping, which other starts use better.
     descend(std::min<uint32_t>(settings_.max_iterations - iteration_, kStepsPerRestart));
-    if (restart_better(best)) {
-      best = cost(residual());
-      read_params();
-      save_pose(best_params_, best_locals_);
-      if (result_now(iteration_).reached) break;
-    }
+    if (keep_if_better()) break;
   }
   load_pose(best_params_, best_locals_);
-  (void)n;
   return result_now(iteration_);
 }
 

@@ -180,6 +180,8 @@ class Solver {
   double ccd_aim(uint32_t j);
   // two bone (ik_two_bone.cpp).
   SolveResult two_bone();
+  SolveResult two_sides(const glm::dvec3& current, const glm::dvec3& preferred, double reachable,
+                        const glm::dvec3& direction, double l1, double l2);
   void place_two_bone(const glm::dvec3& up, double reachable, const glm::dvec3& direction,
                       double l1, double l2);
   bool preferred_bend_side(glm::dvec3& up, const glm::dvec3& direction) const;

@@ -96,24 +96,9 @@ SolveResult Solver::two_bone() {
     const bool limited = limits_[0].limited() || limits_[1].limited();
     if (!settings_.has_pole && limited && preferred_bend_side(preferred, direction) &&
         glm::dot(preferred, up) < 1.0 - 1e-9) {
-      // The current side and the limits' side may differ: both are tried from the same start,
-      // and the one that comes nearer is kept (the current one when they tie).
-      const glm::dquat start[2] = {local_[0], local_[1]};
-      place_two_bone(up, reachable, direction, l1, l2);
-      const double current = glm::length(tip() - target_);
-      local_[0] = start[0];
-      local_[1] = start[1];
-      forward_from(0);
-      place_two_bone(preferred, reachable, direction, l1, l2);
-      if (glm::length(tip() - target_) >= current - 1e-9) {
-        local_[0] = start[0];
-        local_[1] = start[1];
-        forward_from(0);
-        place_two_bone(up, reachable, direction, l1, l2);
-      }
-    } else {
-      place_two_bone(up, reachable, direction, l1, l2);
+      return two_sides(up, preferred, reachable, direction, l1, l2);
     }
+    place_two_bone(up, reachable, direction, l1, l2);
   }
   orient_end();
   SolveResult result = result_now(iteration_);
@@ -125,6 +110,44 @@ SolveResult Solver::two_bone() {
     result = result_now(iteration_);
   }
   return result;
+}
+
+// The current side and the limits' side differ: each (and the side opposite the current one) is
+// placed from the same start, and DLS
+// steps go on from it when the limits stop it short; the side that comes nearer is kept (the
+// current one when they tie), and one that reaches ends the search.
+SolveResult Solver::two_sides(const glm::dvec3& current, const glm::dvec3& preferred,
+                              double reachable, const glm::dvec3& direction, double l1, double l2) {
+  const glm::dquat start[2] = {local_[0], local_[1]};
+  double best = 1e300;
+  // The current side, the limits' side, and the side opposite the current one.
+  const glm::dvec3 sides[3] = {current, preferred, -current};
+  for (int side = 0; side < 3; ++side) {
+    if (side > 0) {
+      std::copy(saved_locals_.begin(), saved_locals_.begin() + joint_count(), local_.begin());
+      local_[0] = start[0];
+      local_[1] = start[1];
+      forward_from(0);
+    } else {
+      std::copy(local_.begin(), local_.end(), saved_locals_.begin());
+    }
+    place_two_bone(sides[side], reachable, direction, l1, l2);
+    orient_end();
+    if (!result_now(iteration_).reached && iteration_ < settings_.max_iterations) {
+      // Each side may take a share of what is left, the last all of it.
+      const uint32_t left = settings_.max_iterations - iteration_;
+      dls_descent(side < 2 ? std::max(1u, left / (3 - side)) : left);
+    }
+    const double reached_cost = cost(residual());
+    if (reached_cost < best - 1e-12) {
+      best = reached_cost;
+      read_params();
+      save_pose(best_params_, best_locals_);
+    }
+    if (result_now(iteration_).reached) break;
+  }
+  load_pose(best_params_, best_locals_);
+  return result_now(iteration_);
 }
 
 }  // namespace live::ik

@@ -40,26 +40,26 @@ live.order("walk to <object>", walk_to)
 live.order("go to <object>", walk_to)
 
 live.order("grasp <object>", function(o)
+  -- The palm onto the face that looks at the character, turned against it (the effector is the
+  -- palm's centre); the spine and the shoulder help the arm, the spine least. The fades carry
+  -- the arm from the pose under it and back.
   live.task{
-    name = "reach", mcm = "playback", bones = {"right_arm"},
-    start = 0, ["end"] = 3, priority = "medium", fade_out = 0.5,
-    params = {clip = "reach", init_time = 0.5},
-  }
-  live.task{
-    name = "grasp", mcm = "ik", bones = {"right_arm"},
-    start = 0.5, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
-    params = {chain = {"right_arm"}, goal_object = o.object.name,
-              effector_offset = {-0.08, 0, 0},  -- the palm
-              threshold = 0.01},
+    name = "grasp", mcm = "ik", bones = {"spine", "right_arm"},
+    start = 0, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
+    params = {chain = {"Spine", "RightHand"}, goal_object = o.object.name, contact = "surface",
+              effector_offset = {-0.085, 0, 0}, joint_weights = {0.1, 0.2, 0.5, 1, 1, 1},
+              threshold = 0.005},
   }
 end)
 
 live.order("look at <object>", function(o)
+  -- The head's forward axis aimed at the object from the eyes, the turn shared by the chest,
+  -- the neck and the head, the head most.
   live.task{
-    name = "look", mcm = "ik", bones = {"head"},
+    name = "look", mcm = "ik", bones = {"Chest", "head"},
     start = 0, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
-    params = {chain = {"head"}, goal_object = o.object.name, effector_offset = {0, 0, 1},
-              threshold = 0.01},
+    params = {chain = {"Chest", "Head"}, goal_object = o.object.name, aim_axis = {0, 0, 1},
+              effector_offset = {0, 0.1, 0.05}, joint_weights = {0.2, 0.5, 1}},
   }
 end)
 

@@ -154,40 +154,38 @@ TEST_F(DecisionLanguagesTest, WalkToTheRedBoxIsTheContractsWalkThenStand) {
   }
 }
 
-TEST_F(DecisionLanguagesTest, GraspReachesWithThePlaybackThenTheIk) {
+TEST_F(DecisionLanguagesTest, GraspPutsThePalmOnTheSurfaceWithTheSpineHelping) {
   for (const OrderOutcome& outcome : both("grasp the red box")) {
-    ASSERT_EQ(outcome.tasks.size(), 2u);
-    const TaskSpec &reach = outcome.tasks[0], &grasp = outcome.tasks[1];
-    EXPECT_EQ(reach.id, "reach");
-    EXPECT_EQ(reach.mcm, "playback");
-    EXPECT_EQ(reach.bones, (std::vector<std::string>{"right_arm"}));
-    EXPECT_EQ(reach.end, 3.0);
-    EXPECT_EQ(reach.priority, LIVE_PRIORITY_MEDIUM);
-    EXPECT_DOUBLE_EQ(reach.fade_out, 0.5);
-    EXPECT_EQ(param(reach, "clip").text, "reach");
-    EXPECT_DOUBLE_EQ(param(reach, "init_time").number, 0.5);
+    ASSERT_EQ(outcome.tasks.size(), 1u);
+    const TaskSpec& grasp = outcome.tasks[0];
     EXPECT_EQ(grasp.id, "grasp");
     EXPECT_EQ(grasp.mcm, "ik");
-    EXPECT_DOUBLE_EQ(grasp.start, 0.5);
+    EXPECT_EQ(grasp.bones, (std::vector<std::string>{"spine", "right_arm"}));
+    EXPECT_DOUBLE_EQ(grasp.start, 0.0);
     EXPECT_EQ(grasp.end, 3.0);
     EXPECT_EQ(grasp.priority, LIVE_PRIORITY_HIGH);
     EXPECT_DOUBLE_EQ(grasp.fade_in, 0.5);
     EXPECT_DOUBLE_EQ(grasp.fade_out, 0.5);
-    EXPECT_EQ(param(grasp, "chain").texts, (std::vector<std::string>{"right_arm"}));
+    EXPECT_EQ(param(grasp, "chain").texts, (std::vector<std::string>{"Spine", "RightHand"}));
     EXPECT_EQ(param(grasp, "goal_object").text, "red box");
-    EXPECT_DOUBLE_EQ(param(grasp, "threshold").number, 0.01);
-    EXPECT_EQ(param(grasp, "effector_offset").numbers, (std::vector<double>{-0.08, 0, 0}));
+    EXPECT_EQ(param(grasp, "contact").text, "surface");
+    EXPECT_DOUBLE_EQ(param(grasp, "threshold").number, 0.005);
+    EXPECT_EQ(param(grasp, "effector_offset").numbers, (std::vector<double>{-0.085, 0, 0}));
+    EXPECT_EQ(param(grasp, "joint_weights").numbers,
+              (std::vector<double>{0.1, 0.2, 0.5, 1, 1, 1}));
   }
 }
 
-TEST_F(DecisionLanguagesTest, LookAtAimsAPointAMetreInFrontOfTheHead) {
+TEST_F(DecisionLanguagesTest, LookAtAimsTheHeadOverTheChestAndNeck) {
   for (const OrderOutcome& outcome : both("look at the chair")) {
     ASSERT_EQ(outcome.tasks.size(), 1u);
     const TaskSpec& look = outcome.tasks[0];
     EXPECT_EQ(look.mcm, "ik");
-    EXPECT_EQ(look.bones, (std::vector<std::string>{"head"}));
-    EXPECT_EQ(param(look, "chain").texts, (std::vector<std::string>{"head"}));
-    EXPECT_EQ(param(look, "effector_offset").numbers, (std::vector<double>{0, 0, 1}));
+    EXPECT_EQ(look.bones, (std::vector<std::string>{"Chest", "head"}));
+    EXPECT_EQ(param(look, "chain").texts, (std::vector<std::string>{"Chest", "Head"}));
+    EXPECT_EQ(param(look, "aim_axis").numbers, (std::vector<double>{0, 0, 1}));
+    EXPECT_EQ(param(look, "effector_offset").numbers, (std::vector<double>{0, 0.1, 0.05}));
+    EXPECT_EQ(param(look, "joint_weights").numbers, (std::vector<double>{0.2, 0.5, 1}));
     EXPECT_EQ(param(look, "goal_object").text, "chair");
   }
 }

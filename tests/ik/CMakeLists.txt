@@ -17,3 +17,8 @@ add_dependencies(live_ik_cli_tests live_plugin_ik)
 
 live_add_test(live_ik_reach_tests test_ik_reach.cpp)
 target_link_libraries(live_ik_reach_tests PRIVATE live_ik_solver live_io)
+
+# The grasp order on the default scene, through both order libraries.
+live_add_test(live_ik_grasp_tests test_ik_grasp.cpp)
+add_dependencies(live_ik_grasp_tests live_plugin_ik live_plugin_playback live_plugin_livescript
+                 live_plugin_lua)
