@@ -171,8 +171,7 @@ TEST_F(DecisionLanguagesTest, GraspPutsThePalmOnTheSurfaceWithTheSpineHelping) {
     EXPECT_EQ(param(grasp, "contact").text, "surface");
     EXPECT_DOUBLE_EQ(param(grasp, "threshold").number, 0.005);
     EXPECT_EQ(param(grasp, "effector_offset").numbers, (std::vector<double>{-0.085, 0, 0}));
-    EXPECT_EQ(param(grasp, "joint_weights").numbers,
-              (std::vector<double>{0.1, 0.2, 0.5, 1, 1, 1}));
+    EXPECT_EQ(param(grasp, "joint_weights").numbers, (std::vector<double>{0.1, 0.2, 0.5, 1, 1, 1}));
   }
 }
 

@@ -24,21 +24,22 @@ TEST_F(CliTest, TheMainCommandWalksToTheRedBoxAndGraspsIt) {
   EXPECT_TRUE(contains(result.stdout_text, "Orders (livescript):")) << result.stdout_text;
   EXPECT_TRUE(contains(result.stdout_text, "\"walk to the red box\": walk stand"))
       << result.stdout_text;
-  EXPECT_TRUE(contains(result.stdout_text, "\"grasp the red box\": reach grasp"))
-      << result.stdout_text;
+  EXPECT_TRUE(contains(result.stdout_text, "\"grasp the red box\": grasp")) << result.stdout_text;
   const PoseTable poses = read_poses(work() / "out" / "poses.csv");
   // The walk stops in reach of the box: the hips REACH from it (the fade-out drifts a little).
   const long last = poses.last_frame();
   const glm::dvec3 hips = poses.at(last, "Hips").p;
   EXPECT_NEAR(horizontal_distance(hips, kRedBox), kReach, 0.06) << hips.x << " " << hips.z;
-  // The hand at the box while the grasp holds it: the walk ends at (distance - REACH) / speed,
-  // the grasp's IK is fully in 1 s after the grasp order starts, and holds for 1 s more.
+  // The hand on the box while the grasp holds it: the walk ends at (distance - REACH) / speed,
+  // the grasp's IK is fully in 0.5 s after the grasp order starts, and holds until 2.5 s.
   const double walk_end = (std::hypot(kRedBox.x, kRedBox.z) - kReach) / (1.4 / 1.1) + 0.3 / 2;
   const long frame = static_cast<long>(std::ceil((walk_end + 1.5) * 30.0));
   const glm::dvec3 wrist = poses.at(frame, "RightHand").p;
-  // The effector is the palm, 8 cm past the wrist: the wrist is within 8 cm + the threshold.
-  EXPECT_LT(glm::distance(wrist, kRedBox), 0.08 + 0.02)
-      << "wrist " << wrist.x << " " << wrist.y << " " << wrist.z;
+  // The palm lies on the face that looks at the character, so the wrist is off that face by
+  // about the hand's half thickness (3.5 cm), outside the box.
+  const glm::dvec3 outside = glm::max(glm::abs(wrist - kRedBox) - glm::dvec3(0.1), glm::dvec3(0));
+  EXPECT_GT(glm::length(outside), 0.02) << "wrist " << wrist.x << " " << wrist.y << " " << wrist.z;
+  EXPECT_LT(glm::length(outside), 0.06) << "wrist " << wrist.x << " " << wrist.y << " " << wrist.z;
   // The run lasts until the grasp is over, plus 2 s.
   EXPECT_NEAR(poses.at(last, "Hips").time, walk_end + 3.0 + 2.0, 0.1);
 }

@@ -1,6 +1,6 @@
 # Tests of the IK plugin: the solvers and the path on their own (through the solver library), the
 # plugin in a session, and `live` itself with IK task files (tests/data/ik/).
-live_add_test(live_ik_tests test_ik_solver.cpp test_ik_path.cpp)
+live_add_test(live_ik_tests test_ik_solver.cpp test_ik_path.cpp test_ik_surface.cpp)
 target_link_libraries(live_ik_tests PRIVATE live_ik_solver)
 
 # Counts every allocation (it replaces the global operator new, exported so that the plugin loaded
@@ -22,3 +22,12 @@ target_link_libraries(live_ik_reach_tests PRIVATE live_ik_solver live_io)
 live_add_test(live_ik_grasp_tests test_ik_grasp.cpp)
 add_dependencies(live_ik_grasp_tests live_plugin_ik live_plugin_playback live_plugin_livescript
                  live_plugin_lua)
+
+# The look-at order, aiming the head over the chest and neck, through both order libraries.
+live_add_test(live_ik_aim_tests test_ik_aim.cpp)
+add_dependencies(live_ik_aim_tests live_plugin_ik live_plugin_livescript live_plugin_lua)
+
+# The MCM in a session: the issue's arm goals, chains by their ends, the pole, a glTF character.
+live_add_test(live_ik_session_tests test_ik_session.cpp)
+target_link_libraries(live_ik_session_tests PRIVATE live_io)
+add_dependencies(live_ik_session_tests live_plugin_ik)
