@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cli_test.hpp"
+#include "ik_characters.hpp"
 #include "ik_solver.hpp"
 #include "live/host/humanoid.hpp"
 
@@ -245,22 +246,7 @@ TEST_F(CliTest, SceneObjectPathErrorsNameTheKey) {
   }
 }
 
-// The humanoid's joint limits as the host serves them (live.host.character/1), in the solver's
-// terms; the check itself is the solver library's within_limit().
-live::ik::JointLimit solver_limit(const JointLimit& limit) {
-  live::ik::JointLimit out;
-  out.kind = limit.kind == JointLimit::Kind::swing_twist ? live::ik::JointLimit::Kind::swing_twist
-             : limit.kind == JointLimit::Kind::euler     ? live::ik::JointLimit::Kind::euler
-                                                         : live::ik::JointLimit::Kind::none;
-  out.twist_axis = glm::normalize(glm::dvec3(limit.twist_axis));
-  out.swing_max = limit.swing_max;
-  out.twist_min = limit.twist_min;
-  out.twist_max = limit.twist_max;
-  out.order = limit.order;
-  out.euler_min = glm::dvec3(limit.euler_min);
-  out.euler_max = glm::dvec3(limit.euler_max);
-  return out;
-}
+using live::test::ik::solver_limit;
 
 TEST_F(CliTest, IkKeepsEveryChainBoneWithinTheHumanoidsJointLimitsAtEveryFrame) {
   const std::shared_ptr<Character> humanoid = make_humanoid_character();
