@@ -156,6 +156,52 @@ bool Solver::dls_step(const Residual& r, double damping) {
                                      : dls_step_rows<3>(r, damping, position_rows ? 0 : 3);
 }
 
+// The columns of joint j as a step may use them: a held parameter's column is dropped; a swing
+// held at its cone's edge keeps only the direction along the edge.
+template <int M>
+void Solver::held_columns(uint32_t j, int first, double out[3][6]) const {
+  for (int k = 0; k < 3; ++k) {
+    if (blocked_[3 * j + k] == 1) {
+      std::fill(out[k], out[k] + M, 0.0);
+    } else {
+      std::copy(columns_[3 * j + k].v + first, columns_[3 * j + k].v + first + M, out[k]);
+    }
+  }
+  if (blocked_[3 * j] == 2) {
+    const glm::dvec3& p = params_[j];
+    const double s = std::sqrt(p.x * p.x + p.y * p.y);
+    const double tu = s > kTiny ? -p.y / s : 0.0, tv = s > kTiny ? p.x / s : 0.0;
+    for (int i = 0; i < M; ++i) {
+      const double along = tu * out[0][i] + tv * out[1][i];
+      out[0][i] = tu * along;
+      out[1][i] = tv * along;
+    }
+  }
+}
+
+// Holds the parameters of joint j that sit on a bound the step pushes past; returns whether it
+// held any it did not hold before.
+bool Solver::hold_pushed(uint32_t j) {
+  const LimitParams& limit = limits_[j];
+  if (!limit.limited()) return false;
+  bool newly_held = false;
+  for (int k = 0; k < 3; ++k) {
+    if (blocked_[3 * j + k] != 0 || limit.is_swing(k)) continue;
+    const int bound = limit.at_bound(params_[j], k, kBoundSlack);
+    if (bound != 0 && bound * step_[j][k] > 0.0) {
+      blocked_[3 * j + k] = 1;
+      newly_held = true;
+    }
+  }
+  const glm::dvec3& p = params_[j];
+  if (blocked_[3 * j] == 0 && limit.swing_at_bound(p, kBoundSlack) &&
+      p.x * step_[j].x + p.y * step_[j].y > 0.0) {
+    blocked_[3 * j] = blocked_[3 * j + 1] = 2;
+    newly_held = true;
+  }
+  return newly_held;
+}
+
 template <int M>
 bool Solver::dls_step_rows(const Residual& r, double damping, int first) {
   const uint32_t n = joint_count();
@@ -166,31 +212,10 @@ bool Solver::dls_step_rows(const Residual& r, double damping, int first) {
   }
   const double* error = e + first;
   if (limited_) std::fill(blocked_.begin(), blocked_.end(), uint8_t{0});
-  // The columns of a joint with a held parameter: a held parameter's column is dropped; a swing
-  // held at its cone's edge keeps only the direction along the edge.
-  double effective[3][6];
-  auto effective_columns = [&](uint32_t j) {
-    for (int k = 0; k < 3; ++k) {
-      if (blocked_[3 * j + k] == 1) {
-        std::fill(effective[k], effective[k] + M, 0.0);
-      } else {
-        std::copy(columns_[3 * j + k].v + first, columns_[3 * j + k].v + first + M, effective[k]);
-      }
-    }
-    if (blocked_[3 * j] == 2) {
-      const glm::dvec3& p = params_[j];
-      const double s = std::sqrt(p.x * p.x + p.y * p.y);
-      const double tu = s > kTiny ? -p.y / s : 0.0, tv = s > kTiny ? p.x / s : 0.0;
-      for (int i = 0; i < M; ++i) {
-        const double along = tu * effective[0][i] + tv * effective[1][i];
-        effective[0][i] = tu * along;
-        effective[1][i] = tv * along;
-      }
-    }
-  };
   auto held = [&](uint32_t j) {
     return limited_ && (blocked_[3 * j] | blocked_[3 * j + 1] | blocked_[3 * j + 2]) != 0;
   };
+  double effective[3][6];
   double y[M];
   for (int pass = 0; pass < 4; ++pass) {
     double a[M * M] = {};
@@ -201,14 +226,9 @@ bool Solver::dls_step_rows(const Residual& r, double damping, int first) {
     for (uint32_t j = 0; j < n; ++j) {
       const double w = chain_.joints[j].weight;
       if (w <= 0.0) continue;
-      if (held(j)) {
-        effective_columns(j);
-        for (int k = 0; k < 3; ++k)
-          add_outer<M>(a, effective[k], w);
-      } else {
-        for (int k = 0; k < 3; ++k)
-          add_outer<M>(a, columns_[3 * j + k].v + first, w);
-      }
+      if (held(j)) held_columns<M>(j, first, effective);
+      for (int k = 0; k < 3; ++k)
+        add_outer<M>(a, held(j) ? effective[k] : columns_[3 * j + k].v + first, w);
     }
     for (int i = 0; i < M; ++i)
       for (int l = 0; l < i; ++l)
@@ -219,30 +239,10 @@ bool Solver::dls_step_rows(const Residual& r, double damping, int first) {
       const double w = chain_.joints[j].weight;
       step_[j] = glm::dvec3(0.0);
       if (w <= 0.0) continue;
-      if (held(j)) {
-        effective_columns(j);
-        for (int k = 0; k < 3; ++k)
-          step_[j][k] = w * dot_rows<M>(effective[k], y);
-      } else {
-        for (int k = 0; k < 3; ++k)
-          step_[j][k] = w * dot_rows<M>(columns_[3 * j + k].v + first, y);
-      }
-      const LimitParams& limit = limits_[j];
-      if (!limit.limited()) continue;
-      for (int k = 0; k < 3; ++k) {
-        if (blocked_[3 * j + k] != 0 || limit.is_swing(k)) continue;
-        const int bound = limit.at_bound(params_[j], k, kBoundSlack);
-        if (bound != 0 && bound * step_[j][k] > 0.0) {
-          blocked_[3 * j + k] = 1;
-          newly_held = true;
-        }
-      }
-      const glm::dvec3& p = params_[j];
-      if (blocked_[3 * j] == 0 && limit.swing_at_bound(p, kBoundSlack) &&
-          p.x * step_[j].x + p.y * step_[j].y > 0.0) {
-        blocked_[3 * j] = blocked_[3 * j + 1] = 2;
-        newly_held = true;
-      }
+      if (held(j)) held_columns<M>(j, first, effective);
+      for (int k = 0; k < 3; ++k)
+        step_[j][k] = w * dot_rows<M>(held(j) ? effective[k] : columns_[3 * j + k].v + first, y);
+      newly_held = hold_pushed(j) || newly_held;
     }
     if (!newly_held) break;
   }

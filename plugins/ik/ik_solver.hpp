@@ -197,6 +197,9 @@ class Solver {
   bool dls_step(const Residual& r, double damping);
   template <int M>
   bool dls_step_rows(const Residual& r, double damping, int first);
+  template <int M>
+  void held_columns(uint32_t j, int first, double out[3][6]) const;
+  bool hold_pushed(uint32_t j);
   void apply_step(double scale);
   void read_params();
   void save_pose(std::vector<glm::dvec3>& params, std::vector<glm::dquat>& locals) const;

@@ -137,6 +137,70 @@ TEST_P(IkGrasp, ThePalmLiesOnTheBoxFaceAndTheHandStaysOut) {
   }
 }
 
+// The nearest point of the segment [a, b] to p.
+glm::dvec3 nearest_on_segment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+  return a + t * ab;
+}
+
+// A handle, a vertical bar (a capsule) in front of the humanoid at the origin: the palm goes onto
+// its nearest side, turned against it, and the hand's solid stays out of it.
+TEST_P(IkGrasp, ThePalmClosesOnAHandleWithoutGoingIntoIt) {
+  Scene scene = default_scene();
+  SceneObject handle;
+  handle.name = "handle";
+  handle.shape = LIVE_SHAPE_CAPSULE;
+  handle.size = glm::vec3(0.02f, 0.3f, 0.0f);  // 2 cm thick, 30 cm of bar
+  handle.position = glm::vec3(-0.15f, 1.1f, 0.4f);
+  scene.objects.push_back(handle);
+  Session session(std::move(scene), plugins_, SessionSettings{60.0});
+  auto created = DecisionUnit::create(session, plugins_, GetParam());
+  ASSERT_TRUE(created) << created.error().message;
+  ASSERT_TRUE(created.value()->handle("grasp the handle", 0.0));
+  const std::shared_ptr<Character> humanoid = make_humanoid_character();
+  const uint32_t hand = *humanoid->skeleton->find_bone("RightHand");
+  const BoneProperties& solid = humanoid->bone_properties[hand];
+  const glm::dvec3 axis = glm::normalize(glm::dvec3(solid.limit.twist_axis));
+  const glm::dvec3 centre(solid.shape_center.x, solid.shape_center.y, solid.shape_center.z);
+  const double radius = solid.shape_size.x, half_length = 0.5 * solid.shape_size.y;
+  const glm::dvec3 bar_a(-0.15, 0.95, 0.4), bar_b(-0.15, 1.25, 0.4);
+  double worst_depth = 0, worst_gap = 0, worst_angle = 0;
+  for (int frame = 0; frame <= 180; ++frame) {
+    session.step();
+    const double t = session.time();
+    const glm::dmat4 m =
+        glm::dmat4(glm::make_mat4(session.scheduler(0).pose().world_matrices[hand].m));
+    const glm::dquat r = glm::normalize(glm::quat_cast(glm::dmat3(m)));
+    for (int k = 0; k <= 40; ++k) {
+      const glm::dvec3 p(m * glm::dvec4(centre + axis * (half_length * (2.0 * k / 40 - 1.0)), 1));
+      const double gap = glm::length(p - nearest_on_segment(p, bar_a, bar_b)) - 0.02;
+      worst_depth = std::max(worst_depth, radius - gap);
+    }
+    if (t < 0.6 || t > 2.45) continue;
+    const glm::dvec3 palm_normal = r * glm::dvec3(0, -1, 0);
+    const glm::dvec3 palm = glm::dvec3(m * glm::dvec4(-0.085, 0, 0, 1)) + radius * palm_normal;
+    const glm::dvec3 on_axis = nearest_on_segment(palm, bar_a, bar_b);
+    worst_gap = std::max(worst_gap, std::fabs(glm::length(palm - on_axis) - 0.02));
+    const glm::dvec3 outwards = glm::normalize(palm - on_axis);
+    worst_angle = std::max(
+        worst_angle, std::acos(std::clamp(-glm::dot(palm_normal, outwards), -1.0, 1.0)) * kDegrees);
+  }
+  double reported_deg = -1;
+  for (const auto& [name, value] : *session.task_metrics("grasp"))
+    if (name == "rotation_error_deg") reported_deg = value;
+  std::printf("%s handle: gap %.4f depth %.4f angle %.2f, reported %.2f deg\n", GetParam(),
+              worst_gap, worst_depth, worst_angle, reported_deg);
+  EXPECT_LE(worst_gap, 0.02);
+  EXPECT_LE(worst_depth, 0.01);
+  // The palm turned against the surface normal at its goal point within the solver's threshold;
+  // the order's 5 mm position threshold lets the palm sit up to 5 mm round a 2 cm bar from that
+  // point, where the bar's normal is up to 14 degrees away.
+  EXPECT_GE(reported_deg, 0.0);
+  EXPECT_LE(reported_deg, 2.0);
+  EXPECT_LE(worst_angle, 15.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Orders, IkGrasp, ::testing::Values("livescript", "lua"));
 
 }  // namespace

@@ -164,23 +164,26 @@ TEST_F(LivescriptHostTest, WalkToTheRedBoxGivesTheContractsTasksFromTheHostsNumb
 TEST_F(LivescriptHostTest, GraspLookSitAndWaveGiveTheContractsTasks) {
   auto grasp = unit_->handle("grasp the red box", 0.0);
   ASSERT_TRUE(grasp) << grasp.error().message;
-  ASSERT_EQ(grasp.value().tasks.size(), 2u);
-  const TaskSpec& ik = grasp.value().tasks[1];
+  ASSERT_EQ(grasp.value().tasks.size(), 1u);
+  const TaskSpec& ik = grasp.value().tasks[0];
   EXPECT_EQ(ik.mcm, "ik");
-  EXPECT_EQ(ik.start, 0.5);
+  EXPECT_EQ(ik.start, 0.0);
   EXPECT_EQ(ik.end, 3.0);
-  EXPECT_EQ(param(ik, "chain").texts, std::vector<std::string>{"right_arm"});
+  EXPECT_EQ(param(ik, "chain").texts, (std::vector<std::string>{"Spine", "RightHand"}));
   EXPECT_EQ(param(ik, "goal_object").text, "red box");
-  EXPECT_EQ(param(ik, "effector_offset").numbers, (std::vector<double>{-0.08, 0, 0}));
-  EXPECT_EQ(param(ik, "threshold").number, 0.01);
-  EXPECT_EQ(param(ik, "max_iterations").number, 20.0);  // the declared default
+  EXPECT_EQ(param(ik, "contact").text, "surface");
+  EXPECT_EQ(param(ik, "effector_offset").numbers, (std::vector<double>{-0.085, 0, 0}));
+  EXPECT_EQ(param(ik, "threshold").number, 0.005);
+  EXPECT_EQ(param(ik, "max_iterations").number, 150.0);  // the declared default
 
   auto look = unit_->handle("look at the chair", 0.0);
   ASSERT_TRUE(look) << look.error().message;
   ASSERT_EQ(look.value().tasks.size(), 1u);
+  EXPECT_EQ(param(look.value().tasks[0], "aim_axis").numbers, (std::vector<double>{0, 0, 1}));
   EXPECT_EQ(param(look.value().tasks[0], "effector_offset").numbers,
-            (std::vector<double>{0, 0, 1}));
-  EXPECT_EQ(param(look.value().tasks[0], "chain").texts, std::vector<std::string>{"head"});
+            (std::vector<double>{0, 0.1, 0.05}));
+  EXPECT_EQ(param(look.value().tasks[0], "chain").texts,
+            (std::vector<std::string>{"Chest", "Head"}));
 
   // Towards the chair (the sit clip steps backwards), from where the character stands.
   const glm::dvec3 chair = object_position("chair"), at = character_position();

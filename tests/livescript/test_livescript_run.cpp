@@ -182,45 +182,35 @@ TEST(LivescriptOrders, WalkWithinReachSaysSoAndMakesNoTask) {
                     "already within reach of red box");
 }
 
-TEST(LivescriptOrders, GraspReachesWithTheArmAndGraspsWithIk) {
+TEST(LivescriptOrders, GraspPutsThePalmOnTheSurfaceWithIk) {
   const OrderRun result = run_library("grasp the red box");
   ASSERT_EQ(result.outcome, Outcome::done);
-  ASSERT_EQ(result.scene.tasks.size(), 2u);
-  const TaskRequest& reach = result.scene.tasks[0];
-  expect_defaults_but(reach);
-  EXPECT_EQ(reach.name, "reach");
-  EXPECT_EQ(reach.mcm, "playback");
-  EXPECT_EQ(reach.bones, std::vector<std::string>{"right_arm"});
-  EXPECT_EQ(reach.start, 0.0);
-  EXPECT_EQ(reach.end, 3.0);
-  EXPECT_EQ(reach.priority, LIVE_PRIORITY_MEDIUM);
-  EXPECT_EQ(reach.fade_in, 0.0);
-  EXPECT_EQ(reach.fade_out, 0.5);
-  EXPECT_EQ(reach.params.size(), 2u);
-  expect_text(reach, "clip", "reach");
-  expect_number(reach, "init_time", 0.5);
-
-  const TaskRequest& grasp = result.scene.tasks[1];
+  ASSERT_EQ(result.scene.tasks.size(), 1u);
+  const TaskRequest& grasp = result.scene.tasks[0];
   expect_defaults_but(grasp);
   EXPECT_EQ(grasp.name, "grasp");
   EXPECT_EQ(grasp.mcm, "ik");
-  EXPECT_EQ(grasp.bones, std::vector<std::string>{"right_arm"});
-  EXPECT_EQ(grasp.start, 0.5);
+  EXPECT_EQ(grasp.bones, (std::vector<std::string>{"spine", "right_arm"}));
+  EXPECT_EQ(grasp.start, 0.0);
   EXPECT_EQ(grasp.end, 3.0);
   EXPECT_EQ(grasp.priority, LIVE_PRIORITY_HIGH);
   EXPECT_EQ(grasp.fade_in, 0.5);
   EXPECT_EQ(grasp.fade_out, 0.5);
-  EXPECT_EQ(grasp.params.size(), 4u);
-  expect_names(grasp, "chain", {"right_arm"});
+  EXPECT_EQ(grasp.params.size(), 6u);
+  expect_names(grasp, "chain", {"Spine", "RightHand"});
   expect_text(grasp, "goal_object", "red box");
+  expect_text(grasp, "contact", "surface");
   const ParamValue* palm = find_param(grasp, "effector_offset");
   ASSERT_NE(palm, nullptr);
   EXPECT_EQ(palm->type, LIVE_PARAM_FLOAT_ARRAY);
-  EXPECT_EQ(palm->numbers, (std::vector<double>{-0.08, 0, 0}));
-  expect_number(grasp, "threshold", 0.01);
+  EXPECT_EQ(palm->numbers, (std::vector<double>{-0.085, 0, 0}));
+  const ParamValue* weights = find_param(grasp, "joint_weights");
+  ASSERT_NE(weights, nullptr);
+  EXPECT_EQ(weights->numbers, (std::vector<double>{0.1, 0.2, 0.5, 1, 1, 1}));
+  expect_number(grasp, "threshold", 0.005);
 }
 
-TEST(LivescriptOrders, LookAtTurnsTheHeadWithIk) {
+TEST(LivescriptOrders, LookAtAimsTheHeadWithIk) {
   const OrderRun result = run_library("look at the chair");
   ASSERT_EQ(result.outcome, Outcome::done);
   ASSERT_EQ(result.scene.tasks.size(), 1u);
@@ -228,20 +218,25 @@ TEST(LivescriptOrders, LookAtTurnsTheHeadWithIk) {
   expect_defaults_but(look);
   EXPECT_EQ(look.name, "look");
   EXPECT_EQ(look.mcm, "ik");
-  EXPECT_EQ(look.bones, std::vector<std::string>{"head"});
+  EXPECT_EQ(look.bones, (std::vector<std::string>{"Chest", "head"}));
   EXPECT_EQ(look.start, 0.0);
   EXPECT_EQ(look.end, 3.0);
   EXPECT_EQ(look.priority, LIVE_PRIORITY_HIGH);
   EXPECT_EQ(look.fade_in, 0.5);
   EXPECT_EQ(look.fade_out, 0.5);
-  EXPECT_EQ(look.params.size(), 4u);
-  expect_names(look, "chain", {"head"});
+  EXPECT_EQ(look.params.size(), 5u);
+  expect_names(look, "chain", {"Chest", "Head"});
   expect_text(look, "goal_object", "chair");
+  const ParamValue* axis = find_param(look, "aim_axis");
+  ASSERT_NE(axis, nullptr);
+  EXPECT_EQ(axis->numbers, (std::vector<double>{0, 0, 1}));
   const ParamValue* offset = find_param(look, "effector_offset");
   ASSERT_NE(offset, nullptr);
   EXPECT_EQ(offset->type, LIVE_PARAM_FLOAT_ARRAY);
-  EXPECT_EQ(offset->numbers, (std::vector<double>{0, 0, 1}));
-  expect_number(look, "threshold", 0.01);
+  EXPECT_EQ(offset->numbers, (std::vector<double>{0, 0.1, 0.05}));
+  const ParamValue* weights = find_param(look, "joint_weights");
+  ASSERT_NE(weights, nullptr);
+  EXPECT_EQ(weights->numbers, (std::vector<double>{0.2, 0.5, 1}));
 }
 
 TEST(LivescriptOrders, SitDownSitsOnTheChairTravellingTowardsIt) {
@@ -397,15 +392,15 @@ TEST(LivescriptOrders, ATaskTheHostRefusesIsAnErrorAtItsLine) {
 TEST(LivescriptOrders, ARefusalNamingAParameterPointsAtIt) {
   SceneData scene = round_scene();
   scene.judge = [](const TaskRequest&) -> std::optional<Refusal> {
-    return Refusal{"expected a clip of the character, found \"reach\"", "clip"};
+    return Refusal{"expected \"point\" or \"surface\", found \"surface\"", "contact"};
   };
   const OrderRun result = run_library("grasp the red box", scene);
   EXPECT_EQ(result.outcome, Outcome::failed);
   ASSERT_EQ(result.scene.diagnostics.size(), 1u);
   expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR,
-                    library_place("with clip \"reach\"", "clip"),
-                    "the host refused the task \"reach\": expected a clip of the character, "
-                    "found \"reach\"");
+                    library_place("contact \"surface\"", "contact"),
+                    "the host refused the task \"grasp\": expected \"point\" or \"surface\", "
+                    "found \"surface\"");
 }
 
 TEST(LivescriptOrders, RunningAnOrderTwiceGivesTheSameTasks) {

@@ -165,34 +165,32 @@ TEST_F(LuaHostTest, AWalkWithinReachMakesNoTaskAndSaysSo) {
   EXPECT_EQ(std::filesystem::path(outcome.diagnostics[0].file).filename(), "orders.lua");
 }
 
-TEST_F(LuaHostTest, GraspIsAReachThenAnIkGrasp) {
+TEST_F(LuaHostTest, GraspPutsThePalmOnTheSurfaceWithIk) {
   const OrderOutcome outcome = run("grasp the red box", 2.0);
-  ASSERT_EQ(outcome.tasks.size(), 2u);
-  expect_task(outcome.tasks[0], "reach", "playback", {"right_arm"}, 2.0, 5.0, LIVE_PRIORITY_MEDIUM,
-              0.0, 0.5);
-  ParamSet reach = defaults("playback");
-  reach.find("clip")->text = "reach";
-  reach.find("init_time")->number = 0.5;
-  expect_params(outcome.tasks[0], reach);
-  expect_task(outcome.tasks[1], "grasp", "ik", {"right_arm"}, 2.5, 5.0, LIVE_PRIORITY_HIGH, 0.5,
-              0.5);
+  ASSERT_EQ(outcome.tasks.size(), 1u);
+  expect_task(outcome.tasks[0], "grasp", "ik", {"spine", "right_arm"}, 2.0, 5.0, LIVE_PRIORITY_HIGH,
+              0.5, 0.5);
   ParamSet grasp = defaults("ik");
-  grasp.find("chain")->texts = {"right_arm"};
+  grasp.find("chain")->texts = {"Spine", "RightHand"};
   grasp.find("goal_object")->text = "red box";
-  grasp.find("effector_offset")->numbers = {-0.08, 0, 0};
-  grasp.find("threshold")->number = 0.01;
-  expect_params(outcome.tasks[1], grasp);
+  grasp.find("contact")->text = "surface";
+  grasp.find("effector_offset")->numbers = {-0.085, 0, 0};
+  grasp.find("joint_weights")->numbers = {0.1, 0.2, 0.5, 1, 1, 1};
+  grasp.find("threshold")->number = 0.005;
+  expect_params(outcome.tasks[0], grasp);
 }
 
-TEST_F(LuaHostTest, LookAtTurnsTheHead) {
+TEST_F(LuaHostTest, LookAtAimsTheHead) {
   const OrderOutcome outcome = run("look at the chair", 0.0);
   ASSERT_EQ(outcome.tasks.size(), 1u);
-  expect_task(outcome.tasks[0], "look", "ik", {"head"}, 0.0, 3.0, LIVE_PRIORITY_HIGH, 0.5, 0.5);
+  expect_task(outcome.tasks[0], "look", "ik", {"Chest", "head"}, 0.0, 3.0, LIVE_PRIORITY_HIGH, 0.5,
+              0.5);
   ParamSet look = defaults("ik");
-  look.find("chain")->texts = {"head"};
+  look.find("chain")->texts = {"Chest", "Head"};
   look.find("goal_object")->text = "chair";
-  look.find("effector_offset")->numbers = {0, 0, 1};
-  look.find("threshold")->number = 0.01;
+  look.find("aim_axis")->numbers = {0, 0, 1};
+  look.find("effector_offset")->numbers = {0, 0.1, 0.05};
+  look.find("joint_weights")->numbers = {0.2, 0.5, 1};
   expect_params(outcome.tasks[0], look);
 }
 
