@@ -20,9 +20,22 @@ void Solver::place_two_bone(const glm::dvec3& up, double reachable, const glm::d
           : 0.0;
   const double sin_root = std::sqrt(std::max(0.0, 1.0 - cos_root * cos_root));
   const glm::dvec3 middle = a + l1 * (cos_root * direction + sin_root * up);
-  turn_to(0, rotation_between(positions_[1] - a, middle - a) * world_[0]);
   const glm::dvec3 aim = a + reachable * direction;
-  turn_to(1, rotation_between(tip() - positions_[1], aim - positions_[1]) * world_[1]);
+  const glm::dquat upper = rotation_between(positions_[1] - a, middle - a);
+  if (limits_[0].limited() || limits_[1].limited() || observer_ != nullptr) {
+    // Joint by joint, each clamped to its limit before the next is placed from where it went.
+    turn_to(0, upper * world_[0]);
+    turn_to(1, rotation_between(tip() - positions_[1], aim - positions_[1]) * world_[1]);
+    return;
+  }
+  // Without limits both turns follow from the start pose: the lower segment turns with the upper
+  // bone, then about the middle joint; one forward pass places the chain.
+  const glm::dquat upper_world = upper * world_[0];
+  const glm::dquat lower =
+      rotation_between(upper * (tip() - positions_[1]), aim - middle) * upper * world_[1];
+  local_[0] = unit_or_identity(glm::conjugate(parent_world(0)) * upper_world);
+  local_[1] = unit_or_identity(glm::conjugate(upper_world) * lower);
+  forward_from(0);
 }
 
 // The side the middle joint's limits bend it to: its parameter that bends the lower segment
