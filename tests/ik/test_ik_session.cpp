@@ -89,7 +89,9 @@ TEST_F(IkSession, TheIssuesArmGoalsAreAllReachedFromTheRestPose) {
     int reached = 0;
     double worst = 0;
     for (const glm::dvec3& goal : goals) {
-      Session session(default_scene(), plugins_, SessionSettings{});
+      // The misses are counted here; their warnings are the CLI tests' concern.
+      Session session(default_scene(), plugins_, SessionSettings{},
+                      [](live_log_level, const std::string&) {});
       TaskSpec spec = ik_task({"right_arm"}, {"RightArm", "RightForeArm", "RightHand"}, goal);
       spec.params.find("solver")->text = solver;
       ASSERT_TRUE(session.add_task(spec));
