@@ -30,9 +30,9 @@ TEST_F(CliTest, TheMainCommandWalksToTheRedBoxAndGraspsIt) {
   const long last = poses.last_frame();
   const glm::dvec3 hips = poses.at(last, "Hips").p;
   EXPECT_NEAR(horizontal_distance(hips, kRedBox), kReach, 0.06) << hips.x << " " << hips.z;
-  // The hand at the box while the grasp holds it: the walk ends itself once it has arrived
-  // (its KILL in the timeline), the grasp's IK is fully in 1 s after the grasp order starts,
-  // and holds for 1 s more.
+  // The hand on the box while the grasp holds it: the walk ends itself once it has arrived (its
+  // KILL in the timeline), then the grasp order starts; its IK is fully in 0.5 s later and holds
+  // until 2.5 s, so 1.5 s in it is at full weight.
   double walk_end = -1.0;
   const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
   for (const auto& task : timeline["tasks"])
