@@ -35,6 +35,50 @@ glm::dvec3 angular_velocity(const live_quat& from, const live_quat& to, double f
   return v / s * (2.0 * std::atan2(s, d.w) * fps);
 }
 
+// How far an angle stays outside [low, high] (0 inside), taking a + 2 pi m nearest the range; a
+// range of a whole turn or more holds every angle.
+double angle_outside(double a, double low, double high) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (high - low >= kTwoPi - 1e-9) return 0.0;
+  double outside = 1e300;
+  for (int m = -1; m <= 1; ++m) {
+    const double candidate = a + m * kTwoPi;
+    outside = std::min(outside, std::max({0.0, low - candidate, candidate - high}));
+  }
+  return outside;
+}
+
+// An Euler limit's excess (radians): delta's angles read in whichever of its two decompositions,
+// (a, b, c) with the middle angle within [-pi/2, pi/2] or (a + pi, pi - b, c + pi), lies nearer
+// the ranges (the least outside in sum), as the IK plugin reads them, so that an elbow bent past
+// 90 degrees counts as bent rather than turned over; the largest of its three angles' excesses.
+double euler_excess(const JointLimit& limit, const glm::dquat& delta) {
+  const glm::dvec3 first =
+      quat_to_euler(live_quat{static_cast<float>(delta.x), static_cast<float>(delta.y),
+                              static_cast<float>(delta.z), static_cast<float>(delta.w)},
+                    limit.order);
+  int axes[3];
+  sdk::euler_order_axes(limit.order, axes);
+  glm::dvec3 second = first;
+  second[axes[0]] += std::numbers::pi;
+  second[axes[1]] = std::numbers::pi - second[axes[1]];
+  second[axes[2]] += std::numbers::pi;
+  double best_sum = 1e300, best_max = 0.0;
+  for (const glm::dvec3& angles : {first, second}) {
+    double sum = 0.0, largest = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double outside = angle_outside(angles[a], limit.euler_min[a], limit.euler_max[a]);
+      sum += outside;
+      largest = std::max(largest, outside);
+    }
+    if (sum < best_sum - 1e-12) {
+      best_sum = sum;
+      best_max = largest;
+    }
+  }
+  return best_max;
+}
+
 // How far `local` takes the bone past its limit, in degrees (0 within it). The semantics of
 // JointLimit: delta = inverse(rest) * local, a swing-twist about the twist axis or Euler angles.
 double limit_excess_deg(const JointLimit& limit, const live_quat& rest, const live_quat& local) {
@@ -58,15 +102,9 @@ double limit_excess_deg(const JointLimit& limit, const live_quat& rest, const li
                          twist_angle - limit.twist_max});
       break;
     }
-    case JointLimit::Kind::euler: {
-      const glm::dvec3 angles =
-          quat_to_euler(live_quat{static_cast<float>(delta.x), static_cast<float>(delta.y),
-                                  static_cast<float>(delta.z), static_cast<float>(delta.w)},
-                        limit.order);
-      for (int a = 0; a < 3; ++a)
-        excess = std::max({excess, limit.euler_min[a] - angles[a], angles[a] - limit.euler_max[a]});
+    case JointLimit::Kind::euler:
+      excess = euler_excess(limit, delta);
       break;
-    }
   }
   return std::max(0.0, excess * kDegrees);
 }

@@ -391,8 +391,8 @@ std::string motion_summary(const MotionReport& report) {
       out += "    joint limits exceeded:";
       for (const JointLimitViolation& v : m.limit_violations)
         out += " " + names.bone(v.bone) + format(" %.1f deg on ", v.max_excess_deg) +
-               std::to_string(v.frames) +
-               format(" frames (worst at %.2f s);", names.time(v.worst_frame));
+               std::to_string(v.frames) + (v.frames == 1 ? " frame" : " frames") +
+               format(" (worst at %.2f s);", names.time(v.worst_frame));
       out.back() = '\n';
     }
     out += angular_summary(names);

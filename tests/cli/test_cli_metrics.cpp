@@ -184,10 +184,22 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
   EXPECT_GT(feet["worst_contact"]["slide_m"].get<double>(), 0.2);
   // The feet also go below their standing height, and every task of the run is listed.
   EXPECT_GT(humanoid["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.01);
-  std::vector<std::string> ids;
+  std::vector<std::string> ids, timeline_ids;
   for (const nlohmann::json& task : humanoid["tasks"])
     ids.push_back(task["id"]);
-  EXPECT_EQ(ids, (std::vector<std::string>{"walk", "stand", "reach", "grasp"}));
+  for (const nlohmann::json& task : read_json(work() / "live-output/timeline.json")["tasks"])
+    timeline_ids.push_back(task["id"]);
+  EXPECT_EQ(ids, timeline_ids);
+  EXPECT_GE(ids.size(), 3u) << "a walk, a stand and a grasp at least";
+  // The grasp's IK reports its error (live.host.task-metric/1), which the report lists.
+  int ik_tasks = 0;
+  for (const nlohmann::json& task : humanoid["tasks"]) {
+    if (task["mcm"] != "ik") continue;
+    ++ik_tasks;
+    ASSERT_TRUE(task["figures"].contains("error_m")) << task.dump();
+    EXPECT_TRUE(task["figures"]["error_m"].is_number()) << task.dump();
+  }
+  EXPECT_EQ(ik_tasks, 1);
   const std::string summary = read_file(work() / "live-output/summary.txt");
   EXPECT_TRUE(contains(summary,
                        "\nMotion (a foot contact: a toe or heel joint within 2 cm of its "

@@ -315,6 +315,26 @@ TEST(MotionMetricsJob, EulerLimitExcessAndItsFrames) {
   EXPECT_EQ(m.limit_violations[0].worst_frame, 5u);
 }
 
+TEST(MotionMetricsJob, AnElbowBentPastNinetyDegreesIsReadAsBent) {
+  // The right elbow (RightForeArm) folds about +Y within [0, 150] degrees, [-90, 90] about X and
+  // [-5, 5] about Z. Bent 120 degrees, the usual Euler reading (middle angle within +-90) is
+  // (180, 60, 180), far outside; the other reading, (0, 120, 0), is within: no violation. Bent
+  // 160 degrees: 10 past.
+  for (const auto& [bend, excess] : {std::pair{120.0, 0.0}, std::pair{160.0, 10.0}}) {
+    Motion motion(humanoid());
+    std::vector<live_quat> local = motion.rest();
+    local[motion.bone("RightForeArm")] = test::from_degrees(0, bend, 0);
+    motion.add(local, kHumanoidRootHeight);
+    const CharacterMotionMetrics m = motion.run();
+    if (excess == 0.0) {
+      EXPECT_TRUE(m.limit_violations.empty()) << m.limit_violations[0].max_excess_deg;
+      continue;
+    }
+    ASSERT_EQ(m.limit_violations.size(), 1u);
+    EXPECT_NEAR(m.limit_violations[0].max_excess_deg, excess, 1e-3);
+  }
+}
+
 TEST(MotionMetricsJob, SwingAndTwistLimitExcess) {
   // The hip (LeftUpLeg) swings up to 110 degrees and twists within +-45 degrees about its twist
   // axis, down the thigh (-Y). 120 degrees of swing about X: 10 past; 60 degrees about +Y (a

@@ -19,7 +19,10 @@
 //   - depth: per foot joint, its lowest height relative to its standing height; per character,
 //     the lowest point of its solids (bone properties' capsules and boxes) relative to y = 0.
 //   - joint limits: delta = inverse(rest) * local in the bone's rest frame (JointLimit); the
-//     excess is how far delta's swing, twist or Euler angle goes past its range, in degrees.
+//     excess is how far delta's swing, twist or Euler angle goes past its range, in degrees. An
+//     Euler limit reads delta in whichever of its two decompositions lies nearer the ranges, as
+//     the IK plugin does (an elbow bent 120 degrees is bent, not turned over), each angle taken
+//     modulo a whole turn.
 //   - angular speed: of each bone's local rotation from one frame to the next (the angle of
 //     q(f) * inverse(q(f-1)) times the frame rate); its jump is the change of the angular
 //     velocity vector between consecutive frames (so a reversal at full speed counts as twice
