@@ -10,9 +10,18 @@ set_target_properties(live_ik_solver PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
 
+# Foot planting (the plant MCM's runtime and its reading of the motion under a task), a library of
+# its own for the same reason.
+add_library(live_plant STATIC plant_leg.cpp plant_underlying.cpp)
+target_link_libraries(live_plant PUBLIC live_ik_solver)
+set_target_properties(live_plant PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+
 live_add_plugin(live_plugin_ik
-  SOURCES ik_mcm.cpp
+  SOURCES ik_mcm.cpp plant_mcm.cpp
   OUTPUT_NAME ik
   OUTPUT_DIRECTORY ${LIVE_PLUGIN_OUTPUT_DIRECTORY})
-target_link_libraries(live_plugin_ik PRIVATE live_ik_solver)
+target_link_libraries(live_plugin_ik PRIVATE live_ik_solver live_plant)
 install(TARGETS live_plugin_ik LIBRARY DESTINATION ${LIVE_INSTALL_PLUGIN_DIR})

@@ -18,6 +18,7 @@
 
 #include "ik_path.hpp"
 #include "ik_solver.hpp"
+#include "plant_mcm.hpp"
 
 namespace {
 
@@ -489,4 +490,4 @@ class IkMcm final : public live::sdk::Mcm {
 
 }  // namespace
 
-LIVE_SDK_PLUGIN(kPluginDescriptor, IkMcm);
+LIVE_SDK_PLUGIN(kPluginDescriptor, IkMcm, live::ik::PlantMcm);

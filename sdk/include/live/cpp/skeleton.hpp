@@ -19,6 +19,14 @@ inline int find_bone(const live_skeleton& skeleton, const char* name) {
   return -1;
 }
 
+// The group with this name, or NULL.
+inline const live_bone_group* find_group(const live_skeleton& skeleton, const char* name) {
+  for (uint32_t g = 0; g < skeleton.group_count; ++g) {
+    if (std::strcmp(skeleton.groups[g].name, name) == 0) return &skeleton.groups[g];
+  }
+  return nullptr;
+}
+
 // Where skeleton bone `bone` sits in the task's bones (and so in its pose views), or -1.
 inline int task_slot(const live_task_info& task, uint32_t bone) {
   for (uint32_t i = 0; i < task.bone_count; ++i) {
