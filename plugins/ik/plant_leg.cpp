@@ -10,21 +10,20 @@ namespace {
 constexpr double kTiny = 1e-9;
 // The leg is pulled in softly past this share of its reach, so that the knee never snaps straight.
 constexpr double kSoftReach = 0.97;
+// The soft reach pulls the leg in over at least this share of its reach, even when the motion
+// under the planter holds the leg straight, so that the knee straightens at a bounded rate.
+constexpr double kLeastSoftBand = 0.006;
+// A lock further from the hip than this share of the leg's reach (the heel right up, for a toe)
+// cannot be held: it lets go.
+constexpr double kHoldableReach = 0.995;
 // The heel rolls up at most this far about the toe (radians), which the ankle's limits allow.
 constexpr double kMaxRoll = 70.0 * kPi / 180.0;
-// A held joint above the ground band still keeps this share of the foot, so that the share of two
-// joints never sums to zero.
-constexpr double kLeastShare = 0.05;
+// The time constant of the joints' speeds (s).
+constexpr double kSpeedTime = 0.05;
 // How fast the heel rises onto the toe for the leg's reach, and comes back (m/s).
 constexpr double kRiseRate = 0.5;
-// A held joint that rises out of the ground band hands the foot to the other over this time at
-// least (s), so that the other does not jump back to its lock.
-constexpr double kShareTime = 0.1;
 // A foot whose toe offset turns this close to vertical has no yaw of its own.
 constexpr double kYawlessShare = 0.3;
-// The swing lift rises this many times faster than it falls: a foot coming down fast must not
-// dip into the ground band before the lift catches up.
-constexpr double kLiftRiseFactor = 3.0;
 
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
 
@@ -101,7 +100,7 @@ double LegPlanter::foot_yaw(const glm::dquat& rotation) const {
 }
 
 void LegPlanter::update_contact(Joint& joint, double height, double speed, bool speed_known,
-                                const glm::dvec3& shown, LegStatus& status) {
+                                const glm::dvec3& shown, double dt, LegStatus& status) {
   if (joint.planted) {
     if (height > plant_.release_height || (speed_known && speed > plant_.release_speed))
       begin_release(joint, ReleaseReason::lifted, status);
@@ -109,11 +108,14 @@ void LegPlanter::update_contact(Joint& joint, double height, double speed, bool 
   }
   if (joint.must_lift && height > plant_.release_height) joint.must_lift = false;
   if (joint.must_lift || !speed_known) return;
-  if (height <= plant_.contact_height && speed <= plant_.contact_speed) {
+  // The joint as shown must be slow too: a lock easing out still moves it, and stopping it dead
+  // would be a pop.
+  const double shown_speed = horizontal_length(shown - joint.shown_before) / dt;
+  if (height <= plant_.contact_height && speed <= plant_.contact_speed &&
+      shown_speed <= plant_.contact_speed) {
     joint.planted = true;
     joint.lock = shown;
     joint.weight = 1.0;
-    joint.share = 1.0;
     joint.release_phase = 1.0;
     ++status.new_contacts;
   }
@@ -155,6 +157,13 @@ glm::dvec3 LegPlanter::roll_axis(const FootPose& foot) const {
   return glm::length(side) < kTiny ? glm::dvec3(0.0) : glm::normalize(side);
 }
 
+double LegPlanter::most_roll(const FootPose& foot) const {
+  // Past the ankle right above the toe the heel would come down again.
+  const glm::dvec3 back = foot.ankle - foot.toe;
+  const double elevation = std::atan2(back.y, horizontal_length(back));
+  return std::clamp(0.5 * kPi - elevation, 0.0, kMaxRoll);
+}
+
 double LegPlanter::roll_needed(const FootPose& foot, const glm::dvec3& hip, double limit) const {
   const glm::dvec3 axis = roll_axis(foot);
   if (glm::length(axis) < kTiny) return 0.0;
@@ -163,9 +172,9 @@ double LegPlanter::roll_needed(const FootPose& foot, const glm::dvec3& hip, doub
     return glm::length(foot.toe + about(axis, angle) * back - hip);
   };
   if (distance(0.0) <= limit) return 0.0;
-  // The leg falls short even with the heel right up: roll as far as allowed.
-  if (distance(kMaxRoll) > limit) return kMaxRoll;
-  double low = 0.0, high = kMaxRoll;
+  const double most = most_roll(foot);
+  if (distance(most) > limit) return most;  // the leg falls short even with the heel right up
+  double low = 0.0, high = most;
   for (int k = 0; k < 20; ++k) {
     const double mid = 0.5 * (low + high);
     (distance(mid) > limit ? low : high) = mid;
@@ -181,15 +190,8 @@ void LegPlanter::roll_about_toe(FootPose& foot, double angle) const {
   foot.ankle = foot.toe + roll * (foot.ankle - foot.toe);
 }
 
-double LegPlanter::band_share(double above) const {
-  const double band = plant_.release_height - plant_.contact_height;
-  const double out = band > 0.0 ? smoothstep((above - plant_.contact_height) / band)
-                                : (above > plant_.contact_height ? 1.0 : 0.0);
-  return std::max(kLeastShare, 1.0 - out);
-}
-
 double LegPlanter::comfortable_reach(double underlying) const {
-  return std::max(underlying, kSoftReach * reach_);
+  return std::min(std::max(underlying, kSoftReach * reach_), (1.0 - kLeastSoftBand) * reach_);
 }
 
 glm::dvec3 LegPlanter::soft_reach(const glm::dvec3& hip, const glm::dvec3& target,
@@ -221,43 +223,46 @@ void LegPlanter::begin_release(Joint& joint, ReleaseReason reason, LegStatus& st
 
 // The foot free of its locks: the motion's foot, raised where it would go below its standing
 // height or where a swinging joint comes closer to the ground than `clearance` (that lift comes
-// and goes at lift_speed). Both joints rise by the smaller need and the foot turns about the lower
-// one for the rest. Returns whether anything rose.
+// and goes at lift_speed). Returns whether anything rose.
 bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, double dt) {
   const double half_speed = 0.5 * plant_.contact_speed;
   auto swing_share = [&](double speed) {
     return half_speed > 0.0 ? smoothstep((speed - half_speed) / half_speed) : 1.0;
   };
-  // The lift is the least height above standing that a swinging joint keeps.
-  const double rise = kLiftRiseFactor * plant_.lift_speed;
+  // The lift is the least height above standing that a swinging joint keeps; it follows the
+  // joint's speed at lift_speed, while the foot follows the motion's heights at once.
   heel_.lift =
-      approach(heel_.lift, heel_.planted ? 0.0 : swing_share(heel_speed) * plant_.clearance, rise,
-               plant_.lift_speed, dt);
+      approach(heel_.lift, heel_.planted ? 0.0 : swing_share(heel_speed) * plant_.clearance,
+               plant_.lift_speed, plant_.lift_speed, dt);
   toe_.lift = approach(toe_.lift, toe_.planted ? 0.0 : swing_share(toe_speed) * plant_.clearance,
-                       rise, plant_.lift_speed, dt);
-  const double heel_above = foot.ankle.y - leg_.heel_height;
-  const double toe_above = foot.toe.y - leg_.toe_height;
-  const double heel_need = std::max(0.0, std::max(0.0, heel_.lift) - heel_above);
-  const double toe_need = std::max(0.0, std::max(0.0, toe_.lift) - toe_above);
-  if (!(heel_need > 0.0) && !(toe_need > 0.0)) return false;
-  const double both = std::min(heel_need, toe_need);
+                       plant_.lift_speed, plant_.lift_speed, dt);
+  // Out of the ground first, turning the foot about its lower joint (a foot the motion pitches
+  // into the ground lies flat instead); then a swinging joint's lift raises the whole foot, so that
+  // a joint skimming the ground does not spin the foot.
+  const double heel_under = std::max(0.0, leg_.heel_height - foot.ankle.y);
+  const double toe_under = std::max(0.0, leg_.toe_height - foot.toe.y);
+  const double both = std::min(heel_under, toe_under);
   foot.ankle.y += both;
   foot.toe.y += both;
-  if (heel_need > both) raise_about(foot, true, heel_need - both);
-  if (toe_need > both) raise_about(foot, false, toe_need - both);
-  return true;
+  if (heel_under > both) raise_about(foot, true, heel_under - both);
+  if (toe_under > both) raise_about(foot, false, toe_under - both);
+  const double swing = std::max(std::max(0.0, heel_.lift - (foot.ankle.y - leg_.heel_height)),
+                                std::max(0.0, toe_.lift - (foot.toe.y - leg_.toe_height)));
+  foot.ankle.y += swing;
+  foot.toe.y += swing;
+  return heel_under > 0.0 || toe_under > 0.0 || swing > 0.0;
 }
 
 // The foot where the locks hold it, at the free foot's heights: turned to the locked yaw and
 // moved onto the locked positions. With both joints held the rigid foot cannot keep both where
 // they locked as it pitches (the heel rolling up about the toe moves the ankle forward): the two
-// share the difference while in the ground band, and a joint rising out of it (still planted,
-// short of release_height) gives way to the other. When the ankle is beyond the leg's
+// share the difference while both are in the ground band; a joint rising out of it hands the foot
+// to the other. When the ankle is beyond the leg's
 // comfortable reach and the toe holds, the heel rises (rolls up about the toe) at a bounded rate;
 // what that has not yet made up, the soft reach of the leg does. The hold eases from the free foot
 // to this one.
 LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec3& hip,
-                                           double reach_limit, double dt) {
+                                           double reach_limit, double dt, LegStatus& status) {
   const double hold = std::max(heel_.weight, toe_.weight);
   if (!(hold > 0.0)) {
     heel_rise_ = 0.0;
@@ -278,7 +283,7 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
       const double rise_to_toe = free.toe.y - heel_y;
       const double fits =
           std::sqrt(std::max(0.0, toe_length_ * toe_length_ - rise_to_toe * rise_to_toe));
-      const double toe_part = toe_.share / (heel_.share + toe_.share);
+      const double toe_part = toe_.weight / (heel_.weight + toe_.weight);
       held.ankle =
           glm::dvec3(heel_.lock.x, heel_y, heel_.lock.z) + toe_part * (apart - fits) * across;
       const glm::dvec3 toe = glm::dvec3(toe_.lock.x, free.toe.y, toe_.lock.z) -
@@ -300,21 +305,36 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
   // How far the heel must rise (about the toe) for the ankle to be in reach, from the foot as the
   // locks alone would put it.
   double wanted_rise = 0.0;
-  if (toe_.weight > 0.0) {
+  if (toe_.planted) {
     const FootPose flat = held_with(0.0);
     FootPose rolled = flat;
     roll_about_toe(rolled, roll_needed(flat, hip, reach_limit));
     wanted_rise = rolled.ankle.y - flat.ankle.y;
   }
   heel_rise_ = approach(heel_rise_, wanted_rise, kRiseRate, kRiseRate, dt);
+  // A lock the leg cannot reach (the hips went too far) lets go, easing out, before the leg is
+  // stretched past it.
+  if (toe_.planted) {
+    FootPose highest = held_with(0.0);
+    roll_about_toe(highest, most_roll(highest));
+    if (glm::length(highest.ankle - hip) > kHoldableReach * reach_)
+      begin_release(toe_, ReleaseReason::unreachable, status);
+  }
+  if (heel_.planted && !toe_.planted &&
+      glm::length(glm::dvec3(heel_.lock.x, free.ankle.y, heel_.lock.z) - hip) >
+          kHoldableReach * reach_) {
+    begin_release(heel_, ReleaseReason::unreachable, status);
+  }
   const double rise = toe_.weight * heel_rise_;
-  // A joint rising out of the ground band gives way to the other over kShareTime at least.
-  const double share_rate = 1.0 / kShareTime;
-  heel_.share =
-      approach(heel_.share, heel_.weight * band_share(free.ankle.y + rise - leg_.heel_height),
-               share_rate, share_rate, dt);
-  toe_.share = approach(toe_.share, toe_.weight * band_share(free.toe.y - leg_.toe_height),
-                        share_rate, share_rate, dt);
+  // A joint that rises out of the ground band while the other holds hands the foot over: the
+  // other holds it alone from where it is, and the difference the two shared stays where it is.
+  if (heel_.planted && toe_.planted) {
+    if (free.ankle.y + rise - leg_.heel_height > plant_.contact_height) {
+      begin_release(heel_, ReleaseReason::lifted, status);
+    } else if (free.toe.y - leg_.toe_height > plant_.contact_height) {
+      begin_release(toe_, ReleaseReason::lifted, status);
+    }
+  }
   const FootPose held = held_with(rise);
   FootPose foot;
   foot.ankle = free.ankle + hold * (held.ankle - free.ankle);
@@ -342,10 +362,8 @@ void LegPlanter::solve_leg(const FootPose& foot, const glm::dvec3& target, LegFr
   const glm::dvec3 toe = ankle + rotation * leg_.toe_offset;
   // A joint planted on the ground (in the band, fully held) is judged against its lock; the
   // leg's failure to put it where the foot wanted it (out of reach, limits) lets the lock go.
-  auto on_ground = [&](const Joint& joint, double share) {
-    return joint.planted && joint.weight >= 1.0 && share >= 1.0;
-  };
-  const bool heel_down = on_ground(heel_, heel_.share), toe_down = on_ground(toe_, toe_.share);
+  auto on_ground = [&](const Joint& joint) { return joint.planted && joint.weight >= 1.0; };
+  const bool heel_down = on_ground(heel_), toe_down = on_ground(toe_);
   const double heel_error = heel_down ? horizontal_length(ankle - heel_.lock) : 0.0;
   const double toe_error = toe_down ? horizontal_length(toe - toe_.lock) : 0.0;
   status.lock_error = std::max(heel_error, toe_error);
@@ -360,20 +378,31 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   LegStatus status;
   const FootPose under = underlying_foot(frame);
   const bool speed_known = has_previous_ && dt > 0.0;
-  const double heel_speed =
-      speed_known ? horizontal_length(under.ankle - previous_underlying_.ankle) / dt : 0.0;
-  const double toe_speed =
-      speed_known ? horizontal_length(under.toe - previous_underlying_.toe) / dt : 0.0;
-
+  // A joint the output moves fast (a lock easing out drags it) counts as swinging too.
+  auto shown_speed = [&](const Joint& joint, const glm::dvec3& shown) {
+    return speed_known ? horizontal_length(shown - joint.shown_before) / dt : 0.0;
+  };
+  // Speeds are smoothed over a few frames: one frame's glitch in the motion under the planter
+  // (a clip's key, a task that starts) must not start or end a contact.
+  auto smoothed = [&](double& speed, const glm::dvec3& now, const glm::dvec3& before) {
+    if (!speed_known) return speed = 0.0;
+    const double raw = horizontal_length(now - before) / dt;
+    speed += (raw - speed) * std::min(1.0, dt / kSpeedTime);
+    return speed;
+  };
+  const double heel_speed = smoothed(heel_.speed, under.ankle, previous_underlying_.ankle);
+  const double toe_speed = smoothed(toe_.speed, under.toe, previous_underlying_.toe);
   const bool heel_was = heel_.planted, toe_was = toe_.planted;
-  update_contact(heel_, under.ankle.y - leg_.heel_height, heel_speed, speed_known, shown_.ankle,
+  update_contact(heel_, under.ankle.y - leg_.heel_height, heel_speed, speed_known, shown_.ankle, dt,
                  status);
-  update_contact(toe_, under.toe.y - leg_.toe_height, toe_speed, speed_known, shown_.toe, status);
+  update_contact(toe_, under.toe.y - leg_.toe_height, toe_speed, speed_known, shown_.toe, dt,
+                 status);
   if ((heel_.planted && !heel_was && !toe_.planted) ||
       (toe_.planted && !toe_was && !heel_.planted)) {
     // A foot's first contact: a lock of the other joint still easing out (from an earlier step)
     // gives way, and the foot's yaw locks as it is shown now.
     (heel_.planted ? toe_ : heel_).weight = 0.0;
+    heel_rise_ = 0.0;
     const double yaw = foot_yaw(shown_.rotation);
     const double under_yaw = foot_yaw(under.rotation);
     yaw_lock_ = std::isfinite(yaw) ? yaw : (std::isfinite(under_yaw) ? under_yaw : 0.0);
@@ -384,12 +413,15 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   const glm::dvec3 hip = frame.base.position;
   const double under_reach = glm::length(under.ankle - hip);
   FootPose foot = under;
-  const bool raised = free_foot(foot, heel_speed, toe_speed, dt);
-  foot = held_foot(foot, hip, comfortable_reach(under_reach), dt);
+  const bool raised = free_foot(foot, std::max(heel_speed, shown_speed(heel_, shown_.ankle)),
+                                std::max(toe_speed, shown_speed(toe_, shown_.toe)), dt);
+  foot = held_foot(foot, hip, comfortable_reach(under_reach), dt, status);
   const glm::dvec3 target = soft_reach(hip, foot.ankle, under_reach);
   const bool held = heel_.weight > 0.0 || toe_.weight > 0.0;
   previous_underlying_ = under;
   has_previous_ = true;
+  heel_.shown_before = shown_.ankle;
+  toe_.shown_before = shown_.toe;
   if (held || raised || glm::length(target - foot.ankle) > kTiny) {
     solve_leg(foot, target, frame, status);
   } else {

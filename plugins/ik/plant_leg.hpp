@@ -41,8 +41,8 @@ namespace live::ik {
 struct PlantSettings {
   double contact_height = 0.02;  // m above standing height: a contact may start below this
   double release_height = 0.03;  // m: a contact ends above this (>= contact_height)
-  double contact_speed = 1.0;    // m/s, horizontal: a contact may start below this
-  double release_speed = 1.5;    // m/s: a contact ends above this (>= contact_speed)
+  double contact_speed = 1.5;    // m/s, horizontal: a contact may start below this
+  double release_speed = 2.0;    // m/s: a contact ends above this (>= contact_speed)
   double release_time = 0.25;    // s: a lock eases back into the motion under it over this
   double release_error = 0.03;   // m: a lock held worse than this lets go
   double clearance = 0.03;       // m: a swinging joint is kept this far above standing height
@@ -99,13 +99,14 @@ class LegPlanter {
  private:
   struct Joint {
     bool planted = false;
-    bool must_lift = false;      // released as unreachable: no new contact until the motion lifts
-    glm::dvec3 lock{0.0};        // the locked position (x and z are used)
-    double weight = 0.0;         // how much the lock holds, 1 while planted
-    double release_phase = 1.0;  // 0 to 1 over release_time once the release eases
-    double release_age = 0.0;    // s since the release began
-    double lift = 0.0;           // m above standing height that a swinging joint keeps
-    double share = 0.0;          // how much of the foot's hold this joint has, with the other
+    bool must_lift = false;        // released as unreachable: no new contact until the motion lifts
+    glm::dvec3 lock{0.0};          // the locked position (x and z are used)
+    double weight = 0.0;           // how much the lock holds, 1 while planted
+    double release_phase = 1.0;    // 0 to 1 over release_time once the release eases
+    double release_age = 0.0;      // s since the release began
+    double lift = 0.0;             // m above standing height that a swinging joint keeps
+    double speed = 0.0;            // m/s, horizontal, in the motion under the planter (smoothed)
+    glm::dvec3 shown_before{0.0};  // where the output had the joint two frames ago
   };
 
   // The motion under the planter: where the foot would be.
@@ -117,27 +118,28 @@ class LegPlanter {
 
   FootPose underlying_foot(const LegFrame& frame) const;
   void update_contact(Joint& joint, double height, double speed, bool speed_known,
-                      const glm::dvec3& shown, LegStatus& status);
+                      const glm::dvec3& shown, double dt, LegStatus& status);
   void ease_release(Joint& joint, double dt, double shown_height, double standing);
   void begin_release(Joint& joint, ReleaseReason reason, LegStatus& status);
   bool free_foot(FootPose& foot, double heel_speed, double toe_speed, double dt);
-  FootPose held_foot(const FootPose& free, const glm::dvec3& hip, double reach_limit, double dt);
+  FootPose held_foot(const FootPose& free, const glm::dvec3& hip, double reach_limit, double dt,
+                     LegStatus& status);
   void solve_leg(const FootPose& foot, const glm::dvec3& target, LegFrame& frame,
                  LegStatus& status);
   double foot_yaw(const glm::dquat& rotation) const;
   // Turns the foot about `pivot` (a joint of it) so that the other joint rises by `rise`.
   void raise_about(FootPose& foot, bool about_toe, double rise) const;
   glm::dvec3 roll_axis(const FootPose& foot) const;
+  // How far the foot may turn about its toe, heel up: until the ankle is right above the toe, at
+  // most 70 degrees.
+  double most_roll(const FootPose& foot) const;
   // How far the foot must turn about its toe, heel up, for the ankle to be within `limit` of the
-  // hip (radians, at most 70 degrees).
+  // hip (radians, at most most_roll()).
   double roll_needed(const FootPose& foot, const glm::dvec3& hip, double limit) const;
   void roll_about_toe(FootPose& foot, double angle) const;
   // How far from the hip the ankle may go before the leg is pulled in softly: 97 % of the reach,
   // or as far as the motion under the planter has it (`underlying`).
   double comfortable_reach(double underlying) const;
-  // How much a held joint `above` its standing height keeps of the foot's hold: 1 in the ground
-  // band, falling to a few per cent at release_height.
-  double band_share(double above) const;
   glm::dvec3 soft_reach(const glm::dvec3& hip, const glm::dvec3& target, double underlying) const;
 
   PlantSettings plant_;

@@ -59,8 +59,7 @@ constexpr live_param_info kParams[] = {
                        "A heel or toe joint that is not planted and moves faster than "
                        "contact_speed is kept this far above its standing height.",
                        0, 0.5, kDefaults.clearance, "m"),
-    sdk::param::number("lift_speed", "Lift speed",
-                       "How fast that clearance lift comes down (it goes up three times faster).",
+    sdk::param::number("lift_speed", "Lift speed", "How fast that clearance lift comes and goes.",
                        0.01, 10, kDefaults.lift_speed, "m/s"),
 };
 
