@@ -18,6 +18,8 @@ constexpr double kLeastSoftBand = 0.006;
 constexpr double kHoldableReach = 0.995;
 // The heel rolls up at most this far about the toe (radians), which the ankle's limits allow.
 constexpr double kMaxRoll = 70.0 * kPi / 180.0;
+// The fastest a lock easing out moves its joint towards the motion under the planter (m/s).
+constexpr double kCatchUpSpeed = 2.5;
 // The time constant of the joints' speeds (s).
 constexpr double kSpeedTime = 0.05;
 // How fast the heel rises onto the toe for the leg's reach, and comes back (m/s).
@@ -77,6 +79,7 @@ void LegPlanter::reset() {
   heel_ = Joint{};
   toe_ = Joint{};
   has_previous_ = false;
+  first_speed_ = true;
   yaw_lock_ = 0.0;
   last_yaw_correction_ = 0.0;
   heel_rise_ = 0.0;
@@ -99,8 +102,9 @@ double LegPlanter::foot_yaw(const glm::dquat& rotation) const {
   return std::atan2(forward.x, forward.z);
 }
 
-void LegPlanter::update_contact(Joint& joint, double height, double speed, bool speed_known,
-                                const glm::dvec3& shown, double dt, LegStatus& status) {
+void LegPlanter::update_contact(Joint& joint, double height, double standing, double speed,
+                                bool speed_known, const glm::dvec3& shown, double dt,
+                                LegStatus& status) {
   if (joint.planted) {
     if (height > plant_.release_height || (speed_known && speed > plant_.release_speed))
       begin_release(joint, ReleaseReason::lifted, status);
@@ -108,11 +112,11 @@ void LegPlanter::update_contact(Joint& joint, double height, double speed, bool 
   }
   if (joint.must_lift && height > plant_.release_height) joint.must_lift = false;
   if (joint.must_lift || !speed_known) return;
-  // The joint as shown must be slow too: a lock easing out still moves it, and stopping it dead
-  // would be a pop.
+  // The joint as shown must be down and slow too: a lock easing out still moves it, a heel
+  // rolled up onto the toe is up, and locking either where it is would be a pop.
   const double shown_speed = horizontal_length(shown - joint.shown_before) / dt;
   if (height <= plant_.contact_height && speed <= plant_.contact_speed &&
-      shown_speed <= plant_.contact_speed) {
+      shown.y - standing <= plant_.contact_height && shown_speed <= plant_.contact_speed) {
     joint.planted = true;
     joint.lock = shown;
     joint.weight = 1.0;
@@ -127,8 +131,8 @@ void LegPlanter::ease_release(Joint& joint, double dt, double shown_height, doub
   // The joint first leaves the ground band (the motion, or the swing lift, raises it); only then
   // does it move sideways, so that a release never drags it along the ground.
   const bool clear = shown_height - standing > plant_.contact_height;
-  if (clear || joint.release_age >= 0.5 * plant_.release_time) {
-    joint.release_phase += plant_.release_time > 0.0 ? dt / plant_.release_time : 1.0;
+  if (clear || joint.release_age >= 0.5 * joint.release_time) {
+    joint.release_phase += joint.release_time > 0.0 ? dt / joint.release_time : 1.0;
   }
   joint.weight = joint.release_phase >= 1.0 ? 0.0 : 1.0 - smoothstep(joint.release_phase);
 }
@@ -205,12 +209,20 @@ glm::dvec3 LegPlanter::soft_reach(const glm::dvec3& hip, const glm::dvec3& targe
   return hip + to * (reached / d);
 }
 
-void LegPlanter::begin_release(Joint& joint, ReleaseReason reason, LegStatus& status) {
+void LegPlanter::begin_release(Joint& joint, ReleaseReason reason, LegStatus& status,
+                               bool handover) {
   joint.planted = false;
-  joint.must_lift = reason == ReleaseReason::unreachable;
+  joint.must_lift = reason == ReleaseReason::unreachable || handover;
   joint.release_phase = 0.0;
   joint.release_age = 0.0;
   status.released = reason;
+  // The lock eases out over release_time, or longer when the motion under the planter has gone
+  // far from it, so that the catching up stays within kCatchUpSpeed (smoothstep's steepest slope
+  // is 1.5).
+  const glm::dvec3& shown = &joint == &heel_ ? shown_.ankle : shown_.toe;
+  const glm::dvec3& under = &joint == &heel_ ? under_.ankle : under_.toe;
+  joint.release_time =
+      std::max(plant_.release_time, 1.5 * horizontal_length(under - shown) / kCatchUpSpeed);
   Joint& other = &joint == &heel_ ? toe_ : heel_;
   if (other.planted) {
     // The other joint holds the foot on its own from where it is now: no easing is needed, and
@@ -246,11 +258,19 @@ bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, 
   foot.toe.y += both;
   if (heel_under > both) raise_about(foot, true, heel_under - both);
   if (toe_under > both) raise_about(foot, false, toe_under - both);
-  const double swing = std::max(std::max(0.0, heel_.lift - (foot.ankle.y - leg_.heel_height)),
-                                std::max(0.0, toe_.lift - (foot.toe.y - leg_.toe_height)));
-  foot.ankle.y += swing;
-  foot.toe.y += swing;
-  return heel_under > 0.0 || toe_under > 0.0 || swing > 0.0;
+  const double heel_swing = std::max(0.0, heel_.lift - (foot.ankle.y - leg_.heel_height));
+  const double toe_swing = std::max(0.0, toe_.lift - (foot.toe.y - leg_.toe_height));
+  // A joint that holds stays down: the foot turns about it instead.
+  if (toe_.weight > 0.0 && heel_.weight <= 0.0) {
+    raise_about(foot, true, heel_swing);
+  } else if (heel_.weight > 0.0 && toe_.weight <= 0.0) {
+    raise_about(foot, false, toe_swing);
+  } else if (heel_.weight <= 0.0) {
+    const double swing = std::max(heel_swing, toe_swing);
+    foot.ankle.y += swing;
+    foot.toe.y += swing;
+  }
+  return heel_under > kTiny || toe_under > kTiny || heel_swing > kTiny || toe_swing > kTiny;
 }
 
 // The foot where the locks hold it, at the free foot's heights: turned to the locked yaw and
@@ -305,7 +325,7 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
   // How far the heel must rise (about the toe) for the ankle to be in reach, from the foot as the
   // locks alone would put it.
   double wanted_rise = 0.0;
-  if (toe_.planted) {
+  if (toe_.weight > 0.0) {
     const FootPose flat = held_with(0.0);
     FootPose rolled = flat;
     roll_about_toe(rolled, roll_needed(flat, hip, reach_limit));
@@ -330,9 +350,9 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
   // other holds it alone from where it is, and the difference the two shared stays where it is.
   if (heel_.planted && toe_.planted) {
     if (free.ankle.y + rise - leg_.heel_height > plant_.contact_height) {
-      begin_release(heel_, ReleaseReason::lifted, status);
+      begin_release(heel_, ReleaseReason::lifted, status, true);
     } else if (free.toe.y - leg_.toe_height > plant_.contact_height) {
-      begin_release(toe_, ReleaseReason::lifted, status);
+      begin_release(toe_, ReleaseReason::lifted, status, true);
     }
   }
   const FootPose held = held_with(rise);
@@ -376,7 +396,8 @@ void LegPlanter::solve_leg(const FootPose& foot, const glm::dvec3& target, LegFr
 
 LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   LegStatus status;
-  const FootPose under = underlying_foot(frame);
+  under_ = underlying_foot(frame);
+  const FootPose& under = under_;
   const bool speed_known = has_previous_ && dt > 0.0;
   // A joint the output moves fast (a lock easing out drags it) counts as swinging too.
   auto shown_speed = [&](const Joint& joint, const glm::dvec3& shown) {
@@ -387,16 +408,18 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   auto smoothed = [&](double& speed, const glm::dvec3& now, const glm::dvec3& before) {
     if (!speed_known) return speed = 0.0;
     const double raw = horizontal_length(now - before) / dt;
-    speed += (raw - speed) * std::min(1.0, dt / kSpeedTime);
+    // The first speed known is taken as it is.
+    speed = first_speed_ ? raw : speed + (raw - speed) * std::min(1.0, dt / kSpeedTime);
     return speed;
   };
   const double heel_speed = smoothed(heel_.speed, under.ankle, previous_underlying_.ankle);
   const double toe_speed = smoothed(toe_.speed, under.toe, previous_underlying_.toe);
+  first_speed_ = !speed_known;
   const bool heel_was = heel_.planted, toe_was = toe_.planted;
-  update_contact(heel_, under.ankle.y - leg_.heel_height, heel_speed, speed_known, shown_.ankle, dt,
-                 status);
-  update_contact(toe_, under.toe.y - leg_.toe_height, toe_speed, speed_known, shown_.toe, dt,
-                 status);
+  update_contact(heel_, under.ankle.y - leg_.heel_height, leg_.heel_height, heel_speed, speed_known,
+                 shown_.ankle, dt, status);
+  update_contact(toe_, under.toe.y - leg_.toe_height, leg_.toe_height, toe_speed, speed_known,
+                 shown_.toe, dt, status);
   if ((heel_.planted && !heel_was && !toe_.planted) ||
       (toe_.planted && !toe_was && !heel_.planted)) {
     // A foot's first contact: a lock of the other joint still easing out (from an earlier step)
@@ -419,6 +442,7 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   const glm::dvec3 target = soft_reach(hip, foot.ankle, under_reach);
   const bool held = heel_.weight > 0.0 || toe_.weight > 0.0;
   previous_underlying_ = under;
+  const bool first = !has_previous_;
   has_previous_ = true;
   heel_.shown_before = shown_.ankle;
   toe_.shown_before = shown_.toe;
@@ -426,6 +450,10 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
     solve_leg(foot, target, frame, status);
   } else {
     shown_ = under;  // the motion under the planter, untouched
+  }
+  if (first) {
+    heel_.shown_before = shown_.ankle;
+    toe_.shown_before = shown_.toe;
   }
   status.heel = shown_.ankle;
   status.toe = shown_.toe;

@@ -104,6 +104,7 @@ class LegPlanter {
     double weight = 0.0;           // how much the lock holds, 1 while planted
     double release_phase = 1.0;    // 0 to 1 over release_time once the release eases
     double release_age = 0.0;      // s since the release began
+    double release_time = 0.0;     // s: how long this release eases
     double lift = 0.0;             // m above standing height that a swinging joint keeps
     double speed = 0.0;            // m/s, horizontal, in the motion under the planter (smoothed)
     glm::dvec3 shown_before{0.0};  // where the output had the joint two frames ago
@@ -117,10 +118,12 @@ class LegPlanter {
   };
 
   FootPose underlying_foot(const LegFrame& frame) const;
-  void update_contact(Joint& joint, double height, double speed, bool speed_known,
+  void update_contact(Joint& joint, double height, double standing, double speed, bool speed_known,
                       const glm::dvec3& shown, double dt, LegStatus& status);
   void ease_release(Joint& joint, double dt, double shown_height, double standing);
-  void begin_release(Joint& joint, ReleaseReason reason, LegStatus& status);
+  // A handover (the joint left the ground band while the other holds) also waits, like a lock
+  // the leg could not reach, for the motion to lift the joint before it may plant again.
+  void begin_release(Joint& joint, ReleaseReason reason, LegStatus& status, bool handover = false);
   bool free_foot(FootPose& foot, double heel_speed, double toe_speed, double dt);
   FootPose held_foot(const FootPose& free, const glm::dvec3& hip, double reach_limit, double dt,
                      LegStatus& status);
@@ -151,7 +154,9 @@ class LegPlanter {
 
   Joint heel_, toe_;
   bool has_previous_ = false;
+  bool first_speed_ = true;  // no speed known yet: the next one is not smoothed
   FootPose previous_underlying_;
+  FootPose under_;         // this frame's
   FootPose shown_;         // the foot as the planter's output had it last frame
   double yaw_lock_ = 0.0;  // the foot's locked yaw, while a joint of it holds
   double last_yaw_correction_ = 0.0;

@@ -36,22 +36,22 @@ constexpr live_param_info kParams[] = {
                        "A heel or toe joint may plant within this height above its standing "
                        "height (its height in the rest pose).",
                        0, 0.5, kDefaults.contact_height, "m"),
-    sdk::param::number("release_height", "Release height",
-                       "A planted joint lets go when the motion under the task lifts it above "
-                       "this height over its standing height (at least contact_height).",
-                       0, 0.5, kDefaults.release_height, "m"),
+    sdk::param::number("height_hysteresis", "Height hysteresis",
+                       "A planted joint lets go when the motion under the task lifts it this much "
+                       "above contact_height.",
+                       0, 0.5, kDefaults.release_height - kDefaults.contact_height, "m"),
     sdk::param::number("contact_speed", "Contact speed",
                        "A heel or toe joint may plant when it moves (horizontally, in the motion "
                        "under the task) slower than this.",
                        0, 10, kDefaults.contact_speed, "m/s"),
-    sdk::param::number("release_speed", "Release speed",
-                       "A planted joint lets go when the motion under the task moves it faster "
-                       "than this (at least contact_speed).",
-                       0, 10, kDefaults.release_speed, "m/s"),
+    sdk::param::number("speed_hysteresis", "Speed hysteresis",
+                       "A planted joint lets go when the motion under the task moves it this much "
+                       "faster than contact_speed.",
+                       0, 10, kDefaults.release_speed - kDefaults.contact_speed, "m/s"),
     sdk::param::number("release_time", "Release time",
                        "A lock that lets go eases back into the motion under the task over this "
                        "time.",
-                       0, 5, kDefaults.release_time, "s"),
+                       0.01, 5, kDefaults.release_time, "s"),
     sdk::param::number("release_error", "Release error",
                        "A lock that the leg holds worse than this (out of reach) lets go.", 0.001,
                        1, kDefaults.release_error, "m"),
@@ -193,9 +193,9 @@ glm::dvec3 knee_side(const LegSettings& leg, const glm::dquat& thigh_rest_world)
 PlantSettings plant_settings(const sdk::Params& params) {
   PlantSettings s;
   s.contact_height = params.number("contact_height");
-  s.release_height = params.number("release_height");
+  s.release_height = s.contact_height + params.number("height_hysteresis");
   s.contact_speed = params.number("contact_speed");
-  s.release_speed = params.number("release_speed");
+  s.release_speed = s.contact_speed + params.number("speed_hysteresis");
   s.release_time = params.number("release_time");
   s.release_error = params.number("release_error");
   s.clearance = params.number("clearance");
@@ -235,7 +235,7 @@ class PlantTask final : public sdk::Task {
 
   live_status evaluate(const live_eval_context& context, live_pose_view& pose,
                        sdk::Error& error) override {
-    if (pose.rotations == nullptr || pose.bone_count != bone_count_) {
+    if (pose.bone_count != bone_count_ || (bone_count_ > 0 && pose.rotations == nullptr)) {
       return error.failed("the pose view does not hold the task's bones");
     }
     under_.read(context.time);
@@ -347,22 +347,6 @@ live_status PlantMcm::validate(const live_task_info& task, const sdk::Params& pa
   if (feet[0].heel == feet[1].heel || feet[0].heel == feet[1].toe || feet[0].toe == feet[1].heel ||
       feet[0].toe == feet[1].toe) {
     return error.invalid_parameter("right_foot", "expected another foot than left_foot's bones");
-  }
-  const PlantSettings s = plant_settings(params);
-  if (s.release_height < s.contact_height) {
-    return error.invalid_parameter("release_height",
-                                   "expected at least contact_height (" +
-                                       sdk::format_number(s.contact_height) + " m), found " +
-                                       sdk::format_number(s.release_height) + " m");
-  }
-  if (s.release_speed < s.contact_speed) {
-    return error.invalid_parameter(
-        "release_speed", "expected at least contact_speed (" + sdk::format_number(s.contact_speed) +
-                             " m/s), found " + sdk::format_number(s.release_speed) + " m/s");
-  }
-  if (!(s.release_time > 0.0)) {
-    return error.invalid_parameter("release_time",
-                                   "expected a time above 0 s: a lock must ease out, not jump");
   }
   return LIVE_OK;
 }
