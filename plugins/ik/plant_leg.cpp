@@ -243,11 +243,16 @@ bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, 
   };
   // The lift is the least height above standing that a swinging joint keeps; it follows the
   // joint's speed at lift_speed, while the foot follows the motion's heights at once.
+  // A lock easing out lifts its joint clear first, whatever its speed, so that it does not drag
+  // along the ground.
+  auto wanted = [&](const Joint& joint, double speed) {
+    if (joint.planted) return 0.0;
+    return (joint.weight > 0.0 ? 1.0 : swing_share(speed)) * plant_.clearance;
+  };
   heel_.lift =
-      approach(heel_.lift, heel_.planted ? 0.0 : swing_share(heel_speed) * plant_.clearance,
-               plant_.lift_speed, plant_.lift_speed, dt);
-  toe_.lift = approach(toe_.lift, toe_.planted ? 0.0 : swing_share(toe_speed) * plant_.clearance,
-                       plant_.lift_speed, plant_.lift_speed, dt);
+      approach(heel_.lift, wanted(heel_, heel_speed), plant_.lift_speed, plant_.lift_speed, dt);
+  toe_.lift =
+      approach(toe_.lift, wanted(toe_, toe_speed), plant_.lift_speed, plant_.lift_speed, dt);
   // Out of the ground first, turning the foot about its lower joint (a foot the motion pitches
   // into the ground lies flat instead); then a swinging joint's lift raises the whole foot, so that
   // a joint skimming the ground does not spin the foot.
@@ -260,15 +265,28 @@ bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, 
   if (toe_under > both) raise_about(foot, false, toe_under - both);
   const double heel_swing = std::max(0.0, heel_.lift - (foot.ankle.y - leg_.heel_height));
   const double toe_swing = std::max(0.0, toe_.lift - (foot.toe.y - leg_.toe_height));
-  // A joint that holds stays down: the foot turns about it instead.
-  if (toe_.weight > 0.0 && heel_.weight <= 0.0) {
-    raise_about(foot, true, heel_swing);
-  } else if (heel_.weight > 0.0 && toe_.weight <= 0.0) {
-    raise_about(foot, false, toe_swing);
-  } else if (heel_.weight <= 0.0) {
+  if (heel_swing > kTiny || toe_swing > kTiny) {
+    // A joint that holds stays down and the foot turns about it; a free foot rises whole; in
+    // between (a lock easing out) the foot goes from one to the other with the locks' weights.
+    FootPose on_toe = foot, on_heel = foot, lifted = foot;
+    raise_about(on_toe, true, heel_swing);
+    raise_about(on_heel, false, toe_swing);
     const double swing = std::max(heel_swing, toe_swing);
-    foot.ankle.y += swing;
-    foot.toe.y += swing;
+    lifted.ankle.y += swing;
+    lifted.toe.y += swing;
+    const double h = heel_.weight, t = toe_.weight;
+    const double shares[4] = {t * (1.0 - h), h * (1.0 - t), h * t, (1.0 - h) * (1.0 - t)};
+    const FootPose* poses[4] = {&on_toe, &on_heel, &foot, &lifted};
+    glm::dvec3 ankle(0.0);
+    glm::dquat rotation(0.0, 0.0, 0.0, 0.0);
+    for (int k = 0; k < 4; ++k) {
+      ankle += shares[k] * poses[k]->ankle;
+      const glm::dquat& q = poses[k]->rotation;
+      rotation += shares[k] * (glm::dot(q, foot.rotation) < 0.0 ? -q : q);
+    }
+    foot.ankle = ankle;
+    foot.rotation = glm::normalize(rotation);
+    foot.toe = foot.ankle + foot.rotation * leg_.toe_offset;
   }
   return heel_under > kTiny || toe_under > kTiny || heel_swing > kTiny || toe_swing > kTiny;
 }
