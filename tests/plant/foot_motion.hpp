@@ -54,7 +54,8 @@ struct FootMotion {
 
 inline double angle_deg(const glm::dquat& a, const glm::dquat& b) {
   const glm::dquat r = glm::conjugate(a) * b;
-  return 2.0 * std::atan2(glm::length(glm::dvec3(r.x, r.y, r.z)), std::fabs(r.w)) * 180.0 / kPi;
+  return 2.0 * std::atan2(glm::length(glm::dvec3(r.x, r.y, r.z)), std::fabs(r.w)) * 180.0 /
+         3.14159265358979323846;
 }
 
 // The figures over frames [first, last] of `poses` (all frames when last < 0), at `fps`.

@@ -1,1 +1,179 @@
-#include <gtest/gtest.h>
+// The plant MCM as a user runs it: `live run` with the keyed walk (the built-in humanoid's
+// hand-keyed walk, baked to tests/data/plant/keyed_walk.glb, whose feet slide about 10 cm per
+// contact and 54 cm at worst) under a plant task on the legs, measured on --dump-poses as issue 17
+// measures feet; bad parameters and characters refused with the parameter named.
+#include "foot_motion.hpp"
+
+namespace live::test::cli {
+namespace {
+
+using plant::foot_motion;
+using plant::FootMotion;
+
+fs::path plant_fixture(const std::string& name) {
+  return data_dir() / "plant" / name;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+constexpr double kFps = 60.0;
+
+class PlantWalk : public CliTest {
+ protected:
+  PoseTable run(const std::string& tasks, const std::string& csv) {
+    live_ok({"run", "-q", "--scene", plant_fixture("keyed_walk_scene.json").string(), "--tasks",
+             plant_fixture(tasks).string(), "--duration", "5.9", "--fps", "60", "--dump-poses", csv,
+             "-o", csv + ".out"});
+    return read_poses(work() / csv);
+  }
+};
+
+TEST_F(PlantWalk, HoldsTheFeetOfAWalkWhoseFeetSlide) {
+  const PoseTable alone = run("walk_alone.json", "alone.csv");
+  const PoseTable planted = run("walk_planted.json", "planted.csv");
+  const FootMotion before = foot_motion(alone, kFps);
+  const FootMotion after = foot_motion(planted, kFps);
+  // The walk on its own slides (and goes into the ground)...
+  EXPECT_GT(before.median_slide, 0.05) << before.describe();
+  EXPECT_GT(before.max_slide, 0.40) << before.describe();
+  EXPECT_GT(before.deepest, 0.04);
+  // ...and under the plant task its feet stay put: issue 17's bounds.
+  EXPECT_GE(after.contacts.size(), 20u)
+      << "a heel and a toe contact per step: " << after.describe();
+  EXPECT_LT(after.median_slide, 0.01) << after.describe();
+  EXPECT_LT(after.max_slide, 0.03) << after.describe();
+  EXPECT_LT(after.deepest, 0.01) << "at " << after.deepest_time << " s";
+  EXPECT_LT(after.max_angular_speed, 720.0) << after.fastest;
+  // Locks and releases without a pop: the angular speed of a bone never changes by more than
+  // 600 deg/s from one frame to the next (a planted foot stops within a frame; the walk's own
+  // 20 Hz keys change it by 120).
+  EXPECT_LT(after.max_speed_jump, 600.0) << after.jumpiest;
+}
+
+TEST_F(PlantWalk, LeavesTheRootAndEveryBoneAboveTheLegsWhereTheWalkPutsThem) {
+  const PoseTable alone = run("walk_alone.json", "alone.csv");
+  const PoseTable planted = run("walk_planted.json", "planted.csv");
+  ASSERT_EQ(alone.rows.size(), planted.rows.size());
+  size_t compared = 0, changed = 0;
+  for (const PoseRow& row : alone.rows) {
+    const PoseRow& other = planted.at(row.frame, row.bone);
+    const bool leg = row.bone.find("Leg") != std::string::npos ||
+                     row.bone.find("Foot") != std::string::npos ||
+                     row.bone.find("Toe") != std::string::npos;
+    if (leg) {
+      if (glm::length(other.p - row.p) > 0.01) ++changed;
+      continue;
+    }
+    EXPECT_TRUE(same_rotation(other.q, row.q)) << row.bone << " frame " << row.frame;
+    EXPECT_TRUE(same_position(other.p, row.p)) << row.bone << " frame " << row.frame;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 355u * 13u);  // 355 frames of the 13 bones outside the legs
+  EXPECT_GT(changed, 355u);         // and the legs did move
+}
+
+TEST_F(PlantWalk, SaysHowManyContactsItHeldAndHowWell) {
+  run("walk_planted.json", "planted.csv");
+  const std::string summary = read_file(work() / "planted.csv.out" / "summary.txt");
+  // "status: N contacts, largest lock error X mm", kept after the task ended.
+  const size_t at = summary.find("status: ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  const std::string status = summary.substr(at, summary.find('\n', at) - at);
+  EXPECT_TRUE(matches(status, "status: # contacts, largest lock error #.# mm")) << status;
+  EXPECT_GE(std::stoi(status.substr(8)), 20) << status;
+}
+
+struct BadPlant {
+  std::string name;
+  std::string bones;   // JSON
+  std::string params;  // JSON
+  std::string where;   // the parameter
+  std::vector<std::string> says;
+};
+
+void PrintTo(const BadPlant& bad, std::ostream* out) {
+  *out << bad.name;
+}
+
+class BadPlantParameters : public CliTest, public ::testing::WithParamInterface<BadPlant> {};
+
+TEST_P(BadPlantParameters, AreRefusedWithOneMessageNamingTheParameter) {
+  const BadPlant& bad = GetParam();
+  const fs::path file = work() / "bad.json";
+  write_file(file,
+             "{ \"tasks\": [ { \"id\": \"plant\", \"mcm\": \"plant\", \"bones\": " + bad.bones +
+                 ", \"start\": 0, \"end\": 1, \"priority\": \"high\", \"params\": " + bad.params +
+                 " } ] }");
+  const ProcessResult result =
+      live({"run", "--tasks", file.string(), "--duration", "1", "-o", "out"});
+  EXPECT_EQ(result.exit_code, 1) << result.describe();
+  const std::vector<std::string> lines = lines_of(result.stderr_text);
+  ASSERT_EQ(lines.size(), 1u) << result.stderr_text;
+  const std::string expected = "error: " + file.string() + ": tasks[0].params." + bad.where;
+  EXPECT_EQ(lines.front().rfind(expected, 0), 0u)
+      << "expected the message to start with\n  " << expected << "\nfound\n  " << lines.front();
+  for (const std::string& part : bad.says)
+    EXPECT_TRUE(contains(lines.front(), part))
+        << "expected \"" << part << "\" in\n  " << lines.front();
+  EXPECT_FALSE(fs::exists(work() / "out")) << "nothing may be written";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Plant, BadPlantParameters,
+    ::testing::Values(
+        BadPlant{"UnknownHeel",
+                 "[\"legs\"]",
+                 "{\"left_foot\": [\"LeftHeel\", \"LeftToe\"]}",
+                 "left_foot: ",
+                 {"the heel: expected a bone of the character, found \"LeftHeel\""}},
+        BadPlant{"ToeNotUnderTheHeel",
+                 "[\"legs\"]",
+                 "{\"right_foot\": [\"RightToe\", \"RightFoot\"]}",
+                 "right_foot: ",
+                 {"the toe 'RightFoot' must be a child of the heel 'RightToe'"}},
+        BadPlant{"NotAGroup",
+                 "[\"legs\"]",
+                 "{\"left_foot\": [\"arms\"]}",
+                 "left_foot: ",
+                 {"expected the group 'arms' to hold two bones [heel, toe], found 8"}},
+        BadPlant{"HalfALeg",
+                 "[\"LeftUpLeg\", \"LeftLeg\"]",
+                 "{}",
+                 "left_foot: ",
+                 {"the task holds 'LeftLeg' but not 'LeftToe'", "hip, knee, ankle and toe"}},
+        BadPlant{"OneFootTwice",
+                 "[\"legs\"]",
+                 "{\"right_foot\": [\"LeftFoot\", \"LeftToe\"]}",
+                 "right_foot: ",
+                 {"expected another foot than left_foot's bones"}},
+        BadPlant{
+            "ReleaseTimeZero", "[\"legs\"]", "{\"release_time\": 0}", "release_time", {"0.01"}},
+        BadPlant{"NegativeContactSpeed",
+                 "[\"legs\"]",
+                 "{\"contact_speed\": -1}",
+                 "contact_speed",
+                 {"-1"}}),
+    [](const auto& info) { return info.param.name; });
+
+TEST_F(CliTest, PlantRefusesACharacterWithoutFeet) {
+  const fs::path scene = work() / "tube.json";
+  write_file(scene, "{ \"characters\": [ { \"name\": \"tube\", \"model\": \"" +
+                        (data_dir() / "gltf" / "RiggedSimple.glb").string() + "\" } ] }");
+  const fs::path tasks = work() / "plant.json";
+  write_file(tasks,
+             "{ \"tasks\": [ { \"id\": \"plant\", \"mcm\": \"plant\", \"bones\": [\"all\"], "
+             "\"start\": 0, \"end\": 1, \"priority\": \"high\" } ] }");
+  const ProcessResult result = live({"run", "--scene", scene.string(), "--tasks", tasks.string(),
+                                     "--duration", "1", "-o", "out"});
+  EXPECT_EQ(result.exit_code, 1) << result.describe();
+  EXPECT_TRUE(contains(result.stderr_text,
+                       "params.left_foot: MCM 'plant' refused: the character has no group "
+                       "'left_foot' ([heel, toe]) and no bones 'LeftFoot' and 'LeftToe'; name the "
+                       "heel and toe bones"))
+      << result.stderr_text;
+}
+
+}  // namespace
+}  // namespace live::test::cli
