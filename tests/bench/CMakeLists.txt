@@ -18,8 +18,10 @@ target_link_libraries(bench_io_bvh PRIVATE live_test_paths live_io_bvh benchmark
 add_executable(bench_io_gltf bench_io_gltf.cpp)
 target_link_libraries(bench_io_gltf PRIVATE live_test_paths live_io_gltf_import
                       benchmark::benchmark_main)
-add_executable(bench_ik bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver benchmark::benchmark_main)
+add_executable(bench_ik bench_ik.cpp bench_plant.cpp)
+target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver live_plant
+                      benchmark::benchmark_main)
+add_dependencies(bench_ik live_plugin_ik live_plugin_playback)
 add_executable(bench_playback bench_playback.cpp)
 target_link_libraries(bench_playback PRIVATE live_test_paths benchmark::benchmark_main)
 add_dependencies(bench_playback live_plugin_playback)
