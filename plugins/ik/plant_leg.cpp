@@ -22,6 +22,10 @@ constexpr double kMaxRoll = 70.0 * kPi / 180.0;
 constexpr double kCatchUpSpeed = 2.5;
 // The time constant of the joints' speeds (s).
 constexpr double kSpeedTime = 0.05;
+// With heel and toe both held, how much of the rigid foot's pitch the heel keeps still: more
+// than half, since after a heel-off the toe holds the foot alone and the heel still moves while
+// it leaves the ground band (on the keyed walk this evens both slides at 0.9 cm).
+constexpr double kHeelShare = 0.6;
 // How fast the heel rises onto the toe for the leg's reach, and comes back (m/s).
 constexpr double kRiseRate = 0.5;
 // A foot whose toe offset turns this close to vertical has no yaw of its own.
@@ -268,15 +272,24 @@ bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, 
   if (heel_swing > kTiny || toe_swing > kTiny) {
     // A joint that holds stays down and the foot turns about it; a free foot rises whole; in
     // between (a lock easing out) the foot goes from one to the other with the locks' weights.
-    FootPose on_toe = foot, on_heel = foot, lifted = foot;
-    raise_about(on_toe, true, heel_swing);
-    raise_about(on_heel, false, toe_swing);
+    // Holding on one joint: it rises by its own lift, and the foot turns about it for the other's.
+    auto held_on = [&](bool on_toe, double own, double other) {
+      FootPose pose = foot;
+      pose.ankle.y += own;
+      pose.toe.y += own;
+      if (other > own) raise_about(pose, on_toe, other - own);
+      return pose;
+    };
+    const FootPose on_toe = held_on(true, toe_swing, heel_swing);
+    const FootPose on_heel = held_on(false, heel_swing, toe_swing);
+    const FootPose on_both = heel_swing < toe_swing ? on_heel : on_toe;
+    FootPose lifted = foot;
     const double swing = std::max(heel_swing, toe_swing);
     lifted.ankle.y += swing;
     lifted.toe.y += swing;
     const double h = heel_.weight, t = toe_.weight;
     const double shares[4] = {t * (1.0 - h), h * (1.0 - t), h * t, (1.0 - h) * (1.0 - t)};
-    const FootPose* poses[4] = {&on_toe, &on_heel, &foot, &lifted};
+    const FootPose* poses[4] = {&on_toe, &on_heel, &on_both, &lifted};
     glm::dvec3 ankle(0.0);
     glm::dquat rotation(0.0, 0.0, 0.0, 0.0);
     for (int k = 0; k < 4; ++k) {
@@ -321,7 +334,8 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
       const double rise_to_toe = free.toe.y - heel_y;
       const double fits =
           std::sqrt(std::max(0.0, toe_length_ * toe_length_ - rise_to_toe * rise_to_toe));
-      const double toe_part = toe_.weight / (heel_.weight + toe_.weight);
+      const double toe_part = (1.0 - kHeelShare) * toe_.weight /
+                              ((1.0 - kHeelShare) * toe_.weight + kHeelShare * heel_.weight);
       held.ankle =
           glm::dvec3(heel_.lock.x, heel_y, heel_.lock.z) + toe_part * (apart - fits) * across;
       const glm::dvec3 toe = glm::dvec3(toe_.lock.x, free.toe.y, toe_.lock.z) -
