@@ -1,14 +1,12 @@
 // The plant MCM as a user runs it: `live run` with the keyed walk (the built-in humanoid's
-// hand-keyed walk, baked to tests/data/plant/keyed_walk.glb, whose feet slide about 10 cm per
-// contact and 54 cm at worst) under a plant task on the legs, measured on --dump-poses as issue 17
-// measures feet; bad parameters and characters refused with the parameter named.
-#include "foot_motion.hpp"
+// hand-keyed walk, baked to tests/data/plant/keyed_walk.glb, whose feet slide 9 cm (toes) and
+// 52 cm (heels) per contact) under a plant task on the legs, measured by the run's own motion
+// report (metrics.json: issue 17's contacts, slides, depths and angular speeds); bad parameters
+// and characters refused with the parameter named.
+#include "cli_test.hpp"
 
 namespace live::test::cli {
 namespace {
-
-using plant::foot_motion;
-using plant::FootMotion;
 
 fs::path plant_fixture(const std::string& name) {
   return data_dir() / "plant" / name;
@@ -18,43 +16,61 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-constexpr double kFps = 60.0;
-
 class PlantWalk : public CliTest {
  protected:
-  PoseTable run(const std::string& tasks, const std::string& csv) {
+  // Runs the walk of `tasks` for 5.9 s at 60 fps; its poses and report go to `name`.csv and
+  // `name`/.
+  PoseTable run(const std::string& tasks, const std::string& name) {
     live_ok({"run", "-q", "--scene", plant_fixture("keyed_walk_scene.json").string(), "--tasks",
-             plant_fixture(tasks).string(), "--duration", "5.9", "--fps", "60", "--dump-poses", csv,
-             "-o", csv + ".out"});
-    return read_poses(work() / csv);
+             plant_fixture(tasks).string(), "--duration", "5.9", "--fps", "60", "--dump-poses",
+             name + ".csv", "-o", name});
+    return read_poses(work() / (name + ".csv"));
+  }
+  nlohmann::json report(const std::string& name) {
+    const nlohmann::json metrics = read_json(work() / name / "metrics.json");
+    EXPECT_EQ(metrics["characters"].size(), 1u);
+    return metrics["characters"][0];
   }
 };
 
 TEST_F(PlantWalk, HoldsTheFeetOfAWalkWhoseFeetSlide) {
-  const PoseTable alone = run("walk_alone.json", "alone.csv");
-  const PoseTable planted = run("walk_planted.json", "planted.csv");
-  const FootMotion before = foot_motion(alone, kFps);
-  const FootMotion after = foot_motion(planted, kFps);
-  // The walk on its own slides (and goes into the ground)...
-  EXPECT_GT(before.median_slide, 0.05) << before.describe();
-  EXPECT_GT(before.max_slide, 0.40) << before.describe();
-  EXPECT_GT(before.deepest, 0.04);
-  // ...and under the plant task its feet stay put: issue 17's bounds.
-  EXPECT_GE(after.contacts.size(), 20u)
-      << "a heel and a toe contact per step: " << after.describe();
-  EXPECT_LT(after.median_slide, 0.01) << after.describe();
-  EXPECT_LT(after.max_slide, 0.03) << after.describe();
-  EXPECT_LT(after.deepest, 0.01) << "at " << after.deepest_time << " s";
-  EXPECT_LT(after.max_angular_speed, 720.0) << after.fastest;
-  // Locks and releases without a pop: the angular speed of a bone never changes by more than
-  // 600 deg/s from one frame to the next (a planted foot stops within a frame; the walk's own
-  // 20 Hz keys change it by 120).
-  EXPECT_LT(after.max_speed_jump, 600.0) << after.jumpiest;
+  run("walk_alone.json", "alone");
+  run("walk_planted.json", "planted");
+  const nlohmann::json before = report("alone"), after = report("planted");
+  const nlohmann::json& slide_before = before["feet"]["slide"];
+  const nlohmann::json& slide = after["feet"]["slide"];
+  // The walk on its own slides and goes into the ground...
+  EXPECT_GT(slide_before["heel"]["median_m"].get<double>(), 0.4) << slide_before;
+  EXPECT_GT(slide_before["toe"]["median_m"].get<double>(), 0.05) << slide_before;
+  EXPECT_GT(before["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.04);
+  // ...and under the plant task its feet stay put: issue 17's bounds, heels and toes apart.
+  for (const char* kind : {"heel", "toe"}) {
+    EXPECT_GE(slide[kind]["contacts"].get<int>(), 10) << kind << ": one a step: " << slide;
+    EXPECT_LT(slide[kind]["median_m"].get<double>(), 0.01) << kind << ": " << slide;
+    EXPECT_LT(slide[kind]["max_m"].get<double>(), 0.03) << kind << ": " << slide;
+  }
+  EXPECT_LT(after["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.01)
+      << after["ground"];
+  EXPECT_LT(after["angular_speed"]["max"]["speed_deg_s"].get<double>(), 720.0)
+      << after["angular_speed"]["max"];
+  // Locks and releases without a pop: a bone's angular velocity never changes by more than
+  // 500 deg/s from one frame to the next (a planted foot stops within a frame), and the plant
+  // task's own start is gentler than that.
+  EXPECT_LT(after["angular_speed"]["max_jump"]["jump_deg_s"].get<double>(), 500.0)
+      << after["angular_speed"]["max_jump"];
+  EXPECT_LT(after["angular_speed"]["at_boundaries"]["max_jump"]["jump_deg_s"].get<double>(), 500.0)
+      << after["angular_speed"]["at_boundaries"];
+  // It says what it held, through live.host.task-metric/1.
+  const nlohmann::json& tasks = after["tasks"];
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_EQ(tasks[1]["id"], "plant");
+  EXPECT_GE(tasks[1]["figures"]["contacts"].get<double>(), 20.0);
+  EXPECT_LT(tasks[1]["figures"]["lock_error_m"].get<double>(), 0.03);
 }
 
 TEST_F(PlantWalk, LeavesTheRootAndEveryBoneAboveTheLegsWhereTheWalkPutsThem) {
-  const PoseTable alone = run("walk_alone.json", "alone.csv");
-  const PoseTable planted = run("walk_planted.json", "planted.csv");
+  const PoseTable alone = run("walk_alone.json", "alone");
+  const PoseTable planted = run("walk_planted.json", "planted");
   ASSERT_EQ(alone.rows.size(), planted.rows.size());
   size_t compared = 0, changed = 0;
   for (const PoseRow& row : alone.rows) {
@@ -75,8 +91,8 @@ TEST_F(PlantWalk, LeavesTheRootAndEveryBoneAboveTheLegsWhereTheWalkPutsThem) {
 }
 
 TEST_F(PlantWalk, SaysHowManyContactsItHeldAndHowWell) {
-  run("walk_planted.json", "planted.csv");
-  const std::string summary = read_file(work() / "planted.csv.out" / "summary.txt");
+  run("walk_planted.json", "planted");
+  const std::string summary = read_file(work() / "planted" / "summary.txt");
   // "status: N contacts, largest lock error X mm", kept after the task ended.
   const size_t at = summary.find("status: ");
   ASSERT_NE(at, std::string::npos) << summary;
