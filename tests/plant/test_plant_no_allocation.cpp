@@ -6,6 +6,8 @@
 // plugins loaded at run time allocate through it too and are counted.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "live/host/session.hpp"
 #include "live_test.hpp"
 
@@ -50,17 +52,27 @@ double metric(const Session& session, const std::string& task, const std::string
   return -1.0;
 }
 
-TEST(PlantNoAllocation, SteppingAWalkUnderAPlantTaskAllocatesNothingAfterItsStart) {
-  PluginRegistry plugins;
-  test::load_real_plugins(plugins);
-  ASSERT_NE(plugins.find_mcm("plant").descriptor, nullptr);
-  SessionSettings settings;
-  settings.fps = 60;
-  Session session(default_scene(), plugins, settings);
-  for (const TaskSpec& spec : {walk_task(plugins), plant_task(plugins)}) {
-    auto added = session.add_task(spec);
-    ASSERT_TRUE(added) << added.error().message;
+// The default scene at 60 fps with the built-in walk under a plant task on the legs.
+class PlantSession : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::load_real_plugins(plugins_);
+    ASSERT_NE(plugins_.find_mcm("plant").descriptor, nullptr);
+    SessionSettings settings;
+    settings.fps = 60;
+    session_ = std::make_unique<Session>(default_scene(), plugins_, settings);
+    for (const TaskSpec& spec : {walk_task(plugins_), plant_task(plugins_)}) {
+      auto added = session_->add_task(spec);
+      ASSERT_TRUE(added) << added.error().message;
+    }
   }
+
+  PluginRegistry plugins_;
+  std::unique_ptr<Session> session_;
+};
+
+TEST_F(PlantSession, SteppingAWalkUnderAPlantTaskAllocatesNothingAfterItsStart) {
+  Session& session = *session_;
   session.step();  // frame 0: the tasks start, allocate their state and name their metrics
   const long before = g_allocations.load();
   for (int frame = 1; frame < 300; ++frame)
@@ -68,16 +80,8 @@ TEST(PlantNoAllocation, SteppingAWalkUnderAPlantTaskAllocatesNothingAfterItsStar
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
-TEST(PlantMetrics, ReportsItsContactsAndItsLargestLockError) {
-  PluginRegistry plugins;
-  test::load_real_plugins(plugins);
-  SessionSettings settings;
-  settings.fps = 60;
-  Session session(default_scene(), plugins, settings);
-  for (const TaskSpec& spec : {walk_task(plugins), plant_task(plugins)}) {
-    auto added = session.add_task(spec);
-    ASSERT_TRUE(added) << added.error().message;
-  }
+TEST_F(PlantSession, ReportsItsContactsAndItsLargestLockError) {
+  Session& session = *session_;
   for (int frame = 0; frame < 120; ++frame)
     session.step();
   const double contacts_at_2s = metric(session, "plant", "contacts");
