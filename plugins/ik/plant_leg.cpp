@@ -26,9 +26,12 @@ constexpr double kSpeedTime = 0.05;
 // than half, since after a heel-off the toe holds the foot alone and the heel still moves while
 // it leaves the ground band (on the keyed walk this evens both slides at 0.9 cm).
 constexpr double kHeelShare = 0.6;
+// A knee this far off the line from hip to ankle (a share of the leg's reach, about 2 degrees of
+// bend) shows which way it bends.
+constexpr double kBentKnee = 0.01;
 // How fast the heel rises onto the toe for the leg's reach, and comes back (m/s).
 constexpr double kRiseRate = 0.5;
-// A foot whose toe offset turns this close to vertical has no yaw of its own.
+// A foot whose side turns this close to vertical (the foot on its side) has no yaw of its own.
 constexpr double kYawlessShare = 0.3;
 
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
@@ -77,6 +80,10 @@ LegPlanter::LegPlanter(const PlantSettings& plant, const LegSettings& leg)
   reach_ = glm::length(leg_.joints[1].offset) + glm::length(leg_.joints[2].offset);
   toe_length_ = glm::length(leg_.toe_offset);
   if (glm::length(leg_.knee_side) > kTiny) leg_.knee_side = glm::normalize(leg_.knee_side);
+  knee_side_ = leg_.knee_side;
+  if (!(glm::length(leg_.foot_side) > kTiny)) leg_.foot_side = glm::cross(kUp, leg_.toe_offset);
+  leg_.foot_side = glm::length(leg_.foot_side) > kTiny ? glm::normalize(leg_.foot_side)
+                                                       : glm::dvec3(1.0, 0.0, 0.0);
 }
 
 void LegPlanter::reset() {
@@ -87,6 +94,7 @@ void LegPlanter::reset() {
   yaw_lock_ = 0.0;
   last_yaw_correction_ = 0.0;
   heel_rise_ = 0.0;
+  knee_side_ = leg_.knee_side;
 }
 
 LegPlanter::FootPose LegPlanter::underlying_foot(const LegFrame& frame) const {
@@ -101,11 +109,10 @@ LegPlanter::FootPose LegPlanter::underlying_foot(const LegFrame& frame) const {
 }
 
 double LegPlanter::foot_yaw(const glm::dquat& rotation) const {
-  const glm::dvec3 forward = rotation * leg_.toe_offset;
-  if (horizontal_length(forward) < kYawlessShare * toe_length_) return NAN;
-  return std::atan2(forward.x, forward.z);
+  const glm::dvec3 side = rotation * leg_.foot_side;
+  if (horizontal_length(side) < kYawlessShare) return NAN;  // the foot on its side
+  return std::atan2(side.x, side.z);
 }
-
 void LegPlanter::update_contact(Joint& joint, double height, double standing, double speed,
                                 bool speed_known, const glm::dvec3& shown, double dt,
                                 LegStatus& status) {
@@ -399,7 +406,17 @@ void LegPlanter::solve_leg(const FootPose& foot, const glm::dvec3& target, LegFr
                            LegStatus& status) {
   solved_ = frame.rotations;
   const glm::dquat thigh = frame.base.parent_rotation * frame.rotations[0];
-  solve_.pole = thigh * leg_.knee_side;
+  // The knee goes to its side; a knee whose side is learnt goes where the motion under the
+  // planter bends it, while it bends it, else where it last did.
+  const glm::dvec3 knee = frame.base.position + thigh * leg_.joints[1].offset;
+  const glm::dvec3 line = under_.ankle - frame.base.position;
+  const glm::dvec3 off = knee - frame.base.position;
+  const glm::dvec3 side = glm::length(line) > kTiny
+                              ? off - line * (glm::dot(off, line) / glm::dot(line, line))
+                              : glm::dvec3(0.0);
+  if (leg_.learn_knee_side && glm::length(side) > kBentKnee * reach_)
+    knee_side_ = glm::conjugate(thigh) * glm::normalize(side);
+  solve_.pole = thigh * knee_side_;
   SolveGoal goal;
   goal.position = target;
   goal.has_rotation = true;
@@ -452,11 +469,10 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
                  shown_.ankle, dt, status);
   update_contact(toe_, under.toe.y - leg_.toe_height, leg_.toe_height, toe_speed, speed_known,
                  shown_.toe, dt, status);
-  if ((heel_.planted && !heel_was && !toe_.planted) ||
-      (toe_.planted && !toe_was && !heel_.planted)) {
+  if ((heel_.planted || toe_.planted) && !heel_was && !toe_was) {
     // A foot's first contact: a lock of the other joint still easing out (from an earlier step)
     // gives way, and the foot's yaw locks as it is shown now.
-    (heel_.planted ? toe_ : heel_).weight = 0.0;
+    if (!(heel_.planted && toe_.planted)) (heel_.planted ? toe_ : heel_).weight = 0.0;
     heel_rise_ = 0.0;
     const double yaw = foot_yaw(shown_.rotation);
     const double under_yaw = foot_yaw(under.rotation);

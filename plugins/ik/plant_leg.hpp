@@ -57,8 +57,15 @@ struct LegSettings {
   glm::dvec3 toe_offset{0.0, 0.0, 0.1};  // the toe joint in the foot's (the ankle bone's) frame
   double heel_height = 0.0;              // standing heights of the ankle and toe joints, world y
   double toe_height = 0.0;
-  glm::dvec3 knee_side{0.0, 0.0,
-                       1.0};  // where the knee goes, in the thigh's (the hip bone's) frame
+  // Where the knee goes, in the thigh's (the hip bone's) frame; with learn_knee_side (a knee
+  // without a hinge limit to tell), only until the motion under the planter bends it, and then
+  // where it last bent it.
+  glm::dvec3 knee_side{0.0, 0.0, 1.0};
+  bool learn_knee_side = false;
+  // The foot's side (across it, level when the character stands), in the foot's frame: its yaw
+  // is read from it, so that a foot pitched steeply up onto its toe keeps a steady yaw. Zero: the
+  // level direction across the toe offset, as if the foot's rest frame were the world's.
+  glm::dvec3 foot_side{0.0};
 };
 
 // Why a lock let go.
@@ -160,6 +167,7 @@ class LegPlanter {
   FootPose shown_;         // the foot as the planter's output had it last frame
   double yaw_lock_ = 0.0;  // the foot's locked yaw, while a joint of it holds
   double last_yaw_correction_ = 0.0;
+  glm::dvec3 knee_side_{0.0, 0.0, 1.0};  // in the thigh's frame: where the knee last bent
   double heel_rise_ = 0.0;  // m: how far the heel is raised onto the toe for the leg's reach
   std::array<glm::dquat, 3> solved_{};
 };

@@ -393,6 +393,11 @@ std::unique_ptr<sdk::Task> PlantMcm::start(const live_task_info& task, const sdk
     leg.heel_height = rest[foot.heel].y;
     leg.toe_height = rest[foot.toe].y;
     leg.knee_side = knee_side(leg, rest_world[foot.hip]);
+    leg.learn_knee_side = leg.joints[1].limit.kind != JointLimit::Kind::euler;
+    // Level and across the foot as the character stands at rest.
+    const glm::dvec3 across =
+        glm::cross(glm::dvec3(0, 1, 0), rest_world[foot.heel] * leg.toe_offset);
+    leg.foot_side = glm::conjugate(rest_world[foot.heel]) * across;
     PlantedLeg planted{foot,
                        static_cast<uint32_t>(skeleton_.parents[foot.hip]),
                        leg.joints[0].offset,
