@@ -238,7 +238,7 @@ class PlantTask final : public sdk::Task {
     if (pose.bone_count != bone_count_ || (bone_count_ > 0 && pose.rotations == nullptr)) {
       return error.failed("the pose view does not hold the task's bones");
     }
-    under_.read(context.time);
+    under_.read();
     const double dt = first_ ? 0.0 : context.time - last_time_;
     for (uint32_t k = 0; k < pose.bone_count; ++k) {
       const glm::dquat& q = under_.rotation(k);
@@ -273,7 +273,6 @@ class PlantTask final : public sdk::Task {
   void forget() {
     for (PlantedLeg& leg : legs_)
       leg.planter.reset();
-    under_.reset();
     first_ = true;
   }
 
@@ -421,7 +420,7 @@ std::unique_ptr<sdk::Task> PlantMcm::start(const live_task_info& task, const sdk
   if (!started->track()) {
     host_.log(LIVE_LOG_WARNING, "plant task '" + id +
                                     "': the host gives no underlying pose "
-                                    "(live.host.underlying-pose/1); it follows the previous "
+                                    "(live.host.underlying-pose/2); it follows the previous "
                                     "frame's blended pose instead");
   }
   return started;
