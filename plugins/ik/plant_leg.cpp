@@ -20,12 +20,12 @@ constexpr double kHoldableReach = 0.995;
 constexpr double kMaxRoll = 70.0 * kPi / 180.0;
 // The fastest a lock easing out moves its joint towards the motion under the planter (m/s).
 constexpr double kCatchUpSpeed = 2.5;
+// A planted joint's lift slows over about this time as it comes down (s).
+constexpr double kLandingTime = 0.05;
+// Closer than this (m) is there.
+constexpr double kSettled = 1e-4;
 // The time constant of the joints' speeds (s).
 constexpr double kSpeedTime = 0.05;
-// With heel and toe both held, how much of the rigid foot's pitch the heel keeps still: more
-// than half, since after a heel-off the toe holds the foot alone and the heel still moves while
-// it leaves the ground band (on the keyed walk this evens both slides at 0.9 cm).
-constexpr double kHeelShare = 0.6;
 // A knee this far off the line from hip to ankle (a share of the leg's reach, about 2 degrees of
 // bend) shows which way it bends.
 constexpr double kBentKnee = 0.01;
@@ -260,10 +260,15 @@ bool LegPlanter::free_foot(FootPose& foot, double heel_speed, double toe_speed, 
     if (joint.planted) return 0.0;
     return (joint.weight > 0.0 ? 1.0 : swing_share(speed)) * plant_.clearance;
   };
-  heel_.lift =
-      approach(heel_.lift, wanted(heel_, heel_speed), plant_.lift_speed, plant_.lift_speed, dt);
-  toe_.lift =
-      approach(toe_.lift, wanted(toe_, toe_speed), plant_.lift_speed, plant_.lift_speed, dt);
+  // A planted joint's lift comes down slowing over its last kLandingTime, so that the leg
+  // (often near straight there) lands without a jolt.
+  auto lower = [&](Joint& joint, double speed) {
+    double rate = plant_.lift_speed;
+    if (joint.planted && dt > 0.0) rate = std::min(rate, joint.lift / kLandingTime + kSettled / dt);
+    joint.lift = approach(joint.lift, wanted(joint, speed), plant_.lift_speed, rate, dt);
+  };
+  lower(heel_, heel_speed);
+  lower(toe_, toe_speed);
   // Out of the ground first, turning the foot about its lower joint (a foot the motion pitches
   // into the ground lies flat instead); then a swinging joint's lift raises the whole foot, so that
   // a joint skimming the ground does not spin the foot.
@@ -341,8 +346,7 @@ LegPlanter::FootPose LegPlanter::held_foot(const FootPose& free, const glm::dvec
       const double rise_to_toe = free.toe.y - heel_y;
       const double fits =
           std::sqrt(std::max(0.0, toe_length_ * toe_length_ - rise_to_toe * rise_to_toe));
-      const double toe_part = (1.0 - kHeelShare) * toe_.weight /
-                              ((1.0 - kHeelShare) * toe_.weight + kHeelShare * heel_.weight);
+      const double toe_part = toe_.weight / (heel_.weight + toe_.weight);
       held.ankle =
           glm::dvec3(heel_.lock.x, heel_y, heel_.lock.z) + toe_part * (apart - fits) * across;
       const glm::dvec3 toe = glm::dvec3(toe_.lock.x, free.toe.y, toe_.lock.z) -

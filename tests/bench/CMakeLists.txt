@@ -19,9 +19,14 @@ add_executable(bench_io_gltf bench_io_gltf.cpp)
 target_link_libraries(bench_io_gltf PRIVATE live_test_paths live_io_gltf_import
                       benchmark::benchmark_main)
 add_executable(bench_ik bench_ik.cpp bench_plant.cpp)
-target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver live_plant
-                      benchmark::benchmark_main)
+target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver live_plant benchmark::benchmark)
+# bench_plant's session benchmarks load the real plugins.
 add_dependencies(bench_ik live_plugin_ik live_plugin_playback)
+# Its guard stops when a solve that must reach misses (a DLS or CCD regression), or when the
+# plant benchmark plants nothing.
+add_test(NAME bench_ik_guards COMMAND bench_ik --benchmark_min_time=0.01)
+set_tests_properties(bench_ik_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
 add_executable(bench_playback bench_playback.cpp)
 target_link_libraries(bench_playback PRIVATE live_test_paths benchmark::benchmark_main)
 add_dependencies(bench_playback live_plugin_playback)
@@ -31,4 +36,12 @@ add_executable(bench_dynamics bench_dynamics.cpp)
 target_link_libraries(bench_dynamics PRIVATE live_test_paths live_dynamics_core benchmark::benchmark)
 add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=0.01)
 set_tests_properties(bench_dynamics_guards PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
+
+# The locomotion MCM per frame, against playback of the same walk (both through a session).
+add_executable(bench_locomotion bench_locomotion.cpp)
+target_link_libraries(bench_locomotion PRIVATE live_locomotion_test_support benchmark::benchmark_main)
+add_dependencies(bench_locomotion live_plugin_locomotion live_plugin_playback)
+add_test(NAME bench_locomotion_guards COMMAND bench_locomotion --benchmark_min_time=0.01)
+set_tests_properties(bench_locomotion_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
