@@ -100,7 +100,7 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             "normalised time, so the task needs an \"end\"");
   EXPECT_EQ(
       refusal(R"({"tasks": [{"mcm": "dance", "bones": ["Head"]}]})"),
-      R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (capture, dynamics, ik, locomotion, plant, playback, pose), found "dance")");
+      R"(tasks.json: tasks[0].mcm: expected one of the loaded MCMs (capture, dynamics, ik, plant, locomotion, playback, pose), found "dance")");
   EXPECT_EQ(refusal(R"({"tasks": [{"id": "a", "mcm": "pose", "bones": "Head"},
                                    {"id": "a", "mcm": "pose", "bones": "Head"}]})"),
             R"(tasks.json: tasks[1].id: expected an id no other task has, found "a")");
