@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ik_task.hpp"
+#include "plant_mcm.hpp"
 
 namespace {
 
@@ -493,4 +494,4 @@ class IkMcm final : public live::sdk::Mcm {
 
 }  // namespace
 
-LIVE_SDK_PLUGIN(kPluginDescriptor, IkMcm);
+LIVE_SDK_PLUGIN(kPluginDescriptor, IkMcm, live::ik::PlantMcm);

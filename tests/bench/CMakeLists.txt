@@ -18,9 +18,12 @@ target_link_libraries(bench_io_bvh PRIVATE live_test_paths live_io_bvh benchmark
 add_executable(bench_io_gltf bench_io_gltf.cpp)
 target_link_libraries(bench_io_gltf PRIVATE live_test_paths live_io_gltf_import
                       benchmark::benchmark_main)
-add_executable(bench_ik bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver benchmark::benchmark)
-# Its guard stops when a solve that must reach misses (a DLS or CCD regression).
+add_executable(bench_ik bench_ik.cpp bench_plant.cpp)
+target_link_libraries(bench_ik PRIVATE live_test_paths live_ik_solver live_plant benchmark::benchmark)
+# bench_plant's session benchmarks load the real plugins.
+add_dependencies(bench_ik live_plugin_ik live_plugin_playback)
+# Its guard stops when a solve that must reach misses (a DLS or CCD regression), or when the
+# plant benchmark plants nothing.
 add_test(NAME bench_ik_guards COMMAND bench_ik --benchmark_min_time=0.01)
 set_tests_properties(bench_ik_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
