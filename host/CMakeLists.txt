@@ -39,6 +39,7 @@ add_library(live_host STATIC
   src/task_file.cpp
   src/timeline.cpp
   src/validator.cpp
+  src/validator_units.cpp
   src/weight.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp)
 add_library(Live::host ALIAS live_host)

@@ -20,6 +20,9 @@ inline constexpr int kExitUsage = 2;
 void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plugin_paths,
                   bool report_skipped);
 
+// The help of --decision: what it takes, and the units the loaded plugins offer by name.
+std::string decision_help(const PluginRegistry& registry);
+
 int run_command(const std::vector<std::string>& args);
 int orders_command(const std::vector<std::string>& args);
 int plugins_command(const std::vector<std::string>& args);

@@ -16,4 +16,18 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
   }
 }
 
+std::string decision_help(const PluginRegistry& registry) {
+  std::vector<std::string> units;
+  for (const LoadedPlugin& plugin : registry.loaded())
+    for (const live_decision_descriptor* unit : plugin.decision_units)
+      units.emplace_back(unit->id);
+  std::string list;
+  for (size_t i = 0; i < units.size(); ++i) {
+    if (i > 0) list += i + 1 == units.size() ? " or " : ", ";
+    list += units[i];
+  }
+  return "the decision unit that runs the orders, by id: any unit of the loaded plugins (" +
+         (units.empty() ? std::string("none is loaded") : "here " + list) + ")";
+}
+
 }  // namespace live::cli

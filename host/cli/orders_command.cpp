@@ -15,14 +15,19 @@ namespace po = boost::program_options;
 int orders_command(const std::vector<std::string>& args) {
   std::string decision = "livescript";
   std::vector<std::string> scripts, plugin_paths;
-  po::options_description described("Usage: live orders [options]\n\nOptions");
-  described.add_options()("help,h", "this help")(
-      "decision", po::value(&decision)->default_value("livescript"),
-      "the decision unit (script language): livescript or lua")(
-      "script", po::value(&scripts)->composing(),
-      "an order library of the unit's language, loaded after its own; repeatable")(
-      "plugin-path", po::value(&plugin_paths)->composing(),
-      "a folder (or file) of plugins, searched first; repeatable");
+  // --help names the loaded decision units, so the description is made again once they are.
+  const auto describe = [&](const std::string& decision_text) {
+    po::options_description described("Usage: live orders [options]\n\nOptions");
+    described.add_options()("help,h", "this help")(
+        "decision", po::value(&decision)->default_value("livescript"), decision_text.c_str())(
+        "script", po::value(&scripts)->composing(),
+        "an order library of the unit's language, loaded after its own; repeatable")(
+        "plugin-path", po::value(&plugin_paths)->composing(),
+        "a folder (or file) of plugins, searched first; repeatable");
+    return described;
+  };
+  const po::options_description described =
+      describe("the decision unit whose orders to list, by id (--help lists the loaded ones)");
   po::variables_map values;
   try {
     po::store(po::command_line_parser(args).options(described).run(), values);
@@ -32,7 +37,9 @@ int orders_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (values.count("help")) {
-    std::cout << described << "\n";
+    PluginRegistry plugins;
+    load_plugins(plugins, plugin_paths, false);
+    std::cout << describe(decision_help(plugins)) << "\n";
     return kExitOk;
   }
   PluginRegistry plugins;

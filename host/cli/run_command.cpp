@@ -138,37 +138,44 @@ Status write_text(const fs::path& file, const std::string& text) {
 
 int run_command(const std::vector<std::string>& args) {
   RunOptions options;
-  po::options_description described("Usage: live run [options]\n\nOptions");
-  described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
-                                                 "scene file (JSON); default: the embedded scene "
-                                                 "(built-in humanoid, red box, chair)")(
-      "tasks", po::value(&options.tasks),
-      "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
-      "the orders \"walk to the red box\" then \"grasp the red box\" run")(
-      "order", po::value(&options.orders)->composing(),
-      "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
-      "the tasks of the one before have ended")(
-      "decision", po::value(&options.decision)->default_value("livescript"),
-      "the decision unit (script language) that runs the orders: livescript or lua")(
-      "script", po::value(&options.scripts)->composing(),
-      "an order library of the decision unit's language, loaded after its own; repeatable")(
-      "duration", po::value(&options.duration),
-      "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
-      "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
-      "blend-mode", po::value(&options.blend_mode),
-      "quaternion or euler; default: the task file's, else quaternion")(
-      "output,o", po::value(&options.output)->default_value("live-output"),
-      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")(
-      "dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")(
-      "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
-      "plugin-path", po::value(&options.plugin_paths)->composing(),
-      "a folder (or file) of plugins, searched first; repeatable")(
-      "out", po::value(&options.glb),
-      "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
-      "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
-      "character", po::value(&options.character),
-      "the character --out and --bvh write; default: the scene's first")(
-      "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+  // --help names the loaded decision units, so the description is made again once they are.
+  const auto describe = [&options](const std::string& decision_text) {
+    po::options_description described("Usage: live run [options]\n\nOptions");
+    described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
+                                                   "scene file (JSON); default: the embedded scene "
+                                                   "(built-in humanoid, red box, chair)")(
+        "tasks", po::value(&options.tasks),
+        "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
+        "the orders \"walk to the red box\" then \"grasp the red box\" run")(
+        "order", po::value(&options.orders)->composing(),
+        "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
+        "the tasks of the one before have ended")(
+        "decision", po::value(&options.decision)->default_value("livescript"),
+        decision_text.c_str())(
+        "script", po::value(&options.scripts)->composing(),
+        "an order library of the decision unit's language, loaded after its own; repeatable")(
+        "duration", po::value(&options.duration),
+        "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
+        "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
+        "blend-mode", po::value(&options.blend_mode),
+        "quaternion or euler; default: the task file's, else quaternion")(
+        "output,o", po::value(&options.output)->default_value("live-output"),
+        "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")(
+        "dump-poses", po::value(&options.dump_poses),
+        "write the per-frame poses (CSV) here instead")("timeline", po::value(&options.timeline),
+                                                        "write the timeline (JSON) here instead")(
+        "plugin-path", po::value(&options.plugin_paths)->composing(),
+        "a folder (or file) of plugins, searched first; repeatable")(
+        "out", po::value(&options.glb),
+        "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
+        "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
+        "character", po::value(&options.character),
+        "the character --out and --bvh write; default: the scene's first")(
+        "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+    return described;
+  };
+  const po::options_description described =
+      describe("the decision unit that runs the orders, by id (--help lists the loaded ones)");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
@@ -191,7 +198,9 @@ int run_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (values.count("help")) {
-    std::cout << described << "\n";
+    PluginRegistry plugins;
+    load_plugins(plugins, options.plugin_paths, false);
+    std::cout << describe(decision_help(plugins)) << "\n";
     return kExitOk;
   }
   if (!(options.fps > 0.0 && options.fps <= kMaxFps)) {
@@ -387,7 +396,7 @@ int run_command(const std::vector<std::string>& args) {
   if (orders) {
     order_summary = "Orders (" + options.decision + "):\n";
     for (const OrderOutcome& outcome : orders->history()) {
-      order_summary += "  \"" + outcome.order + "\":";
+      order_summary += "  " + order_for_message(outcome.text) + ":";
       for (const TaskSpec& task : outcome.tasks)
         order_summary += " " + task.id;
       if (outcome.tasks.empty()) order_summary += " no task";

@@ -15,13 +15,17 @@ namespace po = boost::program_options;
 int plugin_validate_command(const std::vector<std::string>& args) {
   std::string file;
   ValidatorSettings settings;
+  std::vector<std::string> plugin_paths;
   bool verbose = false;
   po::options_description described("Usage: live plugin validate FILE [options]\n\nOptions");
   described.add_options()("help,h", "this help")("file", po::value(&file), "the plugin library")(
       "seed", po::value(&settings.seed)->default_value(1), "seed of the random bone subsets")(
       "timeout", po::value(&settings.timeout_seconds)->default_value(60.0),
-      "seconds before a hanging plugin is stopped")("verbose,v", po::bool_switch(&verbose),
-                                                    "list every check, not only the failures");
+      "seconds before a hanging plugin is stopped")(
+      "plugin-path", po::value(&plugin_paths)->composing(),
+      "a folder (or file) of plugins whose MCMs a decision unit's tasks may need, searched "
+      "first; repeatable")("verbose,v", po::bool_switch(&verbose),
+                           "list every check, not only the failures");
   po::positional_options_description positional;
   positional.add("file", 1);
   po::variables_map values;
@@ -55,6 +59,7 @@ int plugin_validate_command(const std::vector<std::string>& args) {
     return kExitFailure;
   }
 
+  settings.plugin_paths.assign(plugin_paths.begin(), plugin_paths.end());
   const ValidationReport report = validate_plugin(file, settings);
   std::cout << "Validating " << file << "\n";
   for (const ValidationCheck& check : report.checks) {

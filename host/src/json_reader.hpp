@@ -54,7 +54,11 @@ class Reader {
   const std::string& source() const { return source_; }
 
   Error fail(const std::string& path, const std::string& message) const {
-    return Error{source_ + ": " + (path.empty() ? "" : path + ": ") + message, path};
+    // Without a source (a task a decision unit asks for: the caller names the order) the message
+    // starts at the path.
+    return Error{(source_.empty() ? "" : source_ + ": ") + (path.empty() ? "" : path + ": ") +
+                     message,
+                 path};
   }
   Error expected(const std::string& path, const std::string& what, const json& found) const {
     return fail(path, "expected " + what + ", found " + describe(found));

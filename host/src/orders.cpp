@@ -1,10 +1,11 @@
 #include "live/host/orders.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <set>
+
+#include <live/cpp/order_text.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -73,6 +74,15 @@ bool task_over(const Session& session, const TaskRef& ref) {
 }  // namespace
 
 std::string OrderDiagnostic::text() const {
+  if (file.empty() && line > 0) {
+    std::string out = "line ";
+    out += std::to_string(line);
+    if (column > 0) {
+      out += ", column ";
+      out += std::to_string(column);
+    }
+    return out + ": " + message;
+  }
   std::string out = file;
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string().
   if (line > 0) {
@@ -87,26 +97,20 @@ std::string OrderDiagnostic::text() const {
 }
 
 std::string normalize_order(std::string_view order) {
-  std::string out;
-  bool space = false;
-  for (char c : order) {
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      space = !out.empty();
-      continue;
-    }
-    if (space) out += ' ';
-    space = false;
-    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  while (!out.empty() && (out.back() == '.' || out.back() == '!'))
-    out.pop_back();
-  while (!out.empty() && out.back() == ' ')
-    out.pop_back();
-  return out;
+  return sdk::normalize_order(order);
+}
+
+std::string order_for_message(std::string_view order) {
+  return sdk::quote_for_message(order);
 }
 
 std::vector<std::string> split_order(std::string_view order) {
-  const std::string text = normalize_order(order);
+  std::vector<size_t> origins;  // the written byte of each normalised one
+  const std::string text = sdk::normalize_order(order, &origins);
+  // The part [begin, end) of the normalised text, as written.
+  auto written = [&](size_t begin, size_t end) {
+    return std::string(order.substr(origins[begin], origins[end - 1] + 1 - origins[begin]));
+  };
   std::vector<std::string> parts;
   size_t begin = 0;
   while (begin <= text.size()) {
@@ -115,16 +119,14 @@ std::vector<std::string> split_order(std::string_view order) {
       const size_t at = text.find(separator, begin);
       if (at < best) best = at, length = separator.size();
     }
-    if (best == std::string::npos) {
-      parts.push_back(text.substr(begin));
-      break;
-    }
-    parts.push_back(text.substr(begin, best - begin));
+    const size_t end = best == std::string::npos ? text.size() : best;
+    // An empty part is no order: nothing to split into.
+    if (end == begin) return {};
+    parts.push_back(written(begin, end));
+    if (best == std::string::npos) break;
     begin = best + length;
   }
   if (parts.size() < 2) return {};
-  for (const std::string& part : parts)
-    if (part.empty()) return {};
   return parts;
 }
 
@@ -137,6 +139,9 @@ struct DecisionUnit::Sink {
   OrderOutcome* outcome = nullptr;     // null while loading a script
   std::vector<std::string> names;      // the script's names of outcome->tasks
   std::vector<OrderDiagnostic>* into;  // where diagnostics go
+  // Every refusal sent through a live_error, whole: the error truncates it, and a unit that
+  // reports the truncated text gets the whole one shown.
+  std::vector<std::string> refusals;
 
   static Sink& of(const live_task_sink* sink) { return *static_cast<Sink*>(sink->sink_data); }
 
@@ -259,8 +264,9 @@ struct DecisionUnit::Sink {
     }
     task["params"] = std::move(params);
 
+    // No source: the order's error names the order, once.
     const std::string path = "task '" + name + "'";
-    auto spec = parse_task(task.dump(), "order \"" + outcome->order + "\"", path, self->plugins_);
+    auto spec = parse_task(task.dump(), "", path, self->plugins_);
     if (!spec) return spec.error();
     auto added = self->session_.add_task(spec.value());
     if (!added) {
@@ -273,12 +279,18 @@ struct DecisionUnit::Sink {
     return added.value();
   }
 
+  void refuse(live_error* error, const std::string& message) {
+    copy_message(error, message);
+    if (message.size() >= sizeof(live_error::message)) refusals.push_back(message);
+    if (outcome != nullptr) outcome->refusals.push_back(message);
+  }
+
   static live_status add_task(const live_task_sink* sink, const live_task_request* request,
                               live_error* error) {
     if (sink == nullptr || request == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
     auto added = of(sink).add(*request);
     if (!added) {
-      copy_message(error, added.error().message);
+      of(sink).refuse(error, added.error().message);
       return LIVE_ERROR_INVALID_PARAMETER;
     }
     return LIVE_OK;
@@ -295,7 +307,7 @@ struct DecisionUnit::Sink {
     const TaskSpec* spec = nullptr;
     const std::optional<TaskRef> ref = self.find(task_id, &spec);
     if (!ref) {
-      copy_message(error, std::string("kill: no task named '") + task_id + "'");
+      self.refuse(error, std::string("kill: no task named '") + task_id + "'");
       return LIVE_ERROR_NOT_FOUND;
     }
     const double at = self.now + time;
@@ -316,7 +328,18 @@ struct DecisionUnit::Sink {
     copy.line = diagnostic->line;
     copy.column = diagnostic->column;
     copy.message = diagnostic->message != nullptr ? diagnostic->message : "";
+    self.restore_refusals(copy.message);
     self.into->push_back(copy);
+  }
+
+  // A refusal the unit repeats as the live_error gave it, cut, becomes the whole of it again.
+  void restore_refusals(std::string& message) const {
+    const size_t kept = sizeof(live_error::message) - 1;
+    for (const std::string& whole : refusals) {
+      const size_t at = message.find(std::string_view(whole).substr(0, kept));
+      if (at != std::string::npos && message.compare(at, whole.size(), whole) != 0)
+        message.replace(at, kept, whole);
+    }
   }
 
   Sink(DecisionUnit* unit, std::vector<OrderDiagnostic>* found) : self(unit), into(found) {
@@ -340,29 +363,40 @@ Result<std::unique_ptr<DecisionUnit>> DecisionUnit::create(Session& session,
       const live_decision_unit* unit = plugin.decision_factory->create(
           plugin.decision_factory, session.host(), descriptor->id, &error);
       if (unit == nullptr) {
-        return Error{"decision unit '" + std::string(unit_id) +
-                     "' could not be created: " + error.message};
+        error.message[sizeof error.message - 1] = '\0';
+        return Error{"decision unit '" + std::string(unit_id) + "' could not be created: " +
+                     (error.message[0] != '\0' ? std::string(error.message)
+                                               : "its factory returned NULL and gave no reason")};
       }
-      if (unit->load_script == nullptr || unit->handle_order == nullptr ||
-          unit->destroy == nullptr) {
-        if (unit->destroy != nullptr) unit->destroy(unit);
-        return Error{"decision unit '" + std::string(unit_id) +
-                     "' lacks load_script, handle_order or destroy"};
+      auto adopted = adopt(session, plugins, unit, plugin.file.parent_path());
+      if (!adopted) {
+        return Error{"decision unit '" + std::string(unit_id) + "': " + adopted.error().message};
       }
-      std::unique_ptr<DecisionUnit> made(
-          new DecisionUnit(session, plugins, unit, plugin.file.parent_path()));
-      const std::filesystem::path script =
-          made->plugin_folder_ / "scripts" /
-          (std::string("orders.") +
-           (descriptor->file_extension != nullptr ? descriptor->file_extension : "txt"));
-      if (std::filesystem::exists(script)) {
-        if (Status loaded = made->load_script_file(script); !loaded) return loaded.error();
-      }
-      return made;
+      return adopted;
     }
   }
   return Error{"no decision unit '" + std::string(unit_id) + "' among the loaded plugins (" +
                (known.empty() ? "none is loaded" : "there are: " + known) + ")"};
+}
+
+Result<std::unique_ptr<DecisionUnit>> DecisionUnit::adopt(
+    Session& session, const PluginRegistry& plugins, const live_decision_unit* unit,
+    const std::filesystem::path& plugin_folder) {
+  if (unit->load_script == nullptr || unit->handle_order == nullptr || unit->destroy == nullptr ||
+      unit->descriptor == nullptr || unit->descriptor->id == nullptr) {
+    if (unit->destroy != nullptr) unit->destroy(unit);
+    return Error{"the unit lacks its descriptor, load_script, handle_order or destroy"};
+  }
+  std::unique_ptr<DecisionUnit> made(new DecisionUnit(session, plugins, unit, plugin_folder));
+  // A unit without scripts says so with an empty extension.
+  const char* extension = unit->descriptor->file_extension;
+  if (extension == nullptr || extension[0] == '\0') return made;
+  const std::filesystem::path script =
+      made->plugin_folder_ / "scripts" / (std::string("orders.") + extension);
+  if (std::filesystem::exists(script)) {
+    if (Status loaded = made->load_script_file(script); !loaded) return loaded.error();
+  }
+  return made;
 }
 
 DecisionUnit::DecisionUnit(Session& session, const PluginRegistry& plugins,
@@ -405,39 +439,50 @@ std::vector<std::string> DecisionUnit::orders() const {
 
 Result<OrderOutcome> DecisionUnit::handle(std::string_view order, double now) {
   OrderOutcome outcome;
+  outcome.text = std::string(order);
   outcome.order = normalize_order(order);
   not_understood_ = false;
   Sink sink(this, &outcome.diagnostics);
   sink.now = now;
   sink.outcome = &outcome;
-  const live_status status =
-      unit_->handle_order(unit_, outcome.order.c_str(), now, &sink.tasks, &sink.diagnostics);
+  const live_order request{sizeof(live_order),    outcome.text.c_str(), outcome.text.size(),
+                           outcome.order.c_str(), outcome.order.size(), now};
+  const live_status status = unit_->handle_order(unit_, &request, &sink.tasks, &sink.diagnostics);
+  last_status_ = status;
   diagnostics_.insert(diagnostics_.end(), outcome.diagnostics.begin(), outcome.diagnostics.end());
   if (status == LIVE_OK) {
     for (const OrderDiagnostic& d : outcome.diagnostics)
       session_.log(d.level, d.text());
+    last_failure_explained_ = true;
     return outcome;
   }
   // Nothing half-done runs: what the order had added goes before it starts.
   for (const TaskRef& ref : outcome.refs)
     session_.kill(ref, now);
-  std::string message;
+  // The first error is the order's; the other messages go to the log.
+  const OrderDiagnostic* shown = nullptr;
   for (const OrderDiagnostic& d : outcome.diagnostics) {
-    if (d.level == LIVE_LOG_ERROR) {
-      message = d.text();
-      break;
+    if (shown == nullptr && d.level == LIVE_LOG_ERROR) {
+      shown = &d;
+    } else {
+      session_.log(d.level, d.text());
     }
   }
+  last_failure_explained_ = shown != nullptr;
   not_understood_ = status == LIVE_ERROR_NOT_FOUND;
+  std::string message = shown != nullptr ? shown->text() : "";
   if (not_understood_ && message.empty()) {
     std::string known;
     for (const std::string& pattern : orders())
       known += (known.empty() ? "" : "; ") + pattern;
-    message = "no script of the " + std::string(descriptor().id) + " unit understands \"" +
-              outcome.order + "\" (it knows: " + (known.empty() ? "no order" : known) + ")";
+    message = "no script of the " + std::string(descriptor().id) + " unit understands it (" +
+              (known.empty() ? "it knows no order" : "it knows: " + known) + ")";
   }
-  if (message.empty()) message = "the order failed (status " + std::to_string(status) + ")";
-  return Error{"order \"" + outcome.order + "\": " + message};
+  if (message.empty()) {
+    message = "the " + std::string(descriptor().id) + " unit failed (status " +
+              std::to_string(status) + ") and gave no reason";
+  }
+  return Error{"order " + order_for_message(order) + ": " + message};
 }
 
 void OrderQueue::push(std::string order) {

@@ -23,6 +23,11 @@ namespace live {
 
 namespace fs = std::filesystem;
 
+namespace {
+// The first revision of the decision factory, whose handle_order took the normalised text alone.
+constexpr const char* kRetiredDecisionFactoryId = "live.decision-factory/1";
+}  // namespace
+
 struct PluginRegistry::Library {
   boost::dll::shared_library library;
   const live_entry* entry = nullptr;
@@ -89,15 +94,36 @@ std::string check_entry(const live_entry* entry) {
   return "";
 }
 
+// Ids must read well on a command line (`--decision json`) and in file names.
+static bool is_plugin_id(std::string_view id) {
+  return !id.empty() && std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+  });
+}
+
+std::string check_decision_descriptor(const live_decision_descriptor* descriptor) {
+  if (descriptor == nullptr) return "a decision unit descriptor is NULL";
+  const std::string id = descriptor->id != nullptr ? descriptor->id : "";
+  if (id.empty()) return "a decision unit descriptor has no id";
+  if (!is_plugin_id(id)) return "decision unit id '" + id + "' may hold only a-z, 0-9, _, . and -";
+  if (!live_version_is_compatible(descriptor->abi_version)) {
+    return "decision unit '" + id + "' was built for ABI " +
+           std::to_string(descriptor->abi_version.major);
+  }
+  if (descriptor->name == nullptr || descriptor->name[0] == '\0') {
+    return "decision unit '" + id + "' has no name";
+  }
+  if (descriptor->file_extension == nullptr) {
+    return "decision unit '" + id + "' has no file_extension (\"\" for a unit without scripts)";
+  }
+  return "";
+}
+
 std::string check_mcm_descriptor(const live_mcm_descriptor* descriptor) {
   if (descriptor == nullptr) return "an MCM descriptor is NULL";
   const std::string id = descriptor->id != nullptr ? descriptor->id : "";
   if (id.empty()) return "an MCM descriptor has no id";
-  for (char c : id) {
-    const bool ok =
-        (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
-    if (!ok) return "MCM id '" + id + "' may hold only a-z, 0-9, _, . and -";
-  }
+  if (!is_plugin_id(id)) return "MCM id '" + id + "' may hold only a-z, 0-9, _, . and -";
   if (!live_version_is_compatible(descriptor->abi_version)) {
     return "MCM '" + id + "' was built for ABI " + std::to_string(descriptor->abi_version.major);
   }
@@ -207,6 +233,13 @@ bool PluginRegistry::load_file(const fs::path& file) {
     library->initialised = false;
     return skip(std::move(reason));
   };
+  // A unit of the first revision would be called with the wrong arguments: say so, whole.
+  if (plugin.decision_factory == nullptr &&
+      entry->get_factory(kRetiredDecisionFactoryId) != nullptr) {
+    return refuse(std::string("it offers decision units through ") + kRetiredDecisionFactoryId +
+                  ", which this host no longer takes (" + LIVE_DECISION_FACTORY_ID +
+                  " hands orders as written and normalised): rebuild it against this SDK");
+  }
   if (plugin.mcm_factory == nullptr && plugin.decision_factory == nullptr &&
       plugin.device_factory == nullptr) {
     return refuse("it offers neither an MCM, a decision unit nor a device factory");
@@ -245,8 +278,11 @@ bool PluginRegistry::load_file(const fs::path& file) {
     const uint32_t count = factory->count(factory);
     for (uint32_t i = 0; i < count; ++i) {
       const live_decision_descriptor* descriptor = factory->get_descriptor(factory, i);
-      if (descriptor == nullptr || descriptor->id == nullptr || descriptor->id[0] == '\0') {
-        return refuse("a decision unit descriptor has no id");
+      if (std::string why = check_decision_descriptor(descriptor); !why.empty()) return refuse(why);
+      for (const live_decision_descriptor* earlier : plugin.decision_units) {
+        if (std::strcmp(earlier->id, descriptor->id) == 0) {
+          return refuse(std::string("it offers decision unit id '") + descriptor->id + "' twice");
+        }
       }
       for (const LoadedPlugin& other : loaded_) {
         for (const live_decision_descriptor* d : other.decision_units) {

@@ -22,6 +22,7 @@
 
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
+#include "validator_units.hpp"
 
 namespace live {
 
@@ -60,7 +61,7 @@ class Protocol {
   int fd_;
 };
 
-using Failure = std::optional<std::string>;
+using validator::Failure;
 
 std::string error_text(const live_error& error) {
   return error.message[0] != '\0' ? std::string(error.message) : std::string("(no message)");
@@ -99,13 +100,20 @@ class PluginChecker {
       for (const live_mcm_descriptor* descriptor : mcms_)
         check_mcm(*descriptor);
     }
-    if (decision_factory_ != nullptr) {
-      check("decision-descriptors", [&] { return decision_descriptors(); });
-    }
+    const bool units_described = decision_factory_ != nullptr && check("decision-descriptors", [&] {
+                                   return decision_descriptors();
+                                 });
     check("deinit", [&] {
       entry_->deinit();
       return Failure();
     });
+    // Units run in the host's own session and registry, which initialise the plugin again.
+    if (decision_factory_ != nullptr && units_described) {
+      validator::check_decision_units(
+          file_, settings_, [&](const std::string& name, const std::function<Failure()>& body) {
+            return check(name, body);
+          });
+    }
   }
 
  private:
@@ -211,14 +219,10 @@ class PluginChecker {
     }
     std::set<std::string> ids;
     const uint32_t count = f->count(f);
+    if (count == 0) return Failure("the decision factory offers no unit");
     for (uint32_t i = 0; i < count; ++i) {
       const live_decision_descriptor* d = f->get_descriptor(f, i);
-      if (d == nullptr || d->id == nullptr || d->id[0] == '\0') {
-        return "decision descriptor " + std::to_string(i) + " has no id";
-      }
-      if (!live_version_is_compatible(d->abi_version)) {
-        return std::string("decision unit '") + d->id + "' was built for another ABI";
-      }
+      if (std::string why = check_decision_descriptor(d); !why.empty()) return why;
       if (!ids.insert(d->id).second)
         return std::string("decision id '") + d->id + "' is offered twice";
     }
@@ -229,6 +233,7 @@ class PluginChecker {
       unit->destroy(unit);
       return Failure("create(\"no-such-unit\") should return NULL");
     }
+    if (error.message[0] == '\0') return Failure("create(\"no-such-unit\") gave no message");
     return Failure();
   }
 

@@ -29,6 +29,14 @@ Diagnostic diagnostic(live_log_level level, const std::string& file, Place place
   return out;
 }
 
+// An object the order names and the scene lacks is the order's fault, not the script's: the
+// message has no script place, and lists the scene's objects with the closest one.
+void report_unknown_object(const std::string& name, Environment& environment) {
+  Diagnostic out;
+  out.message = live::sdk::unknown_object_message(name, environment.object_names());
+  environment.report(out);
+}
+
 }  // namespace
 
 std::string Diagnostic::text() const {
@@ -42,28 +50,7 @@ std::string Diagnostic::text() const {
       out += std::to_string(column);
     }
   }
-  return out + ": " + message;
-}
-
-std::string normalize_order(std::string_view order) {
-  std::string out;
-  out.reserve(order.size());
-  bool space = false;
-  for (const char c : order) {
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-      space = !out.empty();
-      continue;
-    }
-    if (space) out += ' ';
-    space = false;
-    out += c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
-  }
-  // As the host does, so that normalising twice changes nothing.
-  while (!out.empty() && (out.back() == '.' || out.back() == '!'))
-    out.pop_back();
-  while (!out.empty() && out.back() == ' ')
-    out.pop_back();
-  return out;
+  return out.empty() ? message : out + ": " + message;
 }
 
 Library::Library() = default;
@@ -142,10 +129,7 @@ Outcome Library::handle(std::string_view order_text, Environment& environment) c
           if (pattern.binds_object) {
             object = environment.find_object(pattern.bound_object);
             if (!object) {
-              environment.report(diagnostic(LIVE_LOG_ERROR, script->file, pattern.bound_place,
-                                            "expected an object of the scene for " +
-                                                quoted(pattern.text) + ", found " +
-                                                quoted(pattern.bound_object)));
+              report_unknown_object(pattern.bound_object, environment);
               return Outcome::failed;
             }
           }
@@ -167,10 +151,7 @@ Outcome Library::handle(std::string_view order_text, Environment& environment) c
               name.find(", then ") != std::string::npos) {
             continue;
           }
-          environment.report(diagnostic(LIVE_LOG_ERROR, script->file, pattern.place,
-                                        "expected an object of the scene for <object> in " +
-                                            quoted(pattern.text) + ", found " +
-                                            quoted(has_article ? name.substr(4) : name)));
+          report_unknown_object(has_article ? name.substr(4) : name, environment);
           return Outcome::failed;
         }
         return run_order(*script, order, std::move(object), environment);

@@ -11,6 +11,7 @@
 #include <live/common.h>
 #include <live/params.h>
 #include <live/task.h>
+#include <live/cpp/decision.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -38,7 +39,7 @@ struct Diagnostic {
   uint32_t column = 0;
   std::string message;
 
-  // "file:line:column: message".
+  // "file:line:column: message", or the message alone when it is about no script.
   std::string text() const;
 };
 
@@ -73,39 +74,13 @@ struct ClipInfo {
 
 // A task parameter as the script wrote it, typed from the value (the script does not see the
 // MCM's declarations): a number is FLOAT, true/false BOOL, a text STRING, a list of numbers
-// FLOAT_ARRAY, a list of texts STRING_LIST. The host converts to the declared type.
-struct ParamValue {
-  std::string id;
-  uint32_t type = 0;  // a live_param_type
-  double number = 0;
-  std::string text;
-  std::vector<double> numbers;
-  std::vector<std::string> texts;
-};
-
-// A task statement, evaluated.
-struct TaskRequest {
-  std::string name;
-  std::string mcm;
-  std::string character;  // empty: the first
-  std::vector<std::string> bones;
-  double start = 0;
-  double end = HUGE_VAL;  // HUGE_VAL: open
-  std::string after;      // empty: relative to the order's start
-  live_priority priority = LIVE_PRIORITY_LOW;
-  live_weight_shape weight_shape = LIVE_WEIGHT_CONSTANT;
-  double weight_value = 1;
-  std::vector<double> weight_keys;  // (u, weight) pairs, flattened
-  double fade_in = 0;
-  double fade_out = 0;
-  std::vector<ParamValue> params;  // in the order written
-};
-
+// FLOAT_ARRAY, a list of texts STRING_LIST. The host converts to the declared type. The SDK's
+// types, so that the plugin hands them to the host as they are.
+using ParamValue = live::sdk::TaskParam;
+// A task statement, evaluated; its params in the order written.
+using TaskRequest = live::sdk::TaskRequest;
 // Why the host refused a task: its message, and the parameter at fault (or empty).
-struct Refusal {
-  std::string message;
-  std::string param;
-};
+using Refusal = live::sdk::Refusal;
 
 // The scene a script reads and the host it asks for tasks. Answers are looked up when the script
 // asks, so an order sees the scene as it is when it runs.
@@ -113,6 +88,8 @@ class Environment : public DiagnosticSink {
  public:
   virtual std::optional<CharacterInfo> first_character() = 0;
   virtual std::optional<ObjectInfo> find_object(const std::string& name) = 0;
+  // The names of the scene's objects, for the message about an object it lacks.
+  virtual std::vector<std::string> object_names() = 0;
   // A clip of the first character's library.
   virtual std::optional<ClipInfo> find_clip(const std::string& name) = 0;
   // nullopt when the host took the task; else why it refused.
@@ -156,8 +133,9 @@ class Library {
   std::vector<std::string> patterns_;
 };
 
-// Trimmed, lower case, one space between words, no final '.' or '!' (docs/orders.md).
-std::string normalize_order(std::string_view order);
+// Trimmed, lower case, one space between words, no final '.' or '!' (docs/orders.md): the
+// host's own normalisation, from the SDK.
+using live::sdk::normalize_order;
 
 }  // namespace live::livescript
 

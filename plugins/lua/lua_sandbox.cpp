@@ -1,18 +1,16 @@
 #include "lua_sandbox.hpp"
 
+#include <live/cpp/order_text.hpp>
+
 #include <algorithm>
 #include <cmath>
 
 namespace live::lua {
 namespace {
 
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-}
-
-char lower(char c) {
-  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
-}
+// The host's white space and case folding, so that same_name() agrees with normalize_text().
+using live::sdk::ascii_lower;
+using live::sdk::is_order_space;
 
 // Reads a text as normalize_text() writes it, one character at a time (-1 at the end).
 class NormalizedReader {
@@ -22,16 +20,16 @@ class NormalizedReader {
   }
   int next() {
     if (at_ == end_) return -1;
-    if (is_space(*at_)) {
+    if (is_order_space(*at_)) {
       skip_space();
       return at_ == end_ ? -1 : ' ';
     }
-    return static_cast<unsigned char>(lower(*at_++));
+    return static_cast<unsigned char>(ascii_lower(*at_++));
   }
 
  private:
   void skip_space() {
-    while (at_ != end_ && is_space(*at_))
+    while (at_ != end_ && is_order_space(*at_))
       ++at_;
   }
   const char* at_;
@@ -52,19 +50,7 @@ bool is_continuation_byte(char c) {
 }  // namespace
 
 std::string normalize_text(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    if (is_space(c)) {
-      if (!out.empty() && out.back() != ' ') out.push_back(' ');
-    } else {
-      out.push_back(lower(c));
-    }
-  }
-  if (!out.empty() && out.back() == ' ') out.pop_back();
-  if (!out.empty() && (out.back() == '.' || out.back() == '!')) out.pop_back();
-  if (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
+  return live::sdk::normalize_order(text);
 }
 
 bool same_name(const char* a, size_t a_length, const char* b, size_t b_length) {
@@ -152,7 +138,7 @@ SourcePlace syntax_error_place(std::string_view source, std::string_view message
   if (what == "<eof>") {
     // Past the last character that is not white space: where the text stops making sense.
     size_t end = source.size();
-    while (end > 0 && is_space(source[end - 1]))
+    while (end > 0 && is_order_space(source[end - 1]))
       --end;
     return place_of_offset(source, end);
   }

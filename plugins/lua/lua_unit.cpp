@@ -13,6 +13,8 @@
 #include "lua_unit.hpp"
 
 #include <live/scene.h>
+#include <live/cpp/host.hpp>
+#include <live/cpp/order_text.hpp>
 #include <live/cpp/skeleton.hpp>
 
 #include <algorithm>
@@ -111,7 +113,8 @@ struct LuaUnit::State {
 
   // What the order being run binds: placeholder names and scene object names.
   std::vector<std::pair<std::string, std::string>> bindings;
-  std::string order_text;
+  std::string order_text;    // normalised: what the patterns match
+  std::string written_text;  // as written
 
   ~State() {
     if (L != nullptr) lua_close(L);
@@ -1381,9 +1384,11 @@ int protected_order(lua_State* L) {
   const OrderJob& job = *static_cast<const OrderJob*>(lua_touserdata(L, 1));
   const State& state = state_of(L);
   lua_rawgeti(L, LUA_REGISTRYINDEX, job.order->function_ref);
-  lua_createtable(L, 0, 3);
-  lua_pushstring(L, state.order_text.c_str());
+  lua_createtable(L, 0, 4);
+  lua_pushlstring(L, state.order_text.data(), state.order_text.size());
   lua_setfield(L, -2, "order");
+  lua_pushlstring(L, state.written_text.data(), state.written_text.size());
+  lua_setfield(L, -2, "text");
   lua_pushnumber(L, state.now);
   lua_setfield(L, -2, "now");
   for (const auto& [placeholder, object_name] : state.bindings) {
@@ -1470,19 +1475,6 @@ std::optional<Match> match_order(const live_host* host, const std::vector<Patter
     return match;
   }
   return std::nullopt;
-}
-
-std::string object_names(const live_host* host) {
-  std::string names;
-  const uint32_t count =
-      host != nullptr && host->object_count != nullptr ? host->object_count(host) : 0;
-  for (uint32_t i = 0; i < count; ++i) {
-    live_scene_object object{};
-    if (host->get_object == nullptr || host->get_object(host, i, &object) != LIVE_OK) continue;
-    if (!names.empty()) names += ", ";
-    names += object.name != nullptr ? object.name : "";
-  }
-  return names.empty() ? "none" : names;
 }
 
 std::string size_text(size_t bytes) {
@@ -1655,11 +1647,12 @@ live_status load_into(State& s, const char* file_name, const char* source, size_
   return LIVE_OK;
 }
 
-live_status run_order(State& s, const char* order, double now, const live_task_sink* tasks,
-                      const live_diagnostic_sink* diagnostics) {
+live_status run_order(State& s, std::string_view text, std::string_view normalized, double now,
+                      const live_task_sink* tasks, const live_diagnostic_sink* diagnostics) {
   lua_State* L = s.L;
   s.diagnostics = diagnostics;
-  s.order_text = normalize_text(order);
+  s.order_text = normalized;
+  s.written_text = text;
   const std::vector<std::string> words = split_words(s.order_text);
   const State::Order* chosen = nullptr;
   for (const State::Order& candidate : s.orders) {
@@ -1672,10 +1665,10 @@ live_status run_order(State& s, const char* order, double now, const live_task_s
           match->missing.find(", then ") != std::string::npos) {
         continue;
       }
-      const std::string message = "expected an object of the scene (" + object_names(s.host) +
-                                  ") for '" + candidate.pattern + "', found '" + match->missing +
-                                  "'";
-      s.report(LIVE_LOG_ERROR, candidate.script, candidate.line, 0, message.c_str());
+      // The order's fault, not the script's: no script place, the scene's objects instead.
+      const std::string message =
+          live::sdk::unknown_object_message(match->missing, live::sdk::Host(s.host).object_names());
+      s.report(LIVE_LOG_ERROR, -1, 0, 0, message.c_str());
       s.diagnostics = nullptr;
       return LIVE_ERROR_FAILED;
     }
@@ -1707,7 +1700,7 @@ live_status run_order(State& s, const char* order, double now, const live_task_s
     if (status == LUA_ERRMEM || s.memory_refused) {
       line = s.hook_line;
       script = s.hook_script;
-      message = memory_message(s, "the order '" + s.order_text + "'");
+      message = memory_message(s, "the order " + live::sdk::quote_for_message(s.order_text));
     } else if (status == LUA_ERRERR) {
       line = s.hook_line;
       script = s.hook_script;
@@ -1758,11 +1751,19 @@ live_status LuaUnit::load_script(const char* file_name, const char* source, size
   });
 }
 
+live_status LuaUnit::handle_order(std::string_view text, std::string_view normalized, double now,
+                                  const live_task_sink* tasks,
+                                  const live_diagnostic_sink* diagnostics) {
+  if (tasks == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  return without_exceptions(*state_, diagnostics, [&] {
+    return run_order(*state_, text, normalized, now, tasks, diagnostics);
+  });
+}
+
 live_status LuaUnit::handle_order(const char* order, double now, const live_task_sink* tasks,
                                   const live_diagnostic_sink* diagnostics) {
-  if (order == nullptr || tasks == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
-  return without_exceptions(*state_, diagnostics,
-                            [&] { return run_order(*state_, order, now, tasks, diagnostics); });
+  if (order == nullptr) return LIVE_ERROR_INVALID_ARGUMENT;
+  return handle_order(order, normalize_text(order), now, tasks, diagnostics);
 }
 
 }  // namespace live::lua

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace live::lua {
 
@@ -44,10 +45,15 @@ class LuaUnit {
   live_status load_script(const char* file_name, const char* source, size_t length,
                           const live_diagnostic_sink* diagnostics);
 
-  // As live_decision_unit::handle_order: LIVE_ERROR_NOT_FOUND (and no diagnostic) when no pattern
-  // matches, or when none matches and the order holds " and " or ", then" (the host splits it);
-  // LIVE_ERROR_FAILED with an error diagnostic when a pattern matches but names an object the
-  // scene lacks, or when the script fails.
+  // As live_decision_unit::handle_order: `text` is the order as written (a script reads it as
+  // o.text), `normalized` its normalised form, which the patterns match (and a script reads as
+  // o.order). LIVE_ERROR_NOT_FOUND (and no diagnostic) when no pattern matches, or when none
+  // matches and the order holds " and " or ", then" (the host splits it); LIVE_ERROR_FAILED with an
+  // error diagnostic when a pattern matches but names an object the scene lacks (the diagnostic
+  // then has no script place: it lists the scene's objects), or when the script fails.
+  live_status handle_order(std::string_view text, std::string_view normalized, double now,
+                           const live_task_sink* tasks, const live_diagnostic_sink* diagnostics);
+  // The same for an order given once, normalised here.
   live_status handle_order(const char* order, double now, const live_task_sink* tasks,
                            const live_diagnostic_sink* diagnostics);
 

@@ -26,8 +26,10 @@ TEST(NormalizeOrder, TrimsLowersAndDropsTheFinalStop) {
 TEST(SplitOrder, SplitsAtAndAndThen) {
   EXPECT_EQ(split_order("go to the chair and sit down"),
             (std::vector<std::string>{"go to the chair", "sit down"}));
-  EXPECT_EQ(split_order("Walk to the red box, then grasp the red box and wave."),
-            (std::vector<std::string>{"walk to the red box", "grasp the red box", "wave"}));
+  // Each part as written: the unit gets it so, with its normalised form beside it.
+  EXPECT_EQ(split_order("Walk to the  Red Box, then grasp the red box and wave."),
+            (std::vector<std::string>{"Walk to the  Red Box", "grasp the red box", "wave"}));
+  EXPECT_EQ(split_order("put ZYX and\n  Head"), (std::vector<std::string>{"put ZYX", "Head"}));
   EXPECT_TRUE(split_order("walk to the red box").empty());
   // An empty part is no order: nothing to split into.
   EXPECT_TRUE(split_order("wave and ").empty());

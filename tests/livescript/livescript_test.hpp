@@ -41,6 +41,12 @@ class SceneData final : public Environment {
     }
     return std::nullopt;
   }
+  std::vector<std::string> object_names() override {
+    std::vector<std::string> names;
+    for (const ObjectInfo& object : objects)
+      names.push_back(object.name);
+    return names;
+  }
   std::optional<ClipInfo> find_clip(const std::string& name) override {
     for (const ClipInfo& clip : clips) {
       if (clip.name == name) return clip;

@@ -314,17 +314,14 @@ TEST_F(LivescriptHostTest, AKillAtATimeReachesTheSession) {
   EXPECT_EQ(state("w"), LIVE_TASK_KILL);
 }
 
-TEST_F(LivescriptHostTest, AnUnknownObjectIsRefusedNamingIt) {
-  auto outcome = unit_->handle("walk to the blue box", 0.0);
+// The order named what the scene lacks: the message says what the scene has and which is
+// closest, and no place in the script (which did nothing wrong).
+TEST_F(LivescriptHostTest, AnUnknownObjectIsRefusedWithTheScenesObjectsAndTheClosest) {
+  auto outcome = unit_->handle("walk to the Blue Box", 0.0);
   ASSERT_FALSE(outcome);
-  const std::string shipped = (test::plugin_dir() / "scripts" / "orders.live").string();
-  EXPECT_NE(outcome.error().message.find(shipped + ":"), std::string::npos)
-      << outcome.error().message;
-  EXPECT_NE(outcome.error().message.find(
-                "expected an object of the scene for <object> in \"walk to <object>\", found "
-                "\"blue box\""),
-            std::string::npos)
-      << outcome.error().message;
+  EXPECT_EQ(outcome.error().message,
+            "order \"walk to the Blue Box\": expected an object of the scene (stand, red box, "
+            "chair), found \"blue box\": did you mean \"red box\"?");
   EXPECT_FALSE(unit_->not_understood());
 }
 

@@ -297,15 +297,33 @@ TEST(LivescriptOrders, WaveWavesTheRightArm) {
   expect_number(wave, "init_time", 0.4);
 }
 
-TEST(LivescriptOrders, AnUnknownObjectIsAnErrorNamingIt) {
+// An unknown object is the order's fault: no script place, the scene's objects instead, and the
+// closest one when there is one.
+TEST(LivescriptOrders, AnUnknownObjectIsAnErrorNamingItWithTheScenesObjects) {
   const OrderRun result = run_library("walk to the teapot");
   EXPECT_EQ(result.outcome, Outcome::failed);
   EXPECT_TRUE(result.scene.tasks.empty());
   ASSERT_EQ(result.scene.diagnostics.size(), 1u);
-  expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR,
-                    library_place("order \"walk to <object>\"", "\"walk to"),
-                    "expected an object of the scene for <object> in \"walk to <object>\", found "
-                    "\"teapot\"");
+  expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR, {0, 0},
+                    "expected an object of the scene (stand, red box, chair), found \"teapot\"",
+                    "");
+}
+
+TEST(LivescriptOrders, AMisspeltObjectIsAnsweredWithTheClosestName) {
+  for (const auto& [order, closest] :
+       {std::pair{"walk to the red bx", "red box"}, {"grasp the box", "red box"},
+        {"look at the Chiar", "chair"}}) {
+    const OrderRun result = run_library(order);
+    EXPECT_EQ(result.outcome, Outcome::failed) << order;
+    ASSERT_EQ(result.scene.diagnostics.size(), 1u) << order;
+    const std::string& message = result.scene.diagnostics[0].message;
+    EXPECT_EQ(message.substr(message.find(": did you mean")),
+              std::string(": did you mean \"") + closest + "\"?")
+        << message;
+    EXPECT_EQ(message.rfind("expected an object of the scene (stand, red box, chair), found ", 0),
+              0u)
+        << message;
+  }
 }
 
 TEST(LivescriptOrders, TwoOrdersJoinedByAndAreLeftToTheHostToSplit) {
@@ -340,9 +358,8 @@ TEST(LivescriptOrders, SitDownWithoutAChairIsAnErrorNamingIt) {
   const OrderRun result = run_library("sit down", scene);
   EXPECT_EQ(result.outcome, Outcome::failed);
   ASSERT_EQ(result.scene.diagnostics.size(), 1u);
-  expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR,
-                    library_place("order \"sit down\"", "\"chair\""),
-                    "expected an object of the scene for \"sit down\", found \"chair\"");
+  expect_diagnostic(result.scene.diagnostics[0], LIVE_LOG_ERROR, {0, 0},
+                    "expected an object of the scene (stand, red box), found \"chair\"", "");
 }
 
 TEST(LivescriptOrders, AMissingClipIsAnErrorAtTheLineThatAsksForIt) {

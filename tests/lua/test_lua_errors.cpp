@@ -163,12 +163,16 @@ TEST_F(LuaErrorsTest, BadPatternsAreRefusedAtTheirLine) {
   EXPECT_EQ(unit_->order_count(), 0u);
 }
 
-TEST_F(LuaErrorsTest, AnOrderNamingAMissingObjectNamesItAtThePattern) {
+// The order is at fault, not the script: no script place, the scene's objects and the closest.
+TEST_F(LuaErrorsTest, AnOrderNamingAMissingObjectNamesTheScenesObjects) {
   ASSERT_EQ(load("live.order('wave', print)\nlive.order('walk to <object>', print)\n"), LIVE_OK);
   EXPECT_EQ(order("walk to the teapot"), LIVE_ERROR_FAILED);
-  expect_one_error(*capture_, "test.lua", 2,
-                   "expected an object of the scene (stand, red box, chair) for 'walk to "
-                   "<object>', found 'teapot'");
+  expect_one_error(*capture_, "", 0,
+                   "expected an object of the scene (stand, red box, chair), found \"teapot\"");
+  EXPECT_EQ(order("walk to the red bx"), LIVE_ERROR_FAILED);
+  expect_one_error(*capture_, "", 0,
+                   "expected an object of the scene (stand, red box, chair), found \"red bx\": "
+                   "did you mean \"red box\"?");
 }
 
 TEST_F(LuaErrorsTest, AnOrderNoPatternTakesIsNotFoundWithoutDiagnostic) {

@@ -230,15 +230,13 @@ TEST_F(LuaHostTest, WaveIsACyclicWaveOfTheRightArm) {
   expect_params(outcome.tasks[0], wave);
 }
 
-TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheLibrarysPlace) {
-  auto outcome = unit_->handle("walk to the teapot", 0.0);
+// The same words as livescript's (the SDK's message), and no place in the order library.
+TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheScenesObjectsAndTheClosest) {
+  auto outcome = unit_->handle("walk to the Blue Box", 0.0);
   ASSERT_FALSE(outcome);
-  const std::string& message = outcome.error().message;
-  EXPECT_NE(message.find("orders.lua:"), std::string::npos) << message;
-  EXPECT_NE(message.find("expected an object of the scene (stand, red box, chair) for 'walk to "
-                         "<object>', found 'teapot'"),
-            std::string::npos)
-      << message;
+  EXPECT_EQ(outcome.error().message,
+            "order \"walk to the Blue Box\": expected an object of the scene (stand, red box, "
+            "chair), found \"blue box\": did you mean \"red box\"?");
 }
 
 TEST_F(LuaHostTest, ABadScriptFailsItsOrderAndTheHostRunsOn) {
@@ -280,7 +278,10 @@ TEST_F(LuaCliTest, LiveRunsOrdersThroughTheLuaUnit) {
   const ProcessResult bad = live({"run", "-q", "--decision", "lua", "--order", "walk to the teapot",
                                   "--duration", "1", "-o", "out2"});
   EXPECT_EQ(bad.exit_code, 1) << bad.describe();
-  EXPECT_NE(bad.stderr_text.find("found 'teapot'"), std::string::npos) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("error: order \"walk to the teapot\": expected an object of the "
+                                 "scene (stand, red box, chair), found \"teapot\"\n"),
+            std::string::npos)
+      << bad.stderr_text;
 }
 
 TEST_F(LuaCliTest, LuaPluginPassesTheValidator) {

@@ -125,7 +125,7 @@ TEST_F(LuaSandboxTest, FinalizersAreRefused) {
 TEST_F(LuaSandboxTest, AHugeStringStopsAtTheOrdersMemoryBound) {
   const size_t before = unit_->memory_in_use();
   escape_fails("  local s = string.rep('x', 1 << 30)", 2,
-               "the order 'escape' needs more than 32 MiB of memory");
+               "the order \"escape\" needs more than 32 MiB of memory");
   // The refused order's garbage is collected: the state holds about what it held (the script's
   // two functions more, no megabytes).
   EXPECT_LT(unit_->memory_in_use(), before + (size_t{1} << 20));
@@ -249,7 +249,7 @@ TEST_F(LuaSandboxTest, TheStateBoundHoldsAcrossOrders) {
     EXPECT_EQ(order("keep"), LIVE_OK) << i;
   EXPECT_EQ(order("keep"), LIVE_ERROR_FAILED);
   expect_one_error(*capture_, "test.lua", 3,
-                   "the order 'keep' needs more memory than the 8 MiB the unit may hold");
+                   "the order \"keep\" needs more memory than the 8 MiB the unit may hold");
   EXPECT_LE(unit_->memory_in_use(), size_t{8} << 20);
   expect_usable();
 }

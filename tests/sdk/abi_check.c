@@ -95,7 +95,7 @@ int main(void) {
   /* The ids are part of the ABI: a host and a plugin match them as text. */
   CHECK(strcmp(LIVE_PLUGIN_ENTRY_SYMBOL, "live_plugin_entry") == 0);
   CHECK(strcmp(LIVE_MCM_FACTORY_ID, "live.mcm-factory/1") == 0);
-  CHECK(strcmp(LIVE_DECISION_FACTORY_ID, "live.decision-factory/1") == 0);
+  CHECK(strcmp(LIVE_DECISION_FACTORY_ID, "live.decision-factory/2") == 0);
 
   CHECK(live_plugin_entry.abi_version.major == LIVE_ABI_VERSION_MAJOR);
   CHECK(live_plugin_entry.descriptor == &descriptor);

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "abi_layout.h"
 
@@ -101,6 +102,37 @@ class ProbeMcm final : public live::sdk::Mcm {
   live::sdk::Host host_;
 };
 
+// A probe decision unit beside the MCM in the same plugin: "hold <angle>" asks for a probe task
+// on the order's text as written, "boom" throws, "quiet" fails without a word, "wrong" fails
+// with a reason at a place in the order.
+class ProbeUnit final : public live::sdk::DecisionUnit {
+ public:
+  static const live_decision_descriptor& descriptor() {
+    static constexpr live_decision_descriptor kDescriptor = live::sdk::decision_descriptor(
+        "probe-unit", "Probe unit", "LIVE", "1.0.0", "Drives the decision layer.", "");
+    return kDescriptor;
+  }
+
+  live::sdk::Outcome handle_order(const live::sdk::Order& order, live::sdk::Tasks& tasks,
+                                  live::sdk::Diagnostics& diagnostics) override {
+    if (order.normalized == "boom") throw std::runtime_error("probe exploded");
+    if (order.normalized == "quiet") return live::sdk::Outcome::failed();
+    if (order.normalized == "wrong") {
+      return live::sdk::Outcome::failed("wrong on purpose", order.place_of(order.text.size() - 1));
+    }
+    if (order.normalized.rfind("hold ", 0) != 0) return live::sdk::Outcome::not_understood();
+    live::sdk::TaskRequest request;
+    request.mcm = "probe";
+    request.bones = {std::string(order.text.substr(order.text.rfind(' ') + 1))};
+    request.params = {live::sdk::number_param("angle", 0.5), live::sdk::texts_param("tags", {"a"})};
+    diagnostics.info("holding");
+    if (auto refused = tasks.add(request)) return live::sdk::Outcome::failed(refused->message);
+    return live::sdk::Outcome::done();
+  }
+
+  std::vector<std::string> orders() const override { return {"hold <bone>"}; }
+};
+
 std::string last_log;
 
 void record_log(const live_host*, uint32_t, const char* message) {
@@ -134,7 +166,8 @@ void check_euler_layer() {
 
 }  // namespace
 
-LIVE_SDK_PLUGIN(kProbePlugin, ProbeMcm);
+// One entry offers both kinds.
+LIVE_SDK_PLUGIN(kProbePlugin, ProbeMcm, ProbeUnit);
 
 namespace {
 
@@ -148,7 +181,7 @@ void check_plugin_layer() {
       static_cast<const live_mcm_factory*>(entry.get_factory(LIVE_MCM_FACTORY_ID));
   CHECK(factory != nullptr);
   CHECK(entry.get_factory("live.mcm-factory/2") == nullptr);
-  CHECK(entry.get_factory(LIVE_DECISION_FACTORY_ID) == nullptr);
+  CHECK(entry.get_factory("live.decision-factory/1") == nullptr);
   if (factory == nullptr) return;
   CHECK(factory->count(factory) == 1);
   const live_mcm_descriptor* descriptor = factory->get_descriptor(factory, 0);
@@ -213,6 +246,126 @@ void check_plugin_layer() {
   CHECK(entry.get_factory(LIVE_MCM_FACTORY_ID) == nullptr);
 }
 
+// What the host's sinks receive from the probe unit.
+struct UnitCalls {
+  std::vector<std::string> bones, param_ids, diagnostics;
+  std::vector<uint32_t> param_types;
+  bool named = true;
+  std::string refusal;  // when set, add_task refuses with it
+
+  live_task_sink tasks{this, &UnitCalls::add_task, nullptr};
+  live_diagnostic_sink sink{this, &UnitCalls::report};
+
+  static live_status add_task(const live_task_sink* sink, const live_task_request* request,
+                              live_error* error) {
+    UnitCalls& self = *static_cast<UnitCalls*>(sink->sink_data);
+    if (!self.refusal.empty()) {
+      return live::sdk::fail(error, LIVE_ERROR_INVALID_PARAMETER, nullptr, self.refusal);
+    }
+    self.named = request->id != nullptr;
+    for (uint32_t i = 0; i < request->bone_count; ++i)
+      self.bones.emplace_back(request->bones[i]);
+    for (uint32_t i = 0; i < request->params->count; ++i) {
+      self.param_ids.emplace_back(request->params->values[i].id);
+      self.param_types.push_back(request->params->values[i].type);
+    }
+    return LIVE_OK;
+  }
+  static void report(const live_diagnostic_sink* sink, const live_diagnostic* d) {
+    std::string text = d->file != nullptr ? d->file : "";
+    text += ":" + std::to_string(d->line) + ":" + std::to_string(d->column) + ": ";
+    static_cast<UnitCalls*>(sink->sink_data)->diagnostics.push_back(text + d->message);
+  }
+};
+
+live_status send(const live_decision_unit* unit, const std::string& text, UnitCalls& calls) {
+  const std::string normalized = live::sdk::normalize_order(text);
+  const live_order order{sizeof(live_order), text.c_str(),      text.size(),
+                         normalized.c_str(), normalized.size(), 0.0};
+  return unit->handle_order(unit, &order, &calls.tasks, &calls.sink);
+}
+
+void check_decision_layer() {
+  const live_entry& entry = live_plugin_entry;
+  CHECK(entry.init("abi_check"));
+  const auto* factory =
+      static_cast<const live_decision_factory*>(entry.get_factory(LIVE_DECISION_FACTORY_ID));
+  CHECK(factory != nullptr);
+  if (factory == nullptr) return;
+  CHECK(factory->count(factory) == 1);
+  CHECK(std::strcmp(factory->get_descriptor(factory, 0)->id, "probe-unit") == 0);
+  CHECK(factory->get_descriptor(factory, 1) == nullptr);
+  live_error error{};
+  CHECK(factory->create(factory, nullptr, "probe", &error) == nullptr);
+  CHECK(std::string(error.message) ==
+        "this plugin has no decision unit 'probe' (it has: probe-unit)");
+  const live_decision_unit* unit = factory->create(factory, nullptr, "probe-unit", &error);
+  CHECK(unit != nullptr);
+  if (unit == nullptr) return;
+  CHECK(unit->order_count(unit) == 1 && std::strcmp(unit->get_order(unit, 0), "hold <bone>") == 0);
+  CHECK(unit->get_order(unit, 1) == nullptr);
+
+  // The order reaches the unit as written: the bone keeps its case.
+  UnitCalls held;
+  CHECK(send(unit, "  Hold   RightForeArm", held) == LIVE_OK);
+  CHECK(held.bones == std::vector<std::string>{"RightForeArm"});
+  CHECK(!held.named);  // an empty name goes as NULL: the host names it after its MCM
+  CHECK(held.param_ids == (std::vector<std::string>{"angle", "tags"}));
+  CHECK(held.param_types == (std::vector<uint32_t>{LIVE_PARAM_FLOAT, LIVE_PARAM_STRING_LIST}));
+  CHECK(held.diagnostics == std::vector<std::string>{":0:0: holding"});
+
+  // A refusal comes back to the unit whole enough to report.
+  UnitCalls refused;
+  refused.refusal = "bones[0]: no bone 'x'";
+  CHECK(send(unit, "hold x", refused) == LIVE_ERROR_FAILED);
+  CHECK(refused.diagnostics.back() == ":0:0: bones[0]: no bone 'x'");
+
+  // Every failure reaches the host with a reason; an exception never leaves the plugin.
+  UnitCalls boom, quiet, wrong, unknown;
+  CHECK(send(unit, "boom", boom) == LIVE_ERROR_INTERNAL);
+  CHECK(boom.diagnostics ==
+        std::vector<std::string>{":0:0: internal error: an exception (probe exploded)"});
+  CHECK(send(unit, "quiet", quiet) == LIVE_ERROR_FAILED);
+  CHECK(quiet.diagnostics ==
+        std::vector<std::string>{":0:0: the order failed and the unit gave no reason"});
+  CHECK(send(unit, "wrong again.", wrong) == LIVE_ERROR_NOT_FOUND);
+  // The place counts in the text as written: its second line, at the '!'.
+  CHECK(send(unit, " \nWrong!", wrong) == LIVE_ERROR_FAILED);
+  CHECK(wrong.diagnostics == std::vector<std::string>{":2:6: wrong on purpose"});
+  CHECK(send(unit, "dance", unknown) == LIVE_ERROR_NOT_FOUND && unknown.diagnostics.empty());
+  CHECK(unit->handle_order(unit, nullptr, &unknown.tasks, &unknown.sink) ==
+        LIVE_ERROR_INVALID_ARGUMENT);
+
+  // A unit without scripts refuses one, naming it.
+  UnitCalls script;
+  CHECK(unit->load_script(unit, "x.txt", "", 0, &script.sink) == LIVE_ERROR_FAILED);
+  CHECK(script.diagnostics ==
+        std::vector<std::string>{"x.txt:0:0: this decision unit loads no scripts"});
+  CHECK(unit->order_count(unit) == 1);
+  unit->destroy(unit);
+  entry.deinit();
+  CHECK(entry.get_factory(LIVE_DECISION_FACTORY_ID) == nullptr);
+}
+
+void check_order_text() {
+  std::vector<size_t> origins;
+  CHECK(live::sdk::normalize_order("  Walk  to the\tRed Box. !", &origins) ==
+        "walk to the red box");
+  CHECK(origins.size() == 19 && origins[0] == 2 && origins[4] == 6 && origins[18] == 21);
+  CHECK(live::sdk::quote_for_message(std::string(200, 'a'), 10) == "\"aaaaaaaaaa...\" (200 bytes)");
+  // Never half a character: "é" is two bytes.
+  CHECK(live::sdk::quote_for_message("abcdefghi\xC3\xA9z", 10) == "\"abcdefghi...\" (12 bytes)");
+  const live::sdk::TextPlace place = live::sdk::place_in_text("ab\r\n\xC3\xA9x", 6);
+  CHECK(place.line == 2 && place.column == 2);
+  const std::vector<std::string> objects = {"stand", "red box", "chair"};
+  CHECK(live::sdk::closest_name("RED BX", objects) == 1);
+  CHECK(live::sdk::closest_name("blue box", objects) == 1);
+  CHECK(live::sdk::closest_name("teapot", objects) == -1);
+  CHECK(live::sdk::unknown_object_message("chiar", objects) ==
+        "expected an object of the scene (stand, red box, chair), found \"chiar\": did you mean "
+        "\"chair\"?");
+}
+
 }  // namespace
 
 int main() {
@@ -227,6 +380,8 @@ int main() {
   check_params_layer();
   check_euler_layer();
   check_plugin_layer();
+  check_decision_layer();
+  check_order_text();
   if (failures == 0) {
     std::printf("C++%ld: the SDK headers and C++ layer compile and work through the C entry\n",
                 (__cplusplus / 100) % 100);

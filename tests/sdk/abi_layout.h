@@ -42,6 +42,7 @@
   X(live_task_sink)           \
   X(live_diagnostic)          \
   X(live_diagnostic_sink)     \
+  X(live_order)               \
   X(live_decision_descriptor) \
   X(live_decision_unit)       \
   X(live_decision_factory)    \
@@ -65,7 +66,8 @@
   X(live_host, get_clock)             \
   X(live_mcm, end_task)               \
   X(live_mcm_factory, create)         \
-  X(live_decision_unit, handle_order) \
+  X(live_decision_unit, get_order)    \
+  X(live_order, now)                  \
   X(live_decision_factory, create)    \
   X(live_param_info, max_count)       \
   X(live_pose_view, root_translation)

@@ -5,7 +5,7 @@
  * its ABI version, calls init(), then asks get_factory() for the factories it knows:
  *
  *   LIVE_MCM_FACTORY_ID      "live.mcm-factory/1"       (mcm.h)
- *   LIVE_DECISION_FACTORY_ID "live.decision-factory/1"  (decision.h)
+ *   LIVE_DECISION_FACTORY_ID "live.decision-factory/2"  (decision.h)
  *   LIVE_DEVICE_FACTORY_ID   "live.device-factory/1"    (device.h)
  *
  * A factory id carries a revision: a later, incompatible factory gets a new id ("/2") and the

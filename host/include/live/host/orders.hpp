@@ -1,5 +1,6 @@
 // The decision unit on the host side: a script-language plugin (live/decision.h) loaded with its
-// order library, orders handed to it, and the tasks it asks for added to a Session.
+// order library, orders handed to it as written and normalised, and the tasks it asks for added
+// to a Session. decision.h states the contract this file keeps.
 //
 // The order library is docs/orders.md. A unit's default scripts are the files
 // `<folder of the plugin library>/scripts/orders.<file_extension>`; more can be loaded from files.
@@ -31,7 +32,8 @@ struct OrderDiagnostic {
   uint32_t column = 0;  // from 1; 0 when unknown
   std::string message;
 
-  // "file:line:column: message" (the parts that are known).
+  // "file:line:column: message" (the parts that are known); for a place in the order itself
+  // (no file), "line 3, column 5: message".
   std::string text() const;
 };
 
@@ -44,6 +46,7 @@ struct OrderKill {
 
 // What one order gave.
 struct OrderOutcome {
+  std::string text;             // as written
   std::string order;            // normalised
   std::vector<TaskSpec> tasks;  // as added, with their unique ids and absolute times
   std::vector<TaskRef> refs;    // where they live in the session
@@ -52,15 +55,22 @@ struct OrderOutcome {
   // keeping its own list (live-studio) can replay them without watching the run.
   std::vector<OrderKill> kills;
   std::vector<OrderDiagnostic> diagnostics;
+  // The host's refusals of the tasks and kills the unit asked for, whole. A unit should fail an
+  // order whose task is refused; the validator holds it to that.
+  std::vector<std::string> refusals;
 };
 
-// The order text as scripts see it: trimmed, lower case, one space between words, no final '.'
-// or '!'.
+// The order text as patterns match it: trimmed, lower case, one space between words, no final
+// '.' or '!' (live::sdk::normalize_order, which units use too).
 std::string normalize_order(std::string_view order);
 
 // An order no script understands, split into the orders it is made of at " and " and ", then "
-// (empty when it holds neither).
+// (found in the normalised text), each part as written (empty when it holds neither).
 std::vector<std::string> split_order(std::string_view order);
+
+// The order for a message: quoted, on one line, and when long cut with its length given
+// ("walk to ..." (120034 bytes)).
+std::string order_for_message(std::string_view order);
 
 class DecisionUnit {
  public:
@@ -69,11 +79,19 @@ class DecisionUnit {
   static Result<std::unique_ptr<DecisionUnit>> create(Session& session,
                                                       const PluginRegistry& plugins,
                                                       std::string_view unit_id);
+  // The same for a unit already made by its factory (the validator's), which this object then
+  // owns and destroys; `plugin_folder` is where its default scripts are looked for.
+  static Result<std::unique_ptr<DecisionUnit>> adopt(Session& session,
+                                                     const PluginRegistry& plugins,
+                                                     const live_decision_unit* unit,
+                                                     const std::filesystem::path& plugin_folder);
   ~DecisionUnit();
   DecisionUnit(const DecisionUnit&) = delete;
   DecisionUnit& operator=(const DecisionUnit&) = delete;
 
   const live_decision_descriptor& descriptor() const { return *unit_->descriptor; }
+  // The plugin's instance, for the validator's calls that the host never makes.
+  const live_decision_unit& c_unit() const { return *unit_; }
 
   // Loads a script; syntax errors come back as one error whose message is the first diagnostic's
   // text (file:line:column: ...); every diagnostic is kept in diagnostics().
@@ -83,15 +101,21 @@ class DecisionUnit {
   // The patterns the loaded scripts understand ("walk to <object>").
   std::vector<std::string> orders() const;
 
-  // Runs one order now: the tasks it asks for are added to the session at `now` + their times.
-  // An order no pattern matches is split (split_order) and its parts run in sequence through
-  // OrderQueue; here it is refused. A script error, or a task the session refuses, fails the
-  // order: the tasks it had added by then are killed at `now`, so nothing half-done runs.
+  // Runs one order now: the unit gets it as written and normalised, and the tasks it asks for are
+  // added to the session at `now` + their times. An order no pattern matches is split
+  // (split_order) and its parts run in sequence through OrderQueue; here it is refused. A script
+  // error, or a task the session refuses, fails the order: the tasks it had added by then are
+  // killed at `now`, so nothing half-done runs. The error names the order once (shortened when
+  // long) and gives the first error diagnostic whole.
   Result<OrderOutcome> handle(std::string_view order, double now);
 
   const std::vector<OrderDiagnostic>& diagnostics() const { return diagnostics_; }
   // Whether the last handle() failed because no pattern matched the order.
   bool not_understood() const { return not_understood_; }
+  // What the unit's last handle_order() returned, and whether it explained a failure with an
+  // error diagnostic (the validator holds units to it).
+  live_status last_status() const { return last_status_; }
+  bool last_failure_explained() const { return last_failure_explained_; }
   Session& session() { return session_; }
   const Session& session() const { return session_; }
 
@@ -104,6 +128,8 @@ class DecisionUnit {
   const PluginRegistry& plugins_;
   const live_decision_unit* unit_;
   bool not_understood_ = false;
+  live_status last_status_ = LIVE_OK;
+  bool last_failure_explained_ = true;
   std::filesystem::path plugin_folder_;
   std::vector<OrderDiagnostic> diagnostics_;
 };

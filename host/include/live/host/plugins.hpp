@@ -88,6 +88,7 @@ std::string check_entry(const live_entry* entry);
 // Why a library could not be loaded, in the system loader's words.
 std::string load_failure(const std::filesystem::path& file, const std::exception& boost_error);
 std::string check_mcm_descriptor(const live_mcm_descriptor* descriptor);
+std::string check_decision_descriptor(const live_decision_descriptor* descriptor);
 
 }  // namespace live
 

@@ -13,7 +13,8 @@
 //
 // The layer turns every C call into a virtual call, checks parameter sets against the
 // declarations before your code sees them, and stops every exception at the ABI boundary.
-// See plugins/pose/ for a complete example.
+// See plugins/pose/ for a complete example. Decision units are classes too (decision.hpp), listed
+// in the same LIVE_SDK_PLUGIN, beside MCMs or alone.
 #ifndef LIVE_CPP_PLUGIN_HPP
 #define LIVE_CPP_PLUGIN_HPP
 
@@ -22,43 +23,14 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "../live.h"
+#include "decision.hpp"
+#include "host.hpp"
 #include "params.hpp"
 
 namespace live::sdk {
-
-// The host's services, with the C struct's plumbing hidden.
-class Host {
- public:
-  explicit Host(const live_host* host) : host_(host) {}
-
-  const live_host* c_host() const { return host_; }
-
-  void log(live_log_level level, const std::string& message) const {
-    if (host_ != nullptr && host_->log != nullptr) host_->log(host_, level, message.c_str());
-  }
-
-  // The blended pose of the previous frame, or false when the host has none for this character.
-  bool previous_pose(uint32_t character, live_pose_snapshot& out) const {
-    return host_ != nullptr && host_->get_previous_pose != nullptr &&
-           host_->get_previous_pose(host_, character, &out) == LIVE_OK;
-  }
-
-  bool find_object(const char* name, live_scene_object& out) const {
-    return host_ != nullptr && host_->find_object != nullptr &&
-           host_->find_object(host_, name, &out) == LIVE_OK;
-  }
-
-  live_clock clock() const {
-    live_clock clock{};
-    if (host_ != nullptr && host_->get_clock != nullptr) host_->get_clock(host_, &clock);
-    return clock;
-  }
-
- private:
-  const live_host* host_;
-};
 
 // A checked parameter set: every declared parameter is there, of its declared type and within
 // its bounds, so the accessors need no error handling. Valid during the call that gives it.
@@ -299,9 +271,48 @@ struct McmFactory {
   static constexpr live_mcm_factory factory{&count, &get_descriptor, &create};
 };
 
+// The classes of one kind among those LIVE_SDK_PLUGIN lists: Only<Base, TypeList<>, Ts...>::type
+// is the TypeList of the Ts derived from Base, in their order.
+template <class... Ts>
+struct TypeList {};
+template <class Base, class Kept, class... Ts>
+struct Only {
+  using type = Kept;
+};
+template <class Base, class... Kept, class T, class... Rest>
+struct Only<Base, TypeList<Kept...>, T, Rest...>
+    : Only<Base,
+           std::conditional_t<std::is_base_of_v<Base, T>, TypeList<Kept..., T>, TypeList<Kept...>>,
+           Rest...> {};
+
+// A factory over a list of classes, or NULL for an empty list: a plugin offers only the
+// factories it has classes for.
+template <class List>
+struct McmFactoryOf {
+  static const void* get() { return nullptr; }
+};
+template <class M, class... Ms>
+struct McmFactoryOf<TypeList<M, Ms...>> {
+  static const void* get() { return &McmFactory<M, Ms...>::factory; }
+};
+template <class List>
+struct DecisionFactoryOf {
+  static const void* get() { return nullptr; }
+};
+template <class U, class... Us>
+struct DecisionFactoryOf<TypeList<U, Us...>> {
+  static const void* get() { return &DecisionFactory<U, Us...>::factory; }
+};
+
 // Library state: the factories are offered only between init() and deinit().
-template <class... McmTs>
+template <class... Ts>
 struct Entry {
+  static_assert(((std::is_base_of_v<Mcm, Ts> || std::is_base_of_v<DecisionUnit, Ts>)&&...),
+                "LIVE_SDK_PLUGIN lists MCM classes (derived from live::sdk::Mcm) and decision "
+                "unit classes (derived from live::sdk::DecisionUnit)");
+  using Mcms = typename Only<Mcm, TypeList<>, Ts...>::type;
+  using Units = typename Only<DecisionUnit, TypeList<>, Ts...>::type;
+
   static bool& initialised() {
     static bool value = false;
     return value;
@@ -313,7 +324,10 @@ struct Entry {
   static void deinit() { initialised() = false; }
   static const void* get_factory(const char* factory_id) {
     if (!initialised() || factory_id == nullptr) return nullptr;
-    if (std::strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0) return &McmFactory<McmTs...>::factory;
+    if (std::strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0) return McmFactoryOf<Mcms>::get();
+    if (std::strcmp(factory_id, LIVE_DECISION_FACTORY_ID) == 0) {
+      return DecisionFactoryOf<Units>::get();
+    }
     return nullptr;
   }
 };
@@ -338,7 +352,9 @@ constexpr live_mcm_descriptor mcm_descriptor(const char* id, const char* name, c
 
 }  // namespace live::sdk
 
-// Defines the plugin's entry symbol, offering the listed MCM classes. Use once per library.
+// Defines the plugin's entry symbol, offering the listed classes: MCMs (live::sdk::Mcm) through
+// the MCM factory, decision units (live::sdk::DecisionUnit, decision.hpp) through the decision
+// factory, in any mix. Use once per library.
 #define LIVE_SDK_PLUGIN(PLUGIN_DESCRIPTOR, ...)                          \
   LIVE_DEFINE_ENTRY = {LIVE_ABI_VERSION_INIT, &(PLUGIN_DESCRIPTOR),      \
                        &::live::sdk::detail::Entry<__VA_ARGS__>::init,   \
