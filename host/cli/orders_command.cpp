@@ -59,8 +59,17 @@ int orders_command(const std::vector<std::string>& args) {
   const live_decision_descriptor& descriptor = unit.value()->descriptor();
   std::cout << "Orders of the " << descriptor.id << " decision unit ("
             << (descriptor.name != nullptr ? descriptor.name : descriptor.id) << "):\n";
-  for (const std::string& order : unit.value()->orders())
+  const std::vector<std::string> orders = unit.value()->orders();
+  for (const std::string& order : orders)
     std::cout << "  " << order << "\n";
+  // A unit whose list has holes would show fewer orders than it says, silently.
+  const live_decision_unit& c_unit = unit.value()->c_unit();
+  const uint32_t said = c_unit.order_count != nullptr ? c_unit.order_count(&c_unit) : 0;
+  if (said != orders.size()) {
+    std::cerr << "warning: the " << descriptor.id << " unit says it knows " << said
+              << " orders but get_order() gives " << orders.size()
+              << "; `live plugin validate` names the fault\n";
+  }
   std::cout << "An order made of several (\"go to the chair and sit down\") runs them in turn.\n";
   return kExitOk;
 }

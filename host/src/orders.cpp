@@ -429,7 +429,8 @@ Status DecisionUnit::load_script_file(const std::filesystem::path& file) {
 std::vector<std::string> DecisionUnit::orders() const {
   std::vector<std::string> out;
   if (unit_->order_count == nullptr || unit_->get_order == nullptr) return out;
-  const uint32_t count = unit_->order_count(unit_);
+  // A count that says more than any unit knows is a bug, not a reason to loop for hours.
+  const uint32_t count = std::min<uint32_t>(unit_->order_count(unit_), 100000);
   for (uint32_t i = 0; i < count; ++i) {
     const char* pattern = unit_->get_order(unit_, i);
     if (pattern != nullptr) out.emplace_back(pattern);

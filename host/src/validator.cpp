@@ -63,6 +63,9 @@ class Protocol {
 
 using validator::Failure;
 
+// The decision factory's first revision, which the host refuses (plugins.cpp says why).
+constexpr const char* kRetiredDecisionFactoryId = "live.decision-factory/1";
+
 std::string error_text(const live_error& error) {
   return error.message[0] != '\0' ? std::string(error.message) : std::string("(no message)");
 }
@@ -87,13 +90,18 @@ class PluginChecker {
     mcm_factory_ = static_cast<const live_mcm_factory*>(entry_->get_factory(LIVE_MCM_FACTORY_ID));
     decision_factory_ =
         static_cast<const live_decision_factory*>(entry_->get_factory(LIVE_DECISION_FACTORY_ID));
-    check("offers-a-factory", [&] {
-      return mcm_factory_ != nullptr || decision_factory_ != nullptr ||
-                     entry_->get_factory(LIVE_DEVICE_FACTORY_ID) != nullptr
-                 ? Failure()
-                 : Failure(
-                       "get_factory() returns NULL for live.mcm-factory/1, "
-                       "live.decision-factory/1 and live.device-factory/1");
+    check("offers-a-factory", [&]() -> Failure {
+      if (mcm_factory_ != nullptr || decision_factory_ != nullptr ||
+          entry_->get_factory(LIVE_DEVICE_FACTORY_ID) != nullptr) {
+        return Failure();
+      }
+      std::string why = std::string("get_factory() returns NULL for ") + LIVE_MCM_FACTORY_ID +
+                        ", " + LIVE_DECISION_FACTORY_ID + " and " + LIVE_DEVICE_FACTORY_ID;
+      if (entry_->get_factory(kRetiredDecisionFactoryId) != nullptr) {
+        why += std::string("; it offers ") + kRetiredDecisionFactoryId +
+               ", which this host no longer takes: rebuild it against this SDK";
+      }
+      return why;
     });
     if (mcm_factory_ != nullptr && check("mcm-descriptors", [&] { return mcm_descriptors(); })) {
       check("create-unknown-mcm", [&] { return create_unknown_mcm(); });

@@ -203,8 +203,9 @@ class UnitChecker {
   // be one the host takes.
   Failure known(const std::string& pattern) {
     const std::string order = filled(pattern, objects_);
-    const std::string what = "the order " + sdk::quote_for_message(order) + " (its pattern " +
-                             sdk::quote_for_message(pattern) + ")";
+    const std::string what =
+        "the order " + sdk::quote_for_message(order) +
+        (order == pattern ? "" : " (its pattern " + sdk::quote_for_message(pattern) + ")");
     const Answer answer = send(order);
     if (Failure failure = common(answer, what)) return failure;
     if (!answer.ok) {
@@ -253,8 +254,8 @@ class UnitChecker {
   // decision.h: a refusal explained, and no change to the orders.
   Failure load(const std::string& name, std::string_view source, bool may_load,
                const std::string& what) {
-    std::vector<std::string> before, after;
-    if (Failure failure = listed_orders(unit_.c_unit(), before)) return failure;
+    // Compared as the host lists them (the list itself is checked on its own).
+    const std::vector<std::string> before = unit_.orders();
     const size_t diagnostics_before = unit_.diagnostics().size();
     const auto begin = std::chrono::steady_clock::now();
     const Status loaded = unit_.load_script(name, source);
@@ -274,7 +275,7 @@ class UnitChecker {
       return "load_script refused " + what +
              " without an error diagnostic, so the host can give no reason";
     }
-    if (Failure failure = listed_orders(unit_.c_unit(), after)) return failure;
+    const std::vector<std::string> after = unit_.orders();
     if (after != before) {
       return "the orders changed after load_script of " + what + " (" +
              std::to_string(before.size()) + " before, " + std::to_string(after.size()) +

@@ -39,6 +39,24 @@ foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
   target_link_libraries(live_test_plugin_${_c_plugin} PRIVATE m)
 endforeach()
 
+# unit_c.c, a sound decision unit in plain C, and the same file built once per rule of
+# decision.h broken on purpose (the validator must name each).
+live_add_test_plugin(good_unit_c SOURCES ${_libs}/unit_c.c)
+foreach(_rule CREATE_NULL_SILENTLY ORDER_COUNT_LIES ABORT_IN_ORDER HANG_IN_ORDER FAILS_SILENTLY
+              IGNORES_REFUSALS ACCEPTS_ANY_SCRIPT ECHOES_ORDERS RETIRED_FACTORY)
+  string(TOLOWER "unit_${_rule}" _unit)
+  string(REPLACE "_" "-" _unit_id ${_unit})
+  live_add_test_plugin(${_unit} SOURCES ${_libs}/unit_c.c
+    DEFINITIONS UNIT_${_rule} UNIT_NAME="${_unit}" UNIT_PLUGIN_ID="org.live.test.${_unit_id}")
+  list(APPEND _c_units ${_unit})
+endforeach()
+foreach(_c_unit good_unit_c ${_c_units})
+  target_compile_options(live_test_plugin_${_c_unit} PRIVATE -Wpedantic -Wstrict-prototypes)
+  set_target_properties(live_test_plugin_${_c_unit} PROPERTIES C_STANDARD 11 C_EXTENSIONS OFF)
+endforeach()
+# An MCM and a decision unit offered by one LIVE_SDK_PLUGIN.
+live_add_test_plugin(mcm_and_unit SOURCES ${_libs}/mcm_and_unit.cpp)
+
 # Not through live_add_plugin(): the point is a library that misses the rule. It defines
 # live_plugin_entry with hidden visibility, so the symbol is in the file but not exported.
 add_library(live_test_plugin_no_entry MODULE ${_libs}/good_c.c)

@@ -106,6 +106,24 @@ TEST(PluginLoader, GoesOnAndLoadsTheSoundPluginsOfTheSameFolder) {
   }
 }
 
+// Decision units load like MCMs: the C unit alone, and one LIVE_SDK_PLUGIN offering both kinds.
+TEST(PluginLoader, LoadsDecisionUnitsAlsoBesideAnMcmInOnePlugin) {
+  PluginRegistry registry;
+  registry.load_path(live::test::test_plugin_dir(), true);
+  const LoadedPlugin* c_unit = loaded_from(registry, as_loaded(test_plugin("good_unit_c")));
+  ASSERT_NE(c_unit, nullptr);
+  EXPECT_EQ(c_unit->mcm_factory, nullptr);
+  ASSERT_EQ(c_unit->decision_units.size(), 1u);
+  EXPECT_STREQ(c_unit->decision_units[0]->id, "good_unit_c");
+  const LoadedPlugin* both = loaded_from(registry, as_loaded(test_plugin("mcm_and_unit")));
+  ASSERT_NE(both, nullptr);
+  ASSERT_EQ(both->mcms.size(), 1u);
+  EXPECT_STREQ(both->mcms[0]->id, "still");
+  ASSERT_EQ(both->decision_units.size(), 1u);
+  EXPECT_STREQ(both->decision_units[0]->id, "still_unit");
+  EXPECT_STREQ(both->decision_units[0]->file_extension, "");
+}
+
 TEST(PluginLoader, AccountsForEveryLibraryOfTheFolderExactlyOnce) {
   PluginRegistry registry;
   registry.load_path(live::test::test_plugin_dir(), true);

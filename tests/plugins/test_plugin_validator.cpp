@@ -115,6 +115,40 @@ TEST(PluginValidator, RunsTheMcmsWithRequiredParametersOnValuesFromTheScene) {
   }
 }
 
+// A decision unit is run, not only described: created, given scripts and orders as the host
+// gives them, its tasks checked against the MCMs the host loads.
+TEST(PluginValidator, RunsEveryDecisionUnitThroughEachCall) {
+  for (const char* unit : {"livescript", "lua"}) {
+    const ProcessResult result =
+        validate(live::test::plugin_dir() / (std::string(unit) + ".so"), {"--verbose"});
+    EXPECT_EQ(result.exit_code, 0) << result.describe();
+    const std::string id = unit;
+    for (const std::string& check :
+         {id + ": create",
+          id + ": load_script (scripts/orders." + (id == "lua" ? "lua" : "live") + ")",
+          id + ": order_count/get_order", id + ": load_script (empty)", id + ": load_script (bad)",
+          id + ": handle_order (known: \"walk to red box\")",
+          id + ": handle_order (known: \"sit down\")", id + ": handle_order (unknown)",
+          id + ": handle_order (empty)", id + ": handle_order (100 KB)",
+          id + ": handle_order (100 KB object name)",
+          id + ": handle_order (known, after the failures)", id + ": destroy"}) {
+      EXPECT_TRUE(has_line(result.stdout_text, "  PASS " + check)) << check << "\n"
+                                                                   << result.describe();
+    }
+  }
+}
+
+TEST(PluginValidator, PassesADecisionUnitInPlainCAndAPluginOfferingBothKinds) {
+  expect_passes(test_plugin("good_unit_c"));
+  // The unit's task needs the plugin's own MCM: the validator runs it as the host would.
+  expect_passes(test_plugin("mcm_and_unit"));
+  const ProcessResult result = validate(test_plugin("mcm_and_unit"), {"--verbose"});
+  EXPECT_TRUE(
+      has_line(result.stdout_text, "  PASS still_unit: handle_order (known: \"hold Head still\")"))
+      << result.describe();
+  EXPECT_TRUE(has_line(result.stdout_text, "  PASS still: defaults")) << result.describe();
+}
+
 TEST(PluginValidator, PassesEachOfTwoPluginsThatOnlyClashWithEachOther) {
   // A duplicate id is a conflict between libraries, not a fault of either: each passes alone.
   expect_passes(test_plugin("duplicate_plugin_id"));
@@ -193,7 +227,38 @@ INSTANTIATE_TEST_SUITE_P(
                       "evaluate() cannot be exercised; declare one"}}},
         FailingCase{"bad_param_choice_without_choices",
                     {{"  FAIL mcm-descriptors: MCM 'bad_param_choice_without_choices': parameter "
-                      "'style': is a choice without choices"}}}),
+                      "'style': is a choice without choices"}}},
+        // Decision units broken in each way decision.h forbids.
+        FailingCase{"unit_create_null_silently",
+                    {{"  FAIL unit_create_null_silently: create: create(\"unit_create_null_"
+                      "silently\") returned NULL without a reason (live_error.message is "
+                      "empty)"}}},
+        FailingCase{"unit_order_count_lies",
+                    {{"  FAIL unit_order_count_lies: order_count/get_order: order_count() is 5 "
+                      "but get_order(0) is NULL: `live orders` would list 0 of them"}}},
+        FailingCase{"unit_fails_silently",
+                    {{"  FAIL unit_fails_silently: handle_order (unknown): handle_order returned "
+                      "LIVE_ERROR_FAILED for an order no unit knows without an error "
+                      "diagnostic, so the host can give no reason"},
+                     {"  FAIL unit_fails_silently: handle_order (empty): ", true}}},
+        FailingCase{"unit_ignores_refusals",
+                    {{"  FAIL unit_ignores_refusals: handle_order (known: \"nod\"): the host "
+                      "refused a task of the order \"nod\" (task 'nod'.mcm: expected one of "
+                      "the loaded MCMs (",
+                      true}}},
+        FailingCase{"unit_accepts_any_script",
+                    {{"  FAIL unit_accepts_any_script: load_script (bad): load_script accepted a "
+                      "script of control bytes, open brackets and invalid UTF-8; refuse a "
+                      "script that is not of the unit's language, with an error diagnostic"}}},
+        FailingCase{"unit_echoes_orders",
+                    {{"  FAIL unit_echoes_orders: handle_order (100 KB): a diagnostic of 102410 "
+                      "bytes for an order of 102410 bytes echoes the order; quote a part of it "
+                      "(live::sdk::quote_for_message)"}}},
+        FailingCase{"unit_retired_factory",
+                    {{"  FAIL offers-a-factory: get_factory() returns NULL for "
+                      "live.mcm-factory/1, live.decision-factory/2 and live.device-factory/1; "
+                      "it offers live.decision-factory/1, which this host no longer takes: "
+                      "rebuild it against this SDK"}}}),
     [](const testing::TestParamInfo<FailingCase>& info) { return info.param.name; });
 
 TEST(PluginValidator, ReportsACrashWithItsSignalAndCheckAndSurvivesIt) {
@@ -221,6 +286,23 @@ TEST(PluginValidator, SurvivesACrashWhicheverHandlerTheChildInherits) {
   const std::string during = " during the check 'crash_in_evaluate: defaults'";
   ASSERT_GE(aborted[0].size(), during.size());
   EXPECT_EQ(aborted[0].substr(aborted[0].size() - during.size()), during) << aborted[0];
+}
+
+// The issue's case: a unit that aborts in handle_order passed every check and then killed
+// `live run` without a word. The validator now calls it, in its child, and names the call.
+TEST(PluginValidator, NamesTheCallAUnitAbortedOrHungIn) {
+  const ProcessResult aborted = validate(test_plugin("unit_abort_in_order"));
+  EXPECT_EQ(aborted.exit_code, 1) << aborted.describe();
+  EXPECT_TRUE(has_line(aborted.stdout_text,
+                       "  ABORTED: the plugin crashed with SIGABRT during the check "
+                       "'unit_abort_in_order: handle_order (known: \"nod\")'"))
+      << aborted.describe();
+  const ProcessResult hung = validate(test_plugin("unit_hang_in_order"), {"--timeout", "3"});
+  EXPECT_EQ(hung.exit_code, 1) << hung.describe();
+  EXPECT_TRUE(has_line(hung.stdout_text,
+                       "  ABORTED: the plugin did not finish within 3 s during the check "
+                       "'unit_hang_in_order: handle_order (unknown)'"))
+      << hung.describe();
 }
 
 TEST(PluginValidator, StopsAHangingPluginAtItsTimeout) {
@@ -260,9 +342,13 @@ TEST_P(PluginValidatorAborted, ListsTheUnfinishedCheckAsFailed) {
 
 INSTANTIATE_TEST_SUITE_P(
     TestPlugins, PluginValidatorAborted,
-    testing::Values(FailingCase{"crash_in_evaluate",
-                                {{"  FAIL crash_in_evaluate: defaults: ", true}}},
-                    FailingCase{"hang_in_start", {{"  FAIL hang_in_start: defaults: ", true}}}),
+    testing::Values(
+        FailingCase{"crash_in_evaluate", {{"  FAIL crash_in_evaluate: defaults: ", true}}},
+        FailingCase{"hang_in_start", {{"  FAIL hang_in_start: defaults: ", true}}},
+        FailingCase{"unit_abort_in_order",
+                    {{"  FAIL unit_abort_in_order: handle_order (known: \"nod\"): ", true}}},
+        FailingCase{"unit_hang_in_order",
+                    {{"  FAIL unit_hang_in_order: handle_order (unknown): ", true}}}),
     [](const testing::TestParamInfo<FailingCase>& info) { return info.param.name; });
 
 TEST(PluginValidator, SaysClearlyThatAFileIsMissing) {

@@ -45,6 +45,10 @@ inline const std::vector<BrokenPlugin>& broken_plugins() {
        "(expected a value in [0, 10] m/s, found 20)"},
       {"bad_param_choice_without_choices",
        "MCM 'bad_param_choice_without_choices': parameter 'style': is a choice without choices"},
+      {"unit_retired_factory",
+       "it offers decision units through live.decision-factory/1, which this host no longer "
+       "takes (live.decision-factory/2 hands orders as written and normalised): rebuild it "
+       "against this SDK"},
   };
   return kBroken;
 }
