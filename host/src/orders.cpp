@@ -107,10 +107,6 @@ std::string order_for_message(std::string_view order) {
 std::vector<std::string> split_order(std::string_view order) {
   std::vector<size_t> origins;  // the written byte of each normalised one
   const std::string text = sdk::normalize_order(order, &origins);
-  // The part [begin, end) of the normalised text, as written.
-  auto written = [&](size_t begin, size_t end) {
-    return std::string(order.substr(origins[begin], origins[end - 1] + 1 - origins[begin]));
-  };
   std::vector<std::string> parts;
   size_t begin = 0;
   while (begin <= text.size()) {
@@ -122,7 +118,7 @@ std::vector<std::string> split_order(std::string_view order) {
     const size_t end = best == std::string::npos ? text.size() : best;
     // An empty part is no order: nothing to split into.
     if (end == begin) return {};
-    parts.push_back(written(begin, end));
+    parts.emplace_back(sdk::written_part(order, origins, begin, end));
     if (best == std::string::npos) break;
     begin = best + length;
   }

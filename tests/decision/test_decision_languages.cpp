@@ -247,6 +247,21 @@ TEST_F(DecisionLanguagesTest, AnUnknownObjectIsRefusedNamingIt) {
   }
 }
 
+// Swapping the units changes no word: the message is the SDK's, with the scene's objects and
+// the closest name, and no place in either order library.
+TEST_F(DecisionLanguagesTest, AMisspeltObjectGetsTheSameAnswerInBothLanguages) {
+  std::vector<std::string> messages;
+  for (const char* unit : kUnits) {
+    auto outcome = run(unit, "Grasp the Red Bx");
+    ASSERT_FALSE(outcome) << unit;
+    messages.push_back(outcome.error().message);
+  }
+  EXPECT_EQ(messages[0],
+            "order \"Grasp the Red Bx\": expected an object of the scene (stand, red box, "
+            "chair), found \"red bx\": did you mean \"red box\"?");
+  EXPECT_EQ(messages[1], messages[0]);
+}
+
 TEST_F(DecisionLanguagesTest, AnOrderNoScriptKnowsListsTheOnesThereAre) {
   for (const char* unit : kUnits) {
     auto outcome = run(unit, "dance the tango");

@@ -10,6 +10,17 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// Help text with its line wrapping undone: every run of white space one space.
+std::string unwrapped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool space = c == ' ' || c == '\n';
+    if (space && !out.empty() && out.back() == ' ') continue;
+    out += space ? ' ' : c;
+  }
+  return out;
+}
+
 // The default scene's objects (host/src/scene.cpp) and the contract's REACH (docs/orders.md).
 const glm::dvec3 kRedBox(0.3, 1.0, 1.6);
 const glm::dvec3 kChair(-1.2, 0.225, 1.5);
@@ -100,6 +111,66 @@ TEST_F(CliTest, AnUnknownDecisionUnitIsNamedWithTheOnesThereAre) {
   EXPECT_TRUE(contains(result.stderr_text, "no decision unit 'cobol'")) << result.stderr_text;
   EXPECT_TRUE(contains(result.stderr_text, "livescript")) << result.stderr_text;
   EXPECT_TRUE(contains(result.stderr_text, "lua")) << result.stderr_text;
+}
+
+// A 120 KB order is named in a line a person can read: cut, with its length.
+TEST_F(CliTest, ALongOrderIsShortenedInItsMessageWithItsLength) {
+  std::string order = "walk to the ";
+  while (order.size() < 120000)
+    order += "very ";
+  order += "red box";
+  const ProcessResult result = live({"run", "--order", order, "-o", "out"});
+  EXPECT_EQ(result.exit_code, 1) << result.stderr_text.substr(0, 600);
+  const std::string first_line = result.stderr_text.substr(0, result.stderr_text.find('\n'));
+  EXPECT_EQ(first_line.rfind("error: order \"walk to the very very ", 0), 0u) << first_line;
+  EXPECT_TRUE(contains(first_line, "...\" (" + std::to_string(order.size()) + " bytes): "))
+      << first_line;
+  EXPECT_LT(first_line.size(), 400u) << first_line;
+}
+
+// The issue's message named the order twice when the host refused a task, and cut a reason
+// longer than the ABI's 512-byte error: the order once, the reason whole.
+TEST_F(CliTest, ARefusedTaskNamesTheOrderOnceAndGivesTheWholeReason) {
+  const std::string bone(600, 'x');
+  write_file(work() / "refused.lua",
+             "live.order('reach far', function(o)\n"
+             "  live.task{name = 'r', mcm = 'playback', bones = {'right_arm', string.rep('x', "
+             "600)}, params = {clip = 'wave'}}\nend)\n"
+             "live.order('pose it', function(o)\n"
+             "  live.task{mcm = 'pose', bones = 'Head', params = {order = 'zyx'}}\nend)\n");
+  const ProcessResult far = live(
+      {"run", "--decision", "lua", "--script", "refused.lua", "--order", "reach far", "-o", "out"});
+  EXPECT_EQ(far.exit_code, 1) << far.describe();
+  EXPECT_EQ(far.stderr_text,
+            "error: order \"reach far\": refused.lua:2: live.task: task 'r': bones[1]: expected "
+            "a bone or group of 'humanoid', found \"" +
+                bone + "\"\n");
+  const ProcessResult pose = live(
+      {"run", "--decision", "lua", "--script", "refused.lua", "--order", "Pose it", "-o", "out"});
+  EXPECT_EQ(pose.exit_code, 1) << pose.describe();
+  EXPECT_EQ(pose.stderr_text,
+            "error: order \"Pose it\": refused.lua:5: live.task: task 'pose'.params.order: "
+            "expected one of XYZ, XZY, YXZ, YZX, ZXY, ZYX, found \"zyx\"\n");
+}
+
+// --decision takes any unit a loaded plugin offers, and the help says which those are.
+TEST_F(CliTest, TheDecisionHelpNamesTheLoadedUnits) {
+  for (const char* command : {"run", "orders"}) {
+    const ProcessResult plain = live_ok({command, "--help"});
+    EXPECT_TRUE(contains(unwrapped(plain.stdout_text),
+                         "any unit of the loaded plugins (here livescript or lua)"))
+        << plain.stdout_text;
+    const ProcessResult more =
+        live_ok({command, "--help", "--plugin-path",
+                 (live::test::test_plugin_dir() / "good_unit_c.so").string()});
+    EXPECT_TRUE(contains(unwrapped(more.stdout_text), "(here good_unit_c, livescript or lua)"))
+        << more.stdout_text;
+  }
+  // And a unit of such a plugin runs its orders.
+  const ProcessResult nod = live_ok({"run", "-q", "--plugin-path",
+                                     (live::test::test_plugin_dir() / "good_unit_c.so").string(),
+                                     "--decision", "good_unit_c", "--order", "Nod", "-o", "out"});
+  EXPECT_TRUE(contains(read_file(work() / "out" / "summary.txt"), "\"Nod\": nod"));
 }
 
 TEST_F(CliTest, AScriptWithASyntaxErrorNamesItsFileAndLine) {

@@ -214,6 +214,37 @@ TEST(OrderKills, AKillOfAnUnknownTaskFailsTheOrderNamingIt) {
   EXPECT_NE(outcome.error().message.find("nobody"), std::string::npos) << outcome.error().message;
 }
 
+// The unit reads the order as written: the bone "Head" arrives as "Head" (normalised, "head"
+// would be no bone of the humanoid), and the outcome keeps both forms.
+TEST(OrderText, AUnitGetsTheOrderAsWrittenBesideItsNormalisedForm) {
+  PluginRegistry plugins;
+  ASSERT_TRUE(plugins.load_file(test::test_plugin_dir() / "mcm_and_unit.so"));
+  Session session(default_scene(), plugins, SessionSettings{});
+  auto created = DecisionUnit::create(session, plugins, "still_unit");
+  ASSERT_TRUE(created) << created.error().message;
+  auto outcome = created.value()->handle("  Hold Head  still.", 0.0);
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome.value().text, "  Hold Head  still.");
+  EXPECT_EQ(outcome.value().order, "hold head still");
+  ASSERT_EQ(outcome.value().tasks.size(), 1u);
+  EXPECT_EQ(outcome.value().tasks[0].id, "still");  // named after its MCM
+  EXPECT_EQ(outcome.value().tasks[0].bones, std::vector<std::string>{"Head"});
+}
+
+// A place in the order itself (no script) is shown as its line and column.
+TEST(OrderText, ADiagnosticAboutTheOrderShowsItsLineAndColumn) {
+  OrderDiagnostic d;
+  d.line = 3;
+  d.column = 7;
+  d.message = "malformed JSON";
+  EXPECT_EQ(d.text(), "line 3, column 7: malformed JSON");
+  d.file = "orders.live";
+  EXPECT_EQ(d.text(), "orders.live:3:7: malformed JSON");
+  d = OrderDiagnostic{};
+  d.message = "no place";
+  EXPECT_EQ(d.text(), "no place");
+}
+
 TEST(HumanoidClips, AreValidAndTheCyclesClose) {
   const std::vector<Clip> clips = make_humanoid_clips();
   ASSERT_EQ(clips.size(), 5u);

@@ -137,6 +137,19 @@ end)
   }
 }
 
+// The pattern matches the normalised form; the script can read what was written too.
+TEST_F(LuaValuesTest, TheOrderIsReadAsWrittenBesideItsNormalisedForm) {
+  ASSERT_EQ(load("live.order('say <object>', function(o)\n"
+                 "  live.info(o.text .. '|' .. o.order .. '|' .. o.object.name)\nend)\n"),
+            LIVE_OK);
+  const std::string written = "Say  the RED Box!";
+  ASSERT_EQ(unit_->handle_order(written, "say the red box", 0.0, capture_->task_sink(),
+                                capture_->diagnostic_sink()),
+            LIVE_OK);
+  ASSERT_EQ(capture_->diagnostics.size(), 1u);
+  EXPECT_EQ(capture_->diagnostics[0].message, "Say  the RED Box!|say the red box|red box");
+}
+
 TEST_F(LuaValuesTest, TheCharacterAndClipsAreTheHostsNumbers) {
   ASSERT_EQ(load(R"(
 live.order("show", function()

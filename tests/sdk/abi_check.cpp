@@ -123,7 +123,7 @@ class ProbeUnit final : public live::sdk::DecisionUnit {
     if (order.normalized.rfind("hold ", 0) != 0) return live::sdk::Outcome::not_understood();
     live::sdk::TaskRequest request;
     request.mcm = "probe";
-    request.bones = {std::string(order.text.substr(order.text.rfind(' ') + 1))};
+    request.bones = {std::string(order.written(5, order.normalized.size()))};
     request.params = {live::sdk::number_param("angle", 0.5), live::sdk::texts_param("tags", {"a"})};
     diagnostics.info("holding");
     if (auto refused = tasks.add(request)) return live::sdk::Outcome::failed(refused->message);

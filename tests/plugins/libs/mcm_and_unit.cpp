@@ -40,11 +40,9 @@ class StillUnit final : public live::sdk::DecisionUnit {
       return live::sdk::Outcome::not_understood();
     }
     // The bone's name is read from the order as written ("Head", not "head").
-    const size_t begin = order.text.find_first_not_of(" \t") + prefix.size();
-    const size_t end = order.text.rfind(" still");
     live::sdk::TaskRequest request;
     request.mcm = "still";
-    request.bones = {std::string(order.text.substr(begin, end - begin))};
+    request.bones = {std::string(order.written(prefix.size(), text.size() - suffix.size()))};
     request.end = 1;
     if (auto refused = tasks.add(request)) return live::sdk::Outcome::failed(refused->message);
     return live::sdk::Outcome::done();

@@ -248,6 +248,13 @@ struct Order {
   std::string_view normalized;  // for pattern matching: normalize_order(text)
   double now = 0;               // host seconds
 
+  // The text as written behind normalized.substr(begin, end - begin).
+  std::string_view written(size_t begin, size_t end) const {
+    std::vector<size_t> origins;
+    normalize_order(text, &origins);
+    return written_part(text, origins, begin, end);
+  }
+
   // The place of byte `offset` of the text as written, for a diagnostic about the order itself.
   Place place_of(size_t offset) const {
     const TextPlace place = place_in_text(text, offset);

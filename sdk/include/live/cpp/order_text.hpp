@@ -56,6 +56,16 @@ inline std::string normalize_order(std::string_view text, std::vector<size_t>* o
   return out;
 }
 
+// The written text behind the part [begin, end) of its normalised form, from the origins
+// normalize_order() gave: match a pattern on the normalised form, then read what a placeholder
+// took as the user wrote it ("Head", not "head"). Empty for an empty part.
+inline std::string_view written_part(std::string_view text, const std::vector<size_t>& origins,
+                                     size_t begin, size_t end) {
+  end = std::min(end, origins.size());
+  if (begin >= end) return {};
+  return text.substr(origins[begin], origins[end - 1] + 1 - origins[begin]);
+}
+
 // A text for a message: quoted, its white space shown as single spaces, and when longer than
 // `max_bytes`, cut at a character boundary with its length given:
 // "walk to the red box" or "[{"mcm": "pose", ..." (120034 bytes).
