@@ -1,6 +1,6 @@
-# sdk.install: what a researcher does with a released LIVE, end to end. Installs the build tree to
-# a fresh prefix, builds examples/minimal-mcm against that prefix only, and runs the installed
-# `live` on the result. Run by ctest as
+# sdk.install: what a researcher and an integrator do with a released LIVE, end to end. Installs
+# the build tree to a fresh prefix, builds examples/minimal-mcm and examples/json-unit against
+# that prefix only, and runs the installed `live` on the results. Run by ctest as
 #   cmake -DLIVE_BUILD_DIR=... -DLIVE_SOURCE_DIR=... -DLIVE_WORK_DIR=... -DLIVE_GENERATOR=...
 #         -DLIVE_MAKE_PROGRAM=... -DLIVE_BUILD_TYPE=... -DLIVE_CXX_COMPILER=... -DLIVE_NM=...
 #         -P install_test.cmake
@@ -209,8 +209,46 @@ foreach(bone IN LISTS _swaying)
   endif()
 endforeach()
 
+# 6. The decision unit example, built the same way: it passes the validator (which runs its
+# orders), and `live run --decision json` takes an order written with capitals, line breaks and
+# a choice ("ZYX") that only the text as written keeps.
+set(_unit_source ${LIVE_SOURCE_DIR}/examples/json-unit)
+set(_unit ${_root}/json-unit)
+run(configure_unit ${CMAKE_COMMAND} -S ${_unit_source} -B ${_unit} ${_generator_args}
+    -DCMAKE_CXX_COMPILER=${LIVE_CXX_COMPILER} -DCMAKE_PREFIX_PATH=${_prefix})
+run(build_unit ${CMAKE_COMMAND} --build ${_unit} ${_config_args})
+set(_unit_plugin ${_unit}/json.so)
+if(NOT EXISTS ${_unit_plugin})
+  fail("the example build made no ${_unit_plugin}")
+endif()
+run(validate_unit ${_prefix}/bin/live plugin validate ${_unit_plugin} --verbose)
+expect_contains("${validate_unit_OUT}" "  PASS json: handle_order (known: " "live plugin validate")
+expect_contains("${validate_unit_OUT}" "PASSED" "live plugin validate")
+run(plugins_unit ${_prefix}/bin/live plugins --plugin-path ${_unit})
+expect_contains("${plugins_unit_OUT}" "decision unit json:" "live plugins")
+set(_order "[{\"id\": \"Look\", \"mcm\": \"pose\", \"bones\": [\"Head\"],\n  \"end\": 3, \"fade_in\": 0,\n  \"params\": {\"euler_deg\": [20, 30, 0], \"order\": \"ZYX\"}}]")
+run(run_unit ${_prefix}/bin/live run --plugin-path ${_unit} --decision json --order "${_order}"
+    --output ${_root}/unit-out --duration 2)
+expect_contains("${run_unit_OUT}" ": Look\n" "live run --decision json")
+# The Head at Euler (20, 30, 0) degrees composed Z, then Y, then X: z = -0.044943 (XYZ, the
+# default order, would give +0.044943), x = 0.167731, y = 0.254887, w = 0.951251.
+file(STRINGS ${_root}/unit-out/poses.csv _unit_rows REGEX "^60,[^,]*,[^,]*,Head,")
+if(NOT _unit_rows MATCHES "^60,[^,]*,[^,]*,Head,0\\.16773[0-9]*,0\\.25488[0-9]*,-0\\.04494[0-9]*,0\\.95125")
+  fail("${_root}/unit-out/poses.csv: the Head at frame 60 should be the ZYX rotation "
+       "(0.16773, 0.25489, -0.04494, 0.95125), found: ${_unit_rows}")
+endif()
+# A syntax error on the order's second line is placed there, in the order as written.
+execute_process(COMMAND ${_prefix}/bin/live run --plugin-path ${_unit} --decision json
+                        --order "[{\"mcm\": \"pose\",\n  \"bones\": [\"Head\"] \"end\": 3}]"
+                        --output ${_root}/unit-bad
+                RESULT_VARIABLE _bad_rc ERROR_VARIABLE _bad_err TIMEOUT 240)
+if(NOT _bad_rc EQUAL 1)
+  fail("live run with a malformed JSON order should exit with 1, exited with ${_bad_rc}")
+endif()
+expect_contains("${_bad_err}" ": line 2, column 20: malformed JSON: " "live run --decision json")
+
 file(REMOVE_RECURSE ${_root})
 string(TIMESTAMP _finished "%s")
 math(EXPR _seconds "${_finished} - ${_started}")
-message(STATUS "sdk.install: installed, built examples/minimal-mcm, validated and ran it in "
-               "${_seconds} s")
+message(STATUS "sdk.install: installed, built examples/minimal-mcm and examples/json-unit, "
+               "validated and ran them in ${_seconds} s")
