@@ -56,9 +56,9 @@ class Reader {
   Error fail(const std::string& path, const std::string& message) const {
     // Without a source (a task a decision unit asks for: the caller names the order) the message
     // starts at the path.
-    return Error{(source_.empty() ? "" : source_ + ": ") + (path.empty() ? "" : path + ": ") +
-                     message,
-                 path};
+    return Error{
+        (source_.empty() ? "" : source_ + ": ") + (path.empty() ? "" : path + ": ") + message,
+        path};
   }
   Error expected(const std::string& path, const std::string& what, const json& found) const {
     return fail(path, "expected " + what + ", found " + describe(found));

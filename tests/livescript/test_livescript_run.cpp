@@ -310,9 +310,9 @@ TEST(LivescriptOrders, AnUnknownObjectIsAnErrorNamingItWithTheScenesObjects) {
 }
 
 TEST(LivescriptOrders, AMisspeltObjectIsAnsweredWithTheClosestName) {
-  for (const auto& [order, closest] :
-       {std::pair{"walk to the red bx", "red box"}, {"grasp the box", "red box"},
-        {"look at the Chiar", "chair"}}) {
+  for (const auto& [order, closest] : {std::pair{"walk to the red bx", "red box"},
+                                       {"grasp the box", "red box"},
+                                       {"look at the Chiar", "chair"}}) {
     const OrderRun result = run_library(order);
     EXPECT_EQ(result.outcome, Outcome::failed) << order;
     ASSERT_EQ(result.scene.diagnostics.size(), 1u) << order;

@@ -131,6 +131,11 @@ class ProbeUnit final : public live::sdk::DecisionUnit {
   }
 
   std::vector<std::string> orders() const override { return {"hold <bone>"}; }
+
+  static constexpr int kExtension = 7;
+  const void* extension(const char* id) const override {
+    return std::strcmp(id, "live.probe-unit/1") == 0 ? &kExtension : nullptr;
+  }
 };
 
 std::string last_log;
@@ -304,6 +309,8 @@ void check_decision_layer() {
   if (unit == nullptr) return;
   CHECK(unit->order_count(unit) == 1 && std::strcmp(unit->get_order(unit, 0), "hold <bone>") == 0);
   CHECK(unit->get_order(unit, 1) == nullptr);
+  CHECK(unit->get_extension(unit, "live.probe-unit/1") == &ProbeUnit::kExtension);
+  CHECK(unit->get_extension(unit, "live.no-such-extension/1") == nullptr);
 
   // The order reaches the unit as written: the bone keeps its case.
   UnitCalls held;

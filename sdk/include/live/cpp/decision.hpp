@@ -317,6 +317,10 @@ class DecisionUnit {
   // The orders it understands, as patterns ("walk to <object>"), in the order they are tried.
   // Asked again after each load_script().
   virtual std::vector<std::string> orders() const { return {}; }
+
+  // A unit-side extension the host asks for by id (live_decision_unit::get_extension), or
+  // nullptr. The struct returned must live as long as the unit.
+  virtual const void* extension(const char* /*id*/) const { return nullptr; }
 };
 
 // A descriptor for a decision unit class.
@@ -373,7 +377,14 @@ struct UnitInstance {
     if (unit != nullptr) delete &self(unit);
   }
 
-  static const void* get_extension(const live_decision_unit*, const char*) { return nullptr; }
+  static const void* get_extension(const live_decision_unit* unit, const char* id) {
+    if (unit == nullptr || id == nullptr) return nullptr;
+    try {
+      return self(unit).impl->extension(id);
+    } catch (...) {
+      return nullptr;
+    }
+  }
 
   static live_status load_script(const live_decision_unit* unit, const char* file_name,
                                  const char* source, size_t length,
