@@ -24,6 +24,8 @@ add_library(live_host STATIC
   src/humanoid.cpp
   src/humanoid_clips.cpp
   src/math.cpp
+  src/motion_metrics.cpp
+  src/motion_report.cpp
   src/params.cpp
   src/plugins.cpp
   src/pose_csv.cpp
@@ -58,6 +60,7 @@ add_executable(live
   cli/common.cpp
   cli/devices_command.cpp
   cli/main.cpp
+  cli/metrics_command.cpp
   cli/orders_command.cpp
   cli/plugins_command.cpp
   cli/run_command.cpp
