@@ -27,6 +27,7 @@ add_library(live_host STATIC
   src/motion_metrics.cpp
   src/motion_report.cpp
   src/params.cpp
+  src/plugin_calls.cpp
   src/plugins.cpp
   src/pose_csv.cpp
   src/orders.cpp

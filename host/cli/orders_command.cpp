@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "live/host/orders.hpp"
+#include "live/host/plugin_calls.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/session.hpp"
 
@@ -13,6 +14,7 @@ namespace live::cli {
 namespace po = boost::program_options;
 
 int orders_command(const std::vector<std::string>& args) {
+  report_plugin_crashes();
   std::string decision = "livescript";
   std::vector<std::string> scripts, plugin_paths;
   // --help names the loaded decision units, so the description is made again once they are.

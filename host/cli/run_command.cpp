@@ -14,6 +14,7 @@
 #include "live/host/files.hpp"
 #include "live/host/motion_report.hpp"
 #include "live/host/orders.hpp"
+#include "live/host/plugin_calls.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/session.hpp"
@@ -139,6 +140,7 @@ Status write_text(const fs::path& file, const std::string& text) {
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
+  report_plugin_crashes();
   RunOptions options;
   // --help names the loaded decision units, so the description is made again once they are.
   const auto describe = [&options](const std::string& decision_text) {

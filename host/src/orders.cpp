@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "live/host/files.hpp"
+#include "live/host/plugin_calls.hpp"
 #include "live/host/task_file.hpp"
 
 namespace live {
@@ -356,15 +357,21 @@ Result<std::unique_ptr<DecisionUnit>> DecisionUnit::create(Session& session,
       known += (known.empty() ? "" : ", ") + std::string(descriptor->id);
       if (unit_id != descriptor->id) continue;
       live_error error{};
-      const live_decision_unit* unit = plugin.decision_factory->create(
-          plugin.decision_factory, session.host(), descriptor->id, &error);
+      const live_decision_unit* unit = nullptr;
+      {
+        const PluginCallScope scope(
+            "create of the decision unit '" + std::string(descriptor->id) + "'",
+            plugin.file.string());
+        unit = plugin.decision_factory->create(plugin.decision_factory, session.host(),
+                                               descriptor->id, &error);
+      }
       if (unit == nullptr) {
         error.message[sizeof error.message - 1] = '\0';
         return Error{"decision unit '" + std::string(unit_id) + "' could not be created: " +
                      (error.message[0] != '\0' ? std::string(error.message)
                                                : "its factory returned NULL and gave no reason")};
       }
-      auto adopted = adopt(session, plugins, unit, plugin.file.parent_path());
+      auto adopted = adopt(session, plugins, unit, plugin.file);
       if (!adopted) {
         return Error{"decision unit '" + std::string(unit_id) + "': " + adopted.error().message};
       }
@@ -377,18 +384,18 @@ Result<std::unique_ptr<DecisionUnit>> DecisionUnit::create(Session& session,
 
 Result<std::unique_ptr<DecisionUnit>> DecisionUnit::adopt(
     Session& session, const PluginRegistry& plugins, const live_decision_unit* unit,
-    const std::filesystem::path& plugin_folder) {
+    const std::filesystem::path& plugin_file) {
   if (unit->load_script == nullptr || unit->handle_order == nullptr || unit->destroy == nullptr ||
       unit->descriptor == nullptr || unit->descriptor->id == nullptr) {
     if (unit->destroy != nullptr) unit->destroy(unit);
     return Error{"the unit lacks its descriptor, load_script, handle_order or destroy"};
   }
-  std::unique_ptr<DecisionUnit> made(new DecisionUnit(session, plugins, unit, plugin_folder));
+  std::unique_ptr<DecisionUnit> made(new DecisionUnit(session, plugins, unit, plugin_file));
   // A unit without scripts says so with an empty extension.
   const char* extension = unit->descriptor->file_extension;
   if (extension == nullptr || extension[0] == '\0') return made;
   const std::filesystem::path script =
-      made->plugin_folder_ / "scripts" / (std::string("orders.") + extension);
+      made->plugin_file_.parent_path() / "scripts" / (std::string("orders.") + extension);
   if (std::filesystem::exists(script)) {
     if (Status loaded = made->load_script_file(script); !loaded) return loaded.error();
   }
@@ -396,18 +403,28 @@ Result<std::unique_ptr<DecisionUnit>> DecisionUnit::adopt(
 }
 
 DecisionUnit::DecisionUnit(Session& session, const PluginRegistry& plugins,
-                           const live_decision_unit* unit, std::filesystem::path folder)
-    : session_(session), plugins_(plugins), unit_(unit), plugin_folder_(std::move(folder)) {}
+                           const live_decision_unit* unit, std::filesystem::path plugin_file)
+    : session_(session), plugins_(plugins), unit_(unit), plugin_file_(std::move(plugin_file)) {}
 
 DecisionUnit::~DecisionUnit() {
+  const PluginCallScope scope(call("destroy"), plugin_file_.string());
   unit_->destroy(unit_);
+}
+
+std::string DecisionUnit::call(const char* function) const {
+  return std::string(function) + " of the decision unit '" + unit_->descriptor->id + "'";
 }
 
 Status DecisionUnit::load_script(const std::string& file_name, std::string_view source) {
   std::vector<OrderDiagnostic> found;
   Sink sink(this, &found);
-  const live_status status =
-      unit_->load_script(unit_, file_name.c_str(), source.data(), source.size(), &sink.diagnostics);
+  live_status status = LIVE_OK;
+  {
+    const PluginCallScope scope(call("load_script") + " (" + file_name + ")",
+                                plugin_file_.string());
+    status = unit_->load_script(unit_, file_name.c_str(), source.data(), source.size(),
+                                &sink.diagnostics);
+  }
   diagnostics_.insert(diagnostics_.end(), found.begin(), found.end());
   if (status == LIVE_OK) return success();
   for (const OrderDiagnostic& d : found)
@@ -425,6 +442,7 @@ Status DecisionUnit::load_script_file(const std::filesystem::path& file) {
 std::vector<std::string> DecisionUnit::orders() const {
   std::vector<std::string> out;
   if (unit_->order_count == nullptr || unit_->get_order == nullptr) return out;
+  const PluginCallScope scope(call("order_count/get_order"), plugin_file_.string());
   // A count that says more than any unit knows is a bug, not a reason to loop for hours.
   const uint32_t count = std::min<uint32_t>(unit_->order_count(unit_), 100000);
   for (uint32_t i = 0; i < count; ++i) {
@@ -444,7 +462,12 @@ Result<OrderOutcome> DecisionUnit::handle(std::string_view order, double now) {
   sink.outcome = &outcome;
   const live_order request{sizeof(live_order),    outcome.text.c_str(), outcome.text.size(),
                            outcome.order.c_str(), outcome.order.size(), now};
-  const live_status status = unit_->handle_order(unit_, &request, &sink.tasks, &sink.diagnostics);
+  live_status status = LIVE_OK;
+  {
+    const PluginCallScope scope(call("handle_order") + " (order " + order_for_message(order) + ")",
+                                plugin_file_.string());
+    status = unit_->handle_order(unit_, &request, &sink.tasks, &sink.diagnostics);
+  }
   last_status_ = status;
   diagnostics_.insert(diagnostics_.end(), outcome.diagnostics.begin(), outcome.diagnostics.end());
   if (status == LIVE_OK) {

@@ -20,6 +20,7 @@
 #define BOOST_DLL_USE_STD_FS
 #include <boost/dll/shared_library.hpp>
 
+#include "live/host/plugin_calls.hpp"
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
 #include "validator_units.hpp"
@@ -779,25 +780,6 @@ class PluginChecker {
   Session session_{default_scene(), no_plugins_, SessionSettings{}};
   live_character character_{};
 };
-
-const char* signal_name(int signal) {
-  switch (signal) {
-    case SIGSEGV:
-      return "SIGSEGV";
-    case SIGABRT:
-      return "SIGABRT";
-    case SIGBUS:
-      return "SIGBUS";
-    case SIGFPE:
-      return "SIGFPE";
-    case SIGILL:
-      return "SIGILL";
-    case SIGKILL:
-      return "SIGKILL";
-    default:
-      return "a signal";
-  }
-}
 
 }  // namespace
 

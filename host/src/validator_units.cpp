@@ -322,8 +322,7 @@ void check_unit(const LoadedPlugin& plugin, const live_decision_descriptor& desc
                               : ": ready (no scripts/orders." + extension + ")"),
              [&]() -> Failure {
                // Owned from here on: adopt() destroys the unit when it fails.
-               auto adopted =
-                   DecisionUnit::adopt(session, registry, created, plugin.file.parent_path());
+               auto adopted = DecisionUnit::adopt(session, registry, created, plugin.file);
                if (!adopted) return adopted.error().message;
                unit = std::move(adopted.value());
                return Failure();

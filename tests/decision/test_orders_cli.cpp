@@ -1,6 +1,8 @@
 // `live run` with orders, end to end: the README's main command (no tasks, no orders: walk to the
 // red box, then grasp it), an order split in two, both languages giving the same animation,
 // `live orders`, and the ways orders and scripts fail.
+#include <csignal>
+
 #include "cli_test.hpp"
 
 namespace live::test::cli {
@@ -58,7 +60,8 @@ TEST_F(CliTest, GoToTheChairAndSitDownEndsSeatedOnTheChair) {
   const ProcessResult result = live_ok(
       {"run", "-q", "--order", "Go to the chair and sit down.", "--duration", "6", "-o", "out"});
   const std::string summary = read_file(work() / "out" / "summary.txt");
-  EXPECT_TRUE(contains(summary, "\"go to the chair\": walk stand")) << summary;
+  // Each part of the order as written (the unit got it so): its capital kept, its '.' not.
+  EXPECT_TRUE(contains(summary, "\"Go to the chair\": walk stand")) << summary;
   EXPECT_TRUE(contains(summary, "\"sit down\": sit")) << summary;
   const PoseTable poses = read_poses(work() / "out" / "poses.csv");
   const glm::dvec3 hips = poses.at(poses.last_frame(), "Hips").p;
@@ -171,6 +174,40 @@ TEST_F(CliTest, TheDecisionHelpNamesTheLoadedUnits) {
                                      (live::test::test_plugin_dir() / "good_unit_c.so").string(),
                                      "--decision", "good_unit_c", "--order", "Nod", "-o", "out"});
   EXPECT_TRUE(contains(read_file(work() / "out" / "summary.txt"), "\"Nod\": nod"));
+}
+
+// The units, as `live` meets them outside the validator: each says what went wrong.
+TEST_F(CliTest, ABrokenUnitIsNamedWithWhatItDid) {
+  const auto plugin = [](const char* name) {
+    return fs::canonical(live::test::test_plugin_dir() / (std::string(name) + ".so")).string();
+  };
+  // A unit that aborts in handle_order still ends the run, but names the call and the plugin.
+  const std::string aborts = plugin("unit_abort_in_order");
+  const ProcessResult aborted = live({"run", "--plugin-path", aborts, "--decision",
+                                      "unit_abort_in_order", "--order", "Nod", "-o", "out"});
+  EXPECT_EQ(aborted.exit_code, -SIGABRT) << aborted.describe();
+  EXPECT_TRUE(contains(aborted.stderr_text,
+                       "error: the plugin crashed with SIGABRT during handle_order of the "
+                       "decision unit 'unit_abort_in_order' (order \"Nod\") (" +
+                           aborts + "); `live plugin validate " + aborts + "` names the fault\n"))
+      << aborted.describe();
+  // create() returned NULL and said nothing: the host says so.
+  const ProcessResult silent =
+      live({"run", "--plugin-path", plugin("unit_create_null_silently"), "--decision",
+            "unit_create_null_silently", "--order", "nod", "-o", "out"});
+  EXPECT_EQ(silent.exit_code, 1) << silent.describe();
+  EXPECT_EQ(silent.stderr_text,
+            "error: --decision: decision unit 'unit_create_null_silently' could not be created: "
+            "its factory returned NULL and gave no reason\n");
+  // order_count() says 5, get_order() gives none: `live orders` says so instead of listing
+  // nothing in silence.
+  const ProcessResult lies = live({"orders", "--plugin-path", plugin("unit_order_count_lies"),
+                                   "--decision", "unit_order_count_lies"});
+  EXPECT_EQ(lies.exit_code, 0) << lies.describe();
+  EXPECT_TRUE(contains(lies.stderr_text,
+                       "warning: the unit_order_count_lies unit says it knows 5 orders but "
+                       "get_order() gives 0; `live plugin validate` names the fault\n"))
+      << lies.describe();
 }
 
 TEST_F(CliTest, AScriptWithASyntaxErrorNamesItsFileAndLine) {

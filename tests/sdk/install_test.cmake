@@ -237,7 +237,8 @@ if(NOT _unit_rows MATCHES "^60,[^,]*,[^,]*,Head,0\\.16773[0-9]*,0\\.25488[0-9]*,
   fail("${_root}/unit-out/poses.csv: the Head at frame 60 should be the ZYX rotation "
        "(0.16773, 0.25489, -0.04494, 0.95125), found: ${_unit_rows}")
 endif()
-# A syntax error on the order's second line is placed there, in the order as written.
+# A syntax error on the order's second line is placed there, in the order as written: at the
+# string "end" where a ',' or '}' was due (nlohmann names the last byte it read, its closing quote).
 execute_process(COMMAND ${_prefix}/bin/live run --plugin-path ${_unit} --decision json
                         --order "[{\"mcm\": \"pose\",\n  \"bones\": [\"Head\"] \"end\": 3}]"
                         --output ${_root}/unit-bad
@@ -245,7 +246,8 @@ execute_process(COMMAND ${_prefix}/bin/live run --plugin-path ${_unit} --decisio
 if(NOT _bad_rc EQUAL 1)
   fail("live run with a malformed JSON order should exit with 1, exited with ${_bad_rc}")
 endif()
-expect_contains("${_bad_err}" ": line 2, column 20: malformed JSON: " "live run --decision json")
+expect_contains("${_bad_err}" ": line 2, column 25: malformed JSON: syntax error while parsing "
+                "object - unexpected string literal; expected '}'" "live run --decision json")
 
 file(REMOVE_RECURSE ${_root})
 string(TIMESTAMP _finished "%s")

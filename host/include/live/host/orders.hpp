@@ -79,12 +79,13 @@ class DecisionUnit {
   static Result<std::unique_ptr<DecisionUnit>> create(Session& session,
                                                       const PluginRegistry& plugins,
                                                       std::string_view unit_id);
-  // The same for a unit already made by its factory (the validator's), which this object then
-  // owns and destroys; `plugin_folder` is where its default scripts are looked for.
+  // The same for a unit already made by the factory of the plugin library `plugin_file` (the
+  // validator's), which this object then owns and destroys; its default scripts are looked for
+  // beside that file.
   static Result<std::unique_ptr<DecisionUnit>> adopt(Session& session,
                                                      const PluginRegistry& plugins,
                                                      const live_decision_unit* unit,
-                                                     const std::filesystem::path& plugin_folder);
+                                                     const std::filesystem::path& plugin_file);
   ~DecisionUnit();
   DecisionUnit(const DecisionUnit&) = delete;
   DecisionUnit& operator=(const DecisionUnit&) = delete;
@@ -121,7 +122,9 @@ class DecisionUnit {
 
  private:
   DecisionUnit(Session& session, const PluginRegistry& plugins, const live_decision_unit* unit,
-               std::filesystem::path folder);
+               std::filesystem::path plugin_file);
+  // "handle_order of the decision unit 'lua'", for a crash report (plugin_calls.hpp).
+  std::string call(const char* function) const;
   struct Sink;
 
   Session& session_;
@@ -130,7 +133,7 @@ class DecisionUnit {
   bool not_understood_ = false;
   live_status last_status_ = LIVE_OK;
   bool last_failure_explained_ = true;
-  std::filesystem::path plugin_folder_;
+  std::filesystem::path plugin_file_;
   std::vector<OrderDiagnostic> diagnostics_;
 };
 
