@@ -27,6 +27,7 @@ add_library(live_host STATIC
   src/motion_metrics.cpp
   src/motion_report.cpp
   src/params.cpp
+  src/plugin_calls.cpp
   src/plugins.cpp
   src/pose_csv.cpp
   src/orders.cpp
@@ -41,6 +42,7 @@ add_library(live_host STATIC
   src/task_file.cpp
   src/timeline.cpp
   src/validator.cpp
+  src/validator_units.cpp
   src/weight.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp)
 add_library(Live::host ALIAS live_host)

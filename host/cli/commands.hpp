@@ -25,6 +25,9 @@ void load_plugins(PluginRegistry& registry, const std::vector<std::string>& plug
 // scene when `file` is empty.
 Result<Scene> load_scene_file(const std::string& file);
 
+// The help of --decision: what it takes, and the units the loaded plugins offer by name.
+std::string decision_help(const PluginRegistry& registry);
+
 int run_command(const std::vector<std::string>& args);
 int orders_command(const std::vector<std::string>& args);
 int plugins_command(const std::vector<std::string>& args);

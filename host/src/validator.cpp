@@ -20,8 +20,10 @@
 #define BOOST_DLL_USE_STD_FS
 #include <boost/dll/shared_library.hpp>
 
+#include "live/host/plugin_calls.hpp"
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
+#include "validator_units.hpp"
 
 namespace live {
 
@@ -60,7 +62,10 @@ class Protocol {
   int fd_;
 };
 
-using Failure = std::optional<std::string>;
+using validator::Failure;
+
+// The decision factory's first revision, which the host refuses (plugins.cpp says why).
+constexpr const char* kRetiredDecisionFactoryId = "live.decision-factory/1";
 
 std::string error_text(const live_error& error) {
   return error.message[0] != '\0' ? std::string(error.message) : std::string("(no message)");
@@ -86,26 +91,38 @@ class PluginChecker {
     mcm_factory_ = static_cast<const live_mcm_factory*>(entry_->get_factory(LIVE_MCM_FACTORY_ID));
     decision_factory_ =
         static_cast<const live_decision_factory*>(entry_->get_factory(LIVE_DECISION_FACTORY_ID));
-    check("offers-a-factory", [&] {
-      return mcm_factory_ != nullptr || decision_factory_ != nullptr ||
-                     entry_->get_factory(LIVE_DEVICE_FACTORY_ID) != nullptr
-                 ? Failure()
-                 : Failure(
-                       "get_factory() returns NULL for live.mcm-factory/1, "
-                       "live.decision-factory/1 and live.device-factory/1");
+    check("offers-a-factory", [&]() -> Failure {
+      if (mcm_factory_ != nullptr || decision_factory_ != nullptr ||
+          entry_->get_factory(LIVE_DEVICE_FACTORY_ID) != nullptr) {
+        return Failure();
+      }
+      std::string why = std::string("get_factory() returns NULL for ") + LIVE_MCM_FACTORY_ID +
+                        ", " + LIVE_DECISION_FACTORY_ID + " and " + LIVE_DEVICE_FACTORY_ID;
+      if (entry_->get_factory(kRetiredDecisionFactoryId) != nullptr) {
+        why += std::string("; it offers ") + kRetiredDecisionFactoryId +
+               ", which this host no longer takes: rebuild it against this SDK";
+      }
+      return why;
     });
     if (mcm_factory_ != nullptr && check("mcm-descriptors", [&] { return mcm_descriptors(); })) {
       check("create-unknown-mcm", [&] { return create_unknown_mcm(); });
       for (const live_mcm_descriptor* descriptor : mcms_)
         check_mcm(*descriptor);
     }
-    if (decision_factory_ != nullptr) {
-      check("decision-descriptors", [&] { return decision_descriptors(); });
-    }
+    const bool units_described = decision_factory_ != nullptr && check("decision-descriptors", [&] {
+                                   return decision_descriptors();
+                                 });
     check("deinit", [&] {
       entry_->deinit();
       return Failure();
     });
+    // Units run in the host's own session and registry, which initialise the plugin again.
+    if (decision_factory_ != nullptr && units_described) {
+      validator::check_decision_units(
+          file_, settings_, [&](const std::string& name, const std::function<Failure()>& body) {
+            return check(name, body);
+          });
+    }
   }
 
  private:
@@ -211,14 +228,10 @@ class PluginChecker {
     }
     std::set<std::string> ids;
     const uint32_t count = f->count(f);
+    if (count == 0) return Failure("the decision factory offers no unit");
     for (uint32_t i = 0; i < count; ++i) {
       const live_decision_descriptor* d = f->get_descriptor(f, i);
-      if (d == nullptr || d->id == nullptr || d->id[0] == '\0') {
-        return "decision descriptor " + std::to_string(i) + " has no id";
-      }
-      if (!live_version_is_compatible(d->abi_version)) {
-        return std::string("decision unit '") + d->id + "' was built for another ABI";
-      }
+      if (std::string why = check_decision_descriptor(d); !why.empty()) return why;
       if (!ids.insert(d->id).second)
         return std::string("decision id '") + d->id + "' is offered twice";
     }
@@ -229,6 +242,7 @@ class PluginChecker {
       unit->destroy(unit);
       return Failure("create(\"no-such-unit\") should return NULL");
     }
+    if (error.message[0] == '\0') return Failure("create(\"no-such-unit\") gave no message");
     return Failure();
   }
 
@@ -766,25 +780,6 @@ class PluginChecker {
   Session session_{default_scene(), no_plugins_, SessionSettings{}};
   live_character character_{};
 };
-
-const char* signal_name(int signal) {
-  switch (signal) {
-    case SIGSEGV:
-      return "SIGSEGV";
-    case SIGABRT:
-      return "SIGABRT";
-    case SIGBUS:
-      return "SIGBUS";
-    case SIGFPE:
-      return "SIGFPE";
-    case SIGILL:
-      return "SIGILL";
-    case SIGKILL:
-      return "SIGKILL";
-    default:
-      return "a signal";
-  }
-}
 
 }  // namespace
 

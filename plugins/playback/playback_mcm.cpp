@@ -164,7 +164,7 @@ class PlaybackMcm final : public live::sdk::Mcm {
     live_scene_object found{};
     if (!object.empty() && !host_.find_object(object.c_str(), found)) {
       return error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                           host_.object_names() + "), found " +
+                                                           host_.quoted_object_names() + "), found " +
                                                            quoted(object));
     }
     // Last: a clip that an earlier task of the run records is not in the library yet, and the
@@ -226,7 +226,7 @@ class PlaybackMcm final : public live::sdk::Mcm {
       if (!object.empty()) {
         if (!host_.find_object(object.c_str(), target)) {
           error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                        host_.object_names() + "), found " +
+                                                        host_.quoted_object_names() + "), found " +
                                                         quoted(object));
           return nullptr;
         }
@@ -260,12 +260,12 @@ class PlaybackMcm final : public live::sdk::Mcm {
     if (name.empty()) {
       return error.invalid_parameter(
           "clip", "expected a clip of character " + quoted(character_.name) + " (" +
-                      host_.clip_names(character_.index) + "), found none");
+                      host_.quoted_clip_names(character_.index) + "), found none");
     }
     if (library_->find_clip(host_.c_host(), character_.index, name.c_str(), &clip) != LIVE_OK) {
       return error.invalid_parameter(
           "clip", "expected a clip of character " + quoted(character_.name) + " (" +
-                      host_.clip_names(character_.index) + "), found " + quoted(name));
+                      host_.quoted_clip_names(character_.index) + "), found " + quoted(name));
     }
     return LIVE_OK;
   }
