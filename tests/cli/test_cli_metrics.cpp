@@ -187,7 +187,9 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
   std::vector<std::string> ids, timeline_ids;
   for (const nlohmann::json& task : humanoid["tasks"])
     ids.push_back(task["id"]);
-  for (const nlohmann::json& task : read_json(work() / "live-output/timeline.json")["tasks"])
+  // The document is held: a range-for over a part of a temporary would read a destroyed object.
+  const nlohmann::json timeline = read_json(work() / "live-output/timeline.json");
+  for (const nlohmann::json& task : timeline["tasks"])
     timeline_ids.push_back(task["id"]);
   EXPECT_EQ(ids, timeline_ids);
   EXPECT_GE(ids.size(), 3u) << "a walk, a stand and a grasp at least";
