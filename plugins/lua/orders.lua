@@ -33,6 +33,8 @@ local function walk_to(o)
     name = "stand", mcm = "playback", bones = {"legs", "upper_body"},
     start = 0, priority = "low", params = {clip = "stand"},
   }
+  -- Over both, the feet the walk and the stand plant are held where they landed.
+  live.task{name = "plant", mcm = "plant", bones = {"legs"}, start = 0, priority = "high"}
 end
 
 live.order("walk to <object>", walk_to)

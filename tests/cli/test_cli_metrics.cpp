@@ -1,9 +1,11 @@
 // The motion report of `live run` (metrics.json, summary.txt's Motion section) and `live metrics`
 // on real runs: feet held by pose tasks do not slide, a root gliding under held legs slides by
 // the distance its clip travels, a hand-over without a fade jumps where one with fades does not,
-// the default demo's contacts and slides are those an independent count finds in its poses, a
-// pose dump gives the run's report byte for byte, and every malformed dump is refused with its
-// file, line and column.
+// the default demo's contacts are those an independent count finds in its poses and its planted
+// feet stay within a centimetre or so, a pose dump gives the run's report byte for byte, and every
+// malformed dump is refused with its file, line and column.
+#include <algorithm>
+
 #include "cli_test.hpp"
 
 namespace live::test::cli {
@@ -158,9 +160,10 @@ TEST_F(CliTest, AHandOverWithoutAFadeJumpsWhereOneWithFadesDoesNot) {
   EXPECT_NEAR(worst["jump_deg_s"].get<double>(), 1800.0, 0.5);
 }
 
-TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
-  // Today's demo walks with legs that barely lift while the root moves: the report finds the
-  // contacts an independent count of poses.csv finds, with slides of tens of centimetres.
+TEST_F(CliTest, TheDefaultDemosFeetStayWhereTheyLand) {
+  // The demo's walk runs under a plant task (docs/orders.md): the report finds the contacts an
+  // independent count of poses.csv finds, and each planted joint stays within a centimetre or
+  // so of where it landed (without the plant the keyed legs slid 20 to 50 cm per contact).
   const ProcessResult result = live_ok({"run"});
   EXPECT_TRUE(contains(result.stdout_text, "live-output/metrics.json")) << result.stdout_text;
   const nlohmann::json humanoid =
@@ -179,11 +182,13 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
   }
   EXPECT_GE(feet["slide"]["toe"]["contacts"].get<int>(), 2);
   EXPECT_GE(feet["slide"]["heel"]["contacts"].get<int>(), 2);
-  EXPECT_GT(feet["slide"]["toe"]["max_m"].get<double>(), 0.2);
-  EXPECT_GT(feet["slide"]["heel"]["median_m"].get<double>(), 0.05);
-  EXPECT_GT(feet["worst_contact"]["slide_m"].get<double>(), 0.2);
-  // The feet also go below their standing height, and every task of the run is listed.
-  EXPECT_GT(humanoid["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.01);
+  for (const char* kind : {"toe", "heel"}) {
+    EXPECT_LT(feet["slide"][kind]["median_m"].get<double>(), 0.01) << kind << feet.dump(1);
+    EXPECT_LT(feet["slide"][kind]["max_m"].get<double>(), 0.03) << kind;
+  }
+  EXPECT_LT(feet["worst_contact"]["slide_m"].get<double>(), 0.03);
+  // No foot joint goes a centimetre below its standing height, and every task is listed.
+  EXPECT_LT(humanoid["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.01);
   std::vector<std::string> ids, timeline_ids;
   for (const nlohmann::json& task : humanoid["tasks"])
     ids.push_back(task["id"]);
@@ -192,7 +197,7 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
   for (const nlohmann::json& task : timeline["tasks"])
     timeline_ids.push_back(task["id"]);
   EXPECT_EQ(ids, timeline_ids);
-  EXPECT_GE(ids.size(), 3u) << "a walk, a stand and a grasp at least";
+  EXPECT_GE(ids.size(), 4u) << "a walk, a stand, a plant and a grasp at least";
   // The grasp's IK reports its error (live.host.task-metric/1), which the report lists.
   int ik_tasks = 0;
   for (const nlohmann::json& task : humanoid["tasks"]) {
@@ -202,6 +207,15 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
     EXPECT_TRUE(task["figures"]["error_m"].is_number()) << task.dump();
   }
   EXPECT_EQ(ik_tasks, 1);
+  // The plant locked the feet it held (and says how well), and no bone turns faster than
+  // 720 degrees a second.
+  const auto plant = std::find_if(humanoid["tasks"].begin(), humanoid["tasks"].end(),
+                                  [](const nlohmann::json& t) { return t["mcm"] == "plant"; });
+  ASSERT_NE(plant, humanoid["tasks"].end());
+  EXPECT_GE((*plant)["figures"]["contacts"].get<double>(), 4.0) << plant->dump();
+  EXPECT_LT((*plant)["figures"]["lock_error_m"].get<double>(), 0.01) << plant->dump();
+  EXPECT_LT(humanoid["angular_speed"]["max"]["speed_deg_s"].get<double>(), 720.0)
+      << humanoid["angular_speed"]["max"].dump();
   const std::string summary = read_file(work() / "live-output/summary.txt");
   EXPECT_TRUE(contains(summary,
                        "\nMotion (a foot contact: a toe or heel joint within 2 cm of its "

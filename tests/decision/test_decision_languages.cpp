@@ -125,8 +125,8 @@ TEST_F(DecisionLanguagesTest, WalkToTheRedBoxIsTheContractsWalkOverAStand) {
   const double distance = std::sqrt(box.x * box.x + box.z * box.z);  // from the origin
   const double walk_bound = kWalkBound + 2 * distance / walk_speed();
   for (const OrderOutcome& outcome : both("walk to the red box")) {
-    ASSERT_EQ(outcome.tasks.size(), 2u);
-    const TaskSpec &walk = outcome.tasks[0], &stand = outcome.tasks[1];
+    ASSERT_EQ(outcome.tasks.size(), 3u);
+    const TaskSpec &walk = outcome.tasks[0], &stand = outcome.tasks[1], &plant = outcome.tasks[2];
     EXPECT_EQ(walk.id, "walk");
     EXPECT_EQ(walk.mcm, "locomotion");
     EXPECT_EQ(walk.bones, (std::vector<std::string>{"all"}));
@@ -147,6 +147,13 @@ TEST_F(DecisionLanguagesTest, WalkToTheRedBoxIsTheContractsWalkOverAStand) {
     EXPECT_EQ(stand.priority, LIVE_PRIORITY_LOW);
     EXPECT_EQ(stand.fade_in, 0.0);
     EXPECT_EQ(param(stand, "clip").text, "stand");
+
+    EXPECT_EQ(plant.id, "plant");
+    EXPECT_EQ(plant.mcm, "plant");
+    EXPECT_EQ(plant.bones, (std::vector<std::string>{"legs"}));
+    EXPECT_EQ(plant.start, 0.0);
+    EXPECT_TRUE(std::isinf(plant.end));
+    EXPECT_EQ(plant.priority, LIVE_PRIORITY_HIGH);
   }
 }
 

@@ -120,8 +120,9 @@ TEST_F(LivescriptHostTest, WalkToTheRedBoxGivesTheContractsTasksFromTheHostsNumb
   const double now = 1.5;
   auto outcome = unit_->handle("Walk to the Red Box.", now);
   ASSERT_TRUE(outcome) << outcome.error().message;
-  ASSERT_EQ(outcome.value().tasks.size(), 2u);
-  const TaskSpec &walk = outcome.value().tasks[0], &stand = outcome.value().tasks[1];
+  ASSERT_EQ(outcome.value().tasks.size(), 3u);
+  const TaskSpec &walk = outcome.value().tasks[0], &stand = outcome.value().tasks[1],
+                 &plant = outcome.value().tasks[2];
   EXPECT_EQ(walk.id, "walk");
   EXPECT_EQ(walk.mcm, "locomotion");
   EXPECT_EQ(walk.character, "");
@@ -148,12 +149,22 @@ TEST_F(LivescriptHostTest, WalkToTheRedBoxGivesTheContractsTasksFromTheHostsNumb
   EXPECT_EQ(param(stand, "clip").text, "stand");
   EXPECT_EQ(param(stand, "cyclic").number, 0.0);
 
+  // Over both, the feet held where they land (the plant MCM's defaults).
+  EXPECT_EQ(plant.id, "plant");
+  EXPECT_EQ(plant.mcm, "plant");
+  EXPECT_EQ(plant.bones, (std::vector<std::string>{"legs"}));
+  EXPECT_EQ(plant.start, now);
+  EXPECT_TRUE(std::isinf(plant.end));
+  EXPECT_EQ(plant.priority, LIVE_PRIORITY_HIGH);
+  EXPECT_EQ(param(plant, "contact_height").number, 0.02);
+
   // The second walk's names are made unique by the host.
   auto again = unit_->handle("go to the red box", now);
   ASSERT_TRUE(again) << again.error().message;
-  ASSERT_EQ(again.value().tasks.size(), 2u);
+  ASSERT_EQ(again.value().tasks.size(), 3u);
   EXPECT_EQ(again.value().tasks[0].id, "walk-2");
   EXPECT_EQ(again.value().tasks[1].id, "stand-2");
+  EXPECT_EQ(again.value().tasks[2].id, "plant-2");
   EXPECT_EQ(again.value().tasks[1].start, stand.start);
 }
 

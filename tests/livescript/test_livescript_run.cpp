@@ -110,7 +110,7 @@ TEST(LivescriptOrders, WalkToAnObjectWalksWithLocomotionOverAStand) {
     const OrderRun result = run_library(order);
     ASSERT_EQ(result.outcome, Outcome::done);
     EXPECT_TRUE(result.scene.diagnostics.empty());
-    ASSERT_EQ(result.scene.tasks.size(), 2u);
+    ASSERT_EQ(result.scene.tasks.size(), 3u);
     // docs/orders.md, in its order: the character at (1, 0, 2), the box at (3, 0.25, 6), the
     // walk clip 1.2 s long moving (0.3, 0, 1.2).
     const double dx = 3.0 - 1.0, dz = 6.0 - 2.0;
@@ -147,6 +147,19 @@ TEST(LivescriptOrders, WalkToAnObjectWalksWithLocomotionOverAStand) {
     EXPECT_EQ(stand.fade_out, 0.0);
     EXPECT_EQ(stand.params.size(), 1u);
     expect_text(stand, "clip", "stand");
+
+    // Over both, the feet held where they land, open-ended like the stand.
+    const TaskRequest& plant = result.scene.tasks[2];
+    expect_defaults_but(plant);
+    EXPECT_EQ(plant.name, "plant");
+    EXPECT_EQ(plant.mcm, "plant");
+    EXPECT_EQ(plant.bones, (std::vector<std::string>{"legs"}));
+    EXPECT_EQ(plant.start, 0.0);
+    EXPECT_EQ(plant.end, HUGE_VAL);
+    EXPECT_EQ(plant.priority, LIVE_PRIORITY_HIGH);
+    EXPECT_EQ(plant.fade_in, 0.0);
+    EXPECT_EQ(plant.fade_out, 0.0);
+    EXPECT_TRUE(plant.params.empty());
   }
 }
 
@@ -157,7 +170,7 @@ TEST(LivescriptOrders, WalkComputesTheContractsFormulasInTheirOrderBitForBit) {
   scene.objects[1].position = {2.3, 0.25, -4.9};
   scene.clips[0] = {"walk", 1.0333333333333334, {0.0123, 0.01, 1.4567}};
   const OrderRun result = run_library("walk to the red box", scene);
-  ASSERT_EQ(result.scene.tasks.size(), 2u);
+  ASSERT_EQ(result.scene.tasks.size(), 3u);
   const double dx = 2.3 - 0.1;
   const double dz = -4.9 - 0.7;
   const double distance = std::sqrt(dx * dx + dz * dz);
@@ -422,10 +435,11 @@ TEST(LivescriptOrders, RunningAnOrderTwiceGivesTheSameTasks) {
   SceneData first = round_scene(), second = round_scene();
   ASSERT_EQ(library.handle("walk to the chair", first), Outcome::done);
   ASSERT_EQ(library.handle("walk to the chair", second), Outcome::done);
-  ASSERT_EQ(first.tasks.size(), 2u);
-  ASSERT_EQ(second.tasks.size(), 2u);
+  ASSERT_EQ(first.tasks.size(), 3u);
+  ASSERT_EQ(second.tasks.size(), 3u);
   EXPECT_EQ(first.tasks[0].end, second.tasks[0].end);
   EXPECT_EQ(first.tasks[1].after, second.tasks[1].after);
+  EXPECT_EQ(first.tasks[2].name, second.tasks[2].name);
 }
 
 // ---- the language

@@ -114,7 +114,7 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       SCOPED_TRACE(order);
       const double now = 1.5;
       const OrderOutcome outcome = run(order, now);
-      ASSERT_EQ(outcome.tasks.size(), 2u);
+      ASSERT_EQ(outcome.tasks.size(), 3u);
       // docs/orders.md, step by step.
       const live_scene_character c = character();
       const glm::dvec3 o = object(object_name);
@@ -142,6 +142,10 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       ParamSet stand_params = defaults("playback");
       stand_params.find("clip")->text = "stand";
       expect_params(s, stand_params);
+
+      const TaskSpec& p = outcome.tasks[2];
+      expect_task(p, "plant", "plant", {"legs"}, now, kOpenEnd, LIVE_PRIORITY_HIGH, 0.0, 0.0);
+      expect_params(p, defaults("plant"));
     }
   }
 }

@@ -85,7 +85,8 @@ class Host {
  private:
   static std::string quoted_list(const std::vector<std::string>& names) {
     std::string list;
-    for (const std::string& name : names) list += (list.empty() ? "\"" : ", \"") + name + "\"";
+    for (const std::string& name : names)
+      list += (list.empty() ? "\"" : ", \"") + name + "\"";
     return list.empty() ? "it has none" : list;
   }
 
