@@ -28,6 +28,8 @@ add_library(live_host STATIC
   src/motion_report.cpp
   src/params.cpp
   src/plugin_calls.cpp
+  src/child_process.cpp
+  src/plugin_scan.cpp
   src/plugins.cpp
   src/pose_csv.cpp
   src/orders.cpp

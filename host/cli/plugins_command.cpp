@@ -61,7 +61,10 @@ int plugins_command(const std::vector<std::string>& args) {
   po::options_description described("Usage: live plugins [options]\n\nOptions");
   described.add_options()("help,h", "this help")(
       "plugin-path", po::value(&plugin_paths)->composing(),
-      "a folder (or file) of plugins, searched first; repeatable");
+      "a folder (or file) of plugins, searched first; repeatable")(
+      "rescan",
+      "scan every library again in a child process, ignoring the verdicts cached from earlier "
+      "starts (in $XDG_CACHE_HOME/live/plugin-scan.tsv)");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
@@ -83,7 +86,9 @@ int plugins_command(const std::vector<std::string>& args) {
     std::cout << described << "\n";
     return kExitOk;
   }
-  PluginRegistry registry;
+  PluginScanSettings scan;
+  scan.rescan = values.count("rescan") > 0;
+  PluginRegistry registry(scan);
   load_plugins(registry, plugin_paths, false);
 
   std::cout << "Searched:\n";

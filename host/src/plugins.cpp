@@ -148,6 +148,8 @@ std::string check_mcm_descriptor(const live_mcm_descriptor* descriptor) {
 
 PluginRegistry::PluginRegistry() = default;
 
+PluginRegistry::PluginRegistry(PluginScanSettings scan) : scan_settings_(std::move(scan)) {}
+
 PluginRegistry::~PluginRegistry() {
   for (size_t i = libraries_.size(); i > 0; --i) {
     Library& library = *libraries_[i - 1];
@@ -188,12 +190,45 @@ void PluginRegistry::load_path(const fs::path& path, bool explicit_path) {
     load_file(file);
 }
 
+PluginScanVerdict PluginRegistry::scan(const fs::path& file) {
+  if (scan_cache_ == nullptr)
+    scan_cache_ = std::make_unique<PluginScanCache>(scan_settings_.cache_file);
+  PluginScanVerdict verdict;
+  if (!scan_settings_.rescan && scan_cache_->find(file, verdict)) return verdict;
+  verdict = scan_in_child(
+      file, scan_settings_.timeout_seconds,
+      [](const fs::path& library, const std::function<void(const char*)>& step) {
+        // Left alive: the child ends without deinit(), which the scan does
+        // not judge (see scan_in_child).
+        auto* probe = new PluginRegistry(PluginScanSettings{false, 0.0, {}});
+        probe->load_in_process(library, step);
+        return probe->skipped_.empty() ? std::string() : probe->skipped_.back().reason;
+      });
+  scan_cache_->store(file, verdict);
+  scan_cache_->save();
+  return verdict;
+}
+
 bool PluginRegistry::load_file(const fs::path& file) {
+  if (scan_settings_.enabled) {
+    // The child's verdict decides: a library that failed there never runs here.
+    const PluginScanVerdict verdict = scan(file);
+    if (!verdict.loadable) {
+      skipped_.push_back({file, verdict.reason});
+      return false;
+    }
+  }
+  return load_in_process(file, [](const char*) {});
+}
+
+bool PluginRegistry::load_in_process(const fs::path& file,
+                                     const std::function<void(const char*)>& step) {
   auto skip = [&](std::string reason) {
     skipped_.push_back({file, std::move(reason)});
     return false;
   };
   auto library = std::make_unique<Library>();
+  step("the library's loading (its static constructors)");
   try {
     // Resolve every symbol now: a library with a missing dependency is refused here rather
     // than failing in the middle of a frame.
@@ -213,9 +248,11 @@ bool PluginRegistry::load_file(const fs::path& file) {
       return skip("plugin id '" + plugin_id + "' is already taken by " + other.file.string());
     }
   }
+  step("init()");
   if (!entry->init(file.c_str())) return skip("its init() refused to start");
   library->entry = entry;
   library->initialised = true;
+  step("get_factory()");
 
   LoadedPlugin plugin;
   plugin.file = file;
@@ -249,6 +286,7 @@ bool PluginRegistry::load_file(const fs::path& file) {
       return refuse("its device factory lacks enumerate or record");
     }
   }
+  step("its MCM factory");
   if (const live_mcm_factory* factory = plugin.mcm_factory) {
     if (factory->count == nullptr || factory->get_descriptor == nullptr ||
         factory->create == nullptr) {
@@ -270,6 +308,7 @@ bool PluginRegistry::load_file(const fs::path& file) {
       plugin.mcms.push_back(descriptor);
     }
   }
+  step("its decision factory");
   if (const live_decision_factory* factory = plugin.decision_factory) {
     if (factory->count == nullptr || factory->get_descriptor == nullptr ||
         factory->create == nullptr) {

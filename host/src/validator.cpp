@@ -3,7 +3,6 @@
 #include <live/live.h>
 #include <live/cpp/params.hpp>
 
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +19,7 @@
 #define BOOST_DLL_USE_STD_FS
 #include <boost/dll/shared_library.hpp>
 
+#include "child_process.hpp"
 #include "live/host/plugin_calls.hpp"
 #include "live/host/plugins.hpp"
 #include "live/host/session.hpp"
@@ -787,75 +787,32 @@ ValidationReport validate_plugin(const std::filesystem::path& file,
                                  const ValidatorSettings& settings) {
   ValidationReport report;
   report.file = file;
-  int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) {
-    report.abort_reason = std::string("cannot create a pipe: ") + std::strerror(errno);
-    return report;
-  }
-  const pid_t child = ::fork();
-  if (child < 0) {
-    report.abort_reason = std::string("cannot fork: ") + std::strerror(errno);
-    ::close(pipe_fds[0]);
-    ::close(pipe_fds[1]);
-    return report;
-  }
-  if (child == 0) {
-    ::close(pipe_fds[0]);
-    {
-      Protocol protocol(pipe_fds[1]);
-      PluginChecker(file, settings, protocol).run();
-    }
-    ::close(pipe_fds[1]);
-    // Leave without running the parent's atexit handlers or static destructors twice.
-    ::_exit(0);
-  }
-  ::close(pipe_fds[1]);
-
-  std::string buffer;
   std::string current;  // the check that began and has not finished
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(settings.timeout_seconds);
-  bool timed_out = false;
-  for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd fd{pipe_fds[0], POLLIN, 0};
-    const int ready = ::poll(&fd, 1, static_cast<int>(left.count()));
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready == 0) {
-      timed_out = true;
-      break;
-    }
-    char chunk[4096];
-    const ssize_t n = ::read(pipe_fds[0], chunk, sizeof chunk);
-    if (n <= 0) break;
-    buffer.append(chunk, static_cast<size_t>(n));
-    size_t newline;
-    while ((newline = buffer.find('\n')) != std::string::npos) {
-      const std::string line = buffer.substr(0, newline);
-      buffer.erase(0, newline + 1);
-      if (line.rfind("BEGIN ", 0) == 0) {
-        current = line.substr(6);
-      } else if (line.rfind("PASS ", 0) == 0) {
-        report.checks.push_back({line.substr(5), true, ""});
-        current.clear();
-      } else if (line.rfind("FAIL ", 0) == 0) {
-        const size_t tab = line.find('\t');
-        report.checks.push_back(
-            {line.substr(5, tab - 5), false, tab == std::string::npos ? "" : line.substr(tab + 1)});
-        current.clear();
-      }
-    }
+  const ChildOutcome outcome = run_in_child(
+      [&](int fd) {
+        Protocol protocol(fd);
+        PluginChecker(file, settings, protocol).run();
+      },
+      settings.timeout_seconds,
+      [&](const std::string& line) {
+        if (line.rfind("BEGIN ", 0) == 0) {
+          current = line.substr(6);
+        } else if (line.rfind("PASS ", 0) == 0) {
+          report.checks.push_back({line.substr(5), true, ""});
+          current.clear();
+        } else if (line.rfind("FAIL ", 0) == 0) {
+          const size_t tab = line.find('\t');
+          report.checks.push_back({line.substr(5, tab - 5), false,
+                                   tab == std::string::npos ? "" : line.substr(tab + 1)});
+          current.clear();
+        }
+      });
+  if (!outcome.error.empty()) {
+    report.abort_reason = outcome.error;
+    return report;
   }
-  ::close(pipe_fds[0]);
-  if (timed_out) ::kill(child, SIGKILL);
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
+  const bool timed_out = outcome.timed_out;
+  const int status = outcome.status;
   const std::string during = current.empty() ? "" : " during the check '" + current + "'";
   if (timed_out) {
     report.abort_reason = "the plugin did not finish within " +

@@ -6,15 +6,19 @@
 # the target live_test_plugins.
 add_custom_target(live_test_plugins)
 
-# live_add_test_plugin(<name> SOURCES <files>... [DEFINITIONS <defs>...])
+# live_add_test_plugin(<name> SOURCES <files>... [DEFINITIONS <defs>...] [SUBFOLDER <folder>])
 # A plugin built the way an author would build one, with the SDK's live_add_plugin(), into
-# ${LIVE_TEST_PLUGIN_DIR}/<name>.so.
+# ${LIVE_TEST_PLUGIN_DIR}/<name>.so (or ${LIVE_TEST_PLUGIN_DIR}/<folder>/<name>.so).
 function(live_add_test_plugin name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;DEFINITIONS")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "SUBFOLDER" "SOURCES;DEFINITIONS")
+  set(_directory ${LIVE_TEST_PLUGIN_DIR})
+  if(ARG_SUBFOLDER)
+    set(_directory ${LIVE_TEST_PLUGIN_DIR}/${ARG_SUBFOLDER})
+  endif()
   live_add_plugin(live_test_plugin_${name}
     SOURCES ${ARG_SOURCES}
     OUTPUT_NAME ${name}
-    OUTPUT_DIRECTORY ${LIVE_TEST_PLUGIN_DIR})
+    OUTPUT_DIRECTORY ${_directory})
   target_compile_definitions(live_test_plugin_${name} PRIVATE ${ARG_DEFINITIONS})
   add_dependencies(live_test_plugins live_test_plugin_${name})
 endfunction()
@@ -34,7 +38,25 @@ live_add_test_plugin(abi_major_2 SOURCES ${_libs}/good_c.c
 live_add_test_plugin(init_refuses SOURCES ${_libs}/good_c.c
   DEFINITIONS C_PLUGIN_NAME="init_refuses" C_PLUGIN_ID="org.live.test.init_refuses"
               C_PLUGIN_INIT_REFUSES)
-foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
+# Libraries that crash, abort, exit or hang while the host loads them (their constructors, init(),
+# get_factory()), in a folder of their own: whatever loads the main test folder in-process never
+# meets them; the scan tests point the host at this one.
+set(_fault_kinds segv abort exit hang)
+set(_faults)
+foreach(_where CONSTRUCTOR INIT FACTORY)
+  set(_kind_number 1)
+  foreach(_kind ${_fault_kinds})
+    string(TOLOWER "${_kind}_in_${_where}" _fault)
+    string(REPLACE "_" "-" _fault_id ${_fault})
+    live_add_test_plugin(${_fault} SOURCES ${_libs}/good_c.c SUBFOLDER faults
+      DEFINITIONS C_PLUGIN_NAME="${_fault}" C_PLUGIN_ID="org.live.test.${_fault_id}"
+                  C_PLUGIN_FAULT_IN_${_where}=${_kind_number})
+    list(APPEND _faults ${_fault})
+    math(EXPR _kind_number "${_kind_number} + 1")
+  endforeach()
+endforeach()
+
+foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses ${_faults})
   target_compile_options(live_test_plugin_${_c_plugin} PRIVATE -Wpedantic -Wstrict-prototypes)
   target_link_libraries(live_test_plugin_${_c_plugin} PRIVATE m)
 endforeach()
@@ -111,6 +133,7 @@ live_add_test(live_plugin_tests
   test_plugin_loader.cpp
   test_plugin_validator.cpp
   test_plugins_command.cpp
-  test_plugin_exports.cpp)
+  test_plugin_exports.cpp
+  test_plugin_scan.cpp)
 add_dependencies(live_plugin_tests live_test_plugins)
 target_compile_definitions(live_plugin_tests PRIVATE LIVE_NM="${CMAKE_NM}")

@@ -11,6 +11,10 @@
  *   C_PLUGIN_TRUSTS_PARAMETERS  declares its parameters and then accepts any set, of any shape;
  *   C_PLUGIN_ABI_MAJOR=2        the entry claims another ABI major;
  *   C_PLUGIN_INIT_REFUSES       init() returns false;
+ *   C_PLUGIN_FAULT_IN_INIT=F    init() faults: F is 1 (SIGSEGV), 2 (abort), 3 (exit(3)) or 4 (never
+ *                               returns); C_PLUGIN_FAULT_IN_FACTORY=F does the same in
+ *                               get_factory(), C_PLUGIN_FAULT_IN_CONSTRUCTOR=F in a constructor
+ *                               of the library, run by the system loader;
  *   C_PLUGIN_HIDDEN_ENTRY       the entry is defined but not exported (no LIVE_EXPORT, hidden
  *                               visibility): a plugin author's likeliest way to lose the symbol.
  *
@@ -273,8 +277,43 @@ static const live_mcm_factory kFactory = {count, get_descriptor, create};
 /* The factory is offered only between init() and deinit(), as entry.h asks. */
 static bool initialised = false;
 
+#if defined(C_PLUGIN_FAULT_IN_INIT) || defined(C_PLUGIN_FAULT_IN_FACTORY) || \
+    defined(C_PLUGIN_FAULT_IN_CONSTRUCTOR)
+#include <unistd.h>
+/* The faults a researcher's plugin commits most: a wild pointer, a failed assertion, an exit()
+ * left in from a command-line tool, an endless loop (here a sleep, so that a hung plugin does not
+ * slow the tests beside it while it waits for the host's time-out). */
+static void fault(int kind) {
+  switch (kind) {
+    case 1: {
+      /* A volatile address in the never-mapped first page, not a null pointer: UBSan would abort
+       * on that first, and the compiler may turn it into a trap. */
+      volatile size_t address = 16;
+      *(volatile int*)address = 1;
+      break;
+    }
+    case 2:
+      abort();
+    case 3:
+      exit(3);
+    default:
+      for (;;)
+        sleep(3600);
+  }
+}
+#endif
+
+#ifdef C_PLUGIN_FAULT_IN_CONSTRUCTOR
+__attribute__((constructor)) static void construct(void) {
+  fault(C_PLUGIN_FAULT_IN_CONSTRUCTOR);
+}
+#endif
+
 static bool init(const char* plugin_path) {
   (void)plugin_path;
+#ifdef C_PLUGIN_FAULT_IN_INIT
+  fault(C_PLUGIN_FAULT_IN_INIT);
+#endif
 #ifdef C_PLUGIN_INIT_REFUSES
   return false;
 #else
@@ -288,6 +327,9 @@ static void deinit(void) {
 }
 
 static const void* get_factory(const char* factory_id) {
+#ifdef C_PLUGIN_FAULT_IN_FACTORY
+  fault(C_PLUGIN_FAULT_IN_FACTORY);
+#endif
   if (!initialised || factory_id == NULL) return NULL;
   return strcmp(factory_id, LIVE_MCM_FACTORY_ID) == 0 ? &kFactory : NULL;
 }

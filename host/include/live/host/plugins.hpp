@@ -1,8 +1,10 @@
 // Finding and loading plugins at run time (Boost.DLL).
 //
-// Every shared library on the plugin path is tried. One that lacks the entry symbol, has another
-// ABI major, refuses init(), declares inconsistent parameters, or offers an id that an earlier
-// library already took is skipped with one line naming the file and why; the host goes on.
+// Every shared library on the plugin path is tried, first in a child process (plugin_scan.hpp), so
+// that one that crashes or hangs while it loads cannot take the host down. One that crashes, hangs,
+// lacks the entry symbol, has another ABI major, refuses init(), declares inconsistent parameters,
+// or offers an id that an earlier library already took is skipped with one line naming the file
+// and why; the host goes on.
 #ifndef LIVE_HOST_PLUGINS_HPP
 #define LIVE_HOST_PLUGINS_HPP
 
@@ -11,8 +13,11 @@
 #include <live/entry.h>
 #include <live/mcm.h>
 
+#include "live/host/plugin_scan.hpp"
+
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -48,7 +53,8 @@ struct SkippedPlugin {
 
 class PluginRegistry {
  public:
-  PluginRegistry();
+  PluginRegistry();  // scans with PluginScanSettings' defaults
+  explicit PluginRegistry(PluginScanSettings scan);
   ~PluginRegistry();  // deinit() and unload every library, last loaded first
   PluginRegistry(const PluginRegistry&) = delete;
   PluginRegistry& operator=(const PluginRegistry&) = delete;
@@ -59,7 +65,8 @@ class PluginRegistry {
   void load_search_path(const std::vector<std::filesystem::path>& directories,
                         size_t explicit_count);
 
-  // Loads one library; returns false and records why when it is skipped.
+  // Loads one library (after its scan, when scanning); returns false and records why when it is
+  // skipped.
   bool load_file(const std::filesystem::path& file);
 
   const std::vector<LoadedPlugin>& loaded() const { return loaded_; }
@@ -76,6 +83,14 @@ class PluginRegistry {
 
  private:
   struct Library;
+  // The scan's verdict on `file`: from the cache, else from a child process (then cached).
+  PluginScanVerdict scan(const std::filesystem::path& file);
+  // Loads and checks `file` in this process, calling `step` before each stage.
+  bool load_in_process(const std::filesystem::path& file,
+                       const std::function<void(const char*)>& step);
+
+  PluginScanSettings scan_settings_;
+  std::unique_ptr<PluginScanCache> scan_cache_;  // made on the first scan
   std::vector<LoadedPlugin> loaded_;
   std::vector<std::unique_ptr<Library>> libraries_;  // parallel to loaded_
   std::vector<SkippedPlugin> skipped_;
