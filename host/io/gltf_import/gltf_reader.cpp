@@ -938,6 +938,16 @@ void GltfReader::build_skinned() {
         fail(indexed(place, k), "node " + std::to_string(joints[k]) +
                                     " is listed twice (also joints[" + std::to_string(it->second) +
                                     "])");
+    // Khronos' rule, for every skin (even one LIVE then ignores): one matrix per joint, no more,
+    // no fewer.
+    if (const int ibm = model_.skins[s].inverseBindMatrices; ibm >= 0) {
+      const std::string ibm_place = indexed("skins", s) + ".inverseBindMatrices";
+      const AccessorView view = accessor(ibm, ibm_place, TINYGLTF_TYPE_MAT4, {kFloat});
+      if (view.count != joints.size())
+        fail(ibm_place, "accessors[" + std::to_string(view.index) + "] has " +
+                            std::to_string(view.count) + " matrices, expected " +
+                            std::to_string(joints.size()) + " (one per joint)");
+    }
   }
   if (model_.skins.size() > 1)
     warn("skins", std::to_string(model_.skins.size() - 1) +
@@ -1017,12 +1027,9 @@ void GltfReader::read_inverse_binds(const tinygltf::Skin& skin) {
     binds[b] = glm::mat4(glm::inverse(world[b]));
   AccessorView view;
   if (skin.inverseBindMatrices >= 0) {
+    // Its count was checked with every skin's (build_skinned).
     view = accessor(skin.inverseBindMatrices, "skins[0].inverseBindMatrices", TINYGLTF_TYPE_MAT4,
                     {kFloat});
-    if (view.count < skin.joints.size())
-      fail("skins[0].inverseBindMatrices",
-           "accessors[" + std::to_string(view.index) + "] has " + std::to_string(view.count) +
-               " matrices, expected " + std::to_string(skin.joints.size()) + " (one per joint)");
   }
   for (size_t k = 0; k < skin.joints.size(); ++k) {
     glm::dmat4 ibm(1.0);

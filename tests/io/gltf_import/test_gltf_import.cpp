@@ -490,6 +490,9 @@ INSTANTIATE_TEST_SUITE_P(
         // ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT /animations/0/channels/0/sampler
         BadCase{"bad-gltf/sampler_output_count_invalid.gltf", "animations[0].channels[0].sampler",
                 "must have 1 values (one per key), found 2"},
+        // INVALID_IBM_ACCESSOR_COUNT /skins/0/inverseBindMatrices: 2 matrices for 1 joint
+        BadCase{"bad-gltf/ibm_invalid_count.gltf", "skins[0].inverseBindMatrices",
+                "accessors[0] has 2 matrices, expected 1 (one per joint)"},
         // tinygltf BoundsChecking: a bufferView byteLength of 1e300
         BadCase{"bad-gltf/integer-out-of-bounds.gltf", "bufferViews[0].byteLength",
                 "expected an integer >= 0, found 1e+300"}));
