@@ -105,7 +105,7 @@ TaskEditor::TaskEditor(Document& document, QWidget* parent) : QWidget(parent), d
   end_row->addWidget(open_end_);
   form->addRow("End", end_row);
   priority_ = new QComboBox(inner);
-  priority_->addItems({"low", "medium", "high"});
+  priority_->addItems({"base", "low", "medium", "high"});
   priority_->setObjectName("task_priority");
   form->addRow("Priority", priority_);
   shape_ = new QComboBox(inner);

@@ -16,12 +16,13 @@ namespace live::studio {
 namespace {
 
 constexpr double kEdgeGrab = 5.0;  // pixels either side of a bar's end that grab it
-constexpr const char* kLaneNames[3] = {"high", "medium", "low"};
+constexpr int kLanes = TimelineWidget::kLanes;
+constexpr const char* kLaneNames[kLanes] = {"high", "medium", "low", "base"};
 
 QColor lane_color(int lane) {
-  static const QColor colors[3] = {QColor(214, 190, 230), QColor(190, 212, 236),
-                                   QColor(214, 226, 200)};
-  return colors[std::clamp(lane, 0, 2)];
+  static const QColor colors[kLanes] = {QColor(214, 190, 230), QColor(190, 212, 236),
+                                        QColor(214, 226, 200), QColor(222, 214, 196)};
+  return colors[std::clamp(lane, 0, kLanes - 1)];
 }
 
 // A steady colour per task id for the winners strip.
@@ -67,6 +68,8 @@ int TimelineWidget::lane_of(live_priority priority) {
       return 0;
     case LIVE_PRIORITY_MEDIUM:
       return 1;
+    case LIVE_PRIORITY_BASE:
+      return 3;
     default:
       return 2;
   }
@@ -211,7 +214,7 @@ void TimelineWidget::relayout() {
     to_ = std::max(1.0, document_.duration());
   }
   // Tasks of a lane are packed into rows so that bars that overlap in time never overlap.
-  std::vector<std::vector<double>> row_ends[3];
+  std::vector<std::vector<double>> row_ends[kLanes];
   bars_.clear();
   for (size_t i = 0; i < tasks.size(); ++i) {
     if (filter_bone_ >= 0) {
@@ -236,7 +239,7 @@ void TimelineWidget::relayout() {
     bars_.push_back(bar);
   }
   int first = 0;
-  for (int lane = 0; lane < 3; ++lane) {
+  for (int lane = 0; lane < kLanes; ++lane) {
     lane_first_row_[lane] = first;
     lane_rows_[lane] = std::max<int>(1, static_cast<int>(row_ends[lane].size()));
     first += lane_rows_[lane];
@@ -376,7 +379,7 @@ void TimelineWidget::paint_background(QPainter& painter) {
   painter.fillRect(rect(), palette().base());
   painter.setRenderHint(QPainter::Antialiasing, false);
   // Lanes.
-  for (int lane = 0; lane < 3; ++lane) {
+  for (int lane = 0; lane < kLanes; ++lane) {
     const QRectF band(0, kAxisHeight + lane_first_row_[lane] * kRowHeight, width(),
                       lane_rows_[lane] * kRowHeight);
     painter.fillRect(band, lane % 2 == 0 ? QColor(248, 248, 248) : QColor(238, 238, 238));

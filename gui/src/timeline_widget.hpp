@@ -27,10 +27,11 @@ class TimelineWidget : public QWidget {
   static constexpr int kLabelWidth = 74;
   static constexpr int kAxisHeight = 22;
   static constexpr int kRowHeight = 24;
+  static constexpr int kLanes = 4;  // one per priority, high on top, base at the bottom
 
   struct Bar {
     size_t task = 0;  // index in the document's list
-    int lane = 0;     // 0 high, 1 medium, 2 low
+    int lane = 0;     // 0 high, 1 medium, 2 low, 3 base
     int row = 0;      // the row within the widget, from the top
     QRectF rect;      // as drawn
   };
@@ -107,9 +108,9 @@ class TimelineWidget : public QWidget {
   double from_ = 0.0;
   double to_ = 32.0;
   std::vector<Bar> bars_;
-  int lane_rows_[3] = {1, 1, 1};
-  int lane_first_row_[3] = {0, 1, 2};
-  int rows_ = 3;
+  int lane_rows_[kLanes] = {1, 1, 1, 1};
+  int lane_first_row_[kLanes] = {0, 1, 2, 3};
+  int rows_ = kLanes;
   int filter_character_ = -1;
   int filter_bone_ = -1;
   int selected_ = -1;

@@ -218,6 +218,23 @@ class TestDocument : public QObject {
     QCOMPARE(doc().tasks()[added].start, 2.0);
   }
 
+  // A base task goes through the editor (its priority box offers base) and gets the fourth lane,
+  // below low.
+  void a_base_task_is_edited_and_drawn_in_its_own_lane() {
+    TaskEditor& editor = *window().editor();
+    window().select_task(-1);
+    TaskSpec stance = pose_task(plugins_, "stance", "Spine", 0.0, 5.0);
+    stance.priority = LIVE_PRIORITY_BASE;
+    editor.set_spec(stance);
+    window().action("add_task")->trigger();
+    QVERIFY2(errors_.isEmpty(), qPrintable(errors_.join("\n")));
+    const int added = doc().index_of("stance");
+    QVERIFY(added >= 0);
+    QCOMPARE(doc().tasks()[size_t(added)].priority, LIVE_PRIORITY_BASE);
+    QCOMPARE(window().timeline()->bar_of(size_t(added))->lane, 3);
+    QCOMPARE(TimelineWidget::lane_of(LIVE_PRIORITY_LOW), 2);
+  }
+
   void a_task_the_host_refuses_changes_nothing() {
     window().select_task(-1);
     window().editor()->set_spec(pose_task(plugins_, "bad", "NoSuchBone", 1.0, 5.0));

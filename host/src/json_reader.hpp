@@ -1,5 +1,6 @@
 // Reading JSON files with messages that name the file, the JSON path, what was expected and
-// what was found: `tasks.json: tasks[2].priority: expected low, medium or high, found "urgent"`.
+// what was found: `tasks.json: tasks[2].priority: expected base, low, medium or high, found
+// "urgent"`.
 #ifndef LIVE_HOST_JSON_READER_HPP
 #define LIVE_HOST_JSON_READER_HPP
 

@@ -224,8 +224,8 @@ struct DecisionUnit::Sink {
     task["bones"] = std::move(bones);
     task["start"] = std::max(start, now);
     if (request.end != HUGE_VAL) task["end"] = base + request.end;
-    if (request.priority > LIVE_PRIORITY_HIGH) {
-      return Error{"priority: expected low, medium or high, found " +
+    if (request.priority > LIVE_PRIORITY_BASE) {
+      return Error{std::string("priority: expected ") + kPriorityChoices + ", found " +
                    std::to_string(request.priority)};
     }
     task["priority"] = priority_name(static_cast<live_priority>(request.priority));

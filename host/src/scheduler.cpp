@@ -102,7 +102,7 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
   tasks_.push_back(std::move(slot));
 
   TaskFrame frame;
-  frame.priority = static_cast<uint8_t>(spec.priority);
+  frame.priority = blend_level(spec.priority);
   frames_.push_back(frame);
   drives_.push_back(0);
   refresh_frame_pointers();
@@ -111,7 +111,7 @@ uint32_t Scheduler::add_task(const TaskSpec& spec, std::vector<uint32_t> bones,
   std::vector<uint8_t> priorities;
   for (const Slot& s : tasks_) {
     task_bones.push_back(s.bones);
-    priorities.push_back(static_cast<uint8_t>(s.spec.priority));
+    priorities.push_back(blend_level(s.spec.priority));
   }
   map_ = BoneTaskMap::build(settings_.skeleton->bone_count(), task_bones, priorities);
   // A frame changes a task's state at most twice (to RUN or STANDBY, then to KILL when its

@@ -215,7 +215,7 @@ class TaskFileReader {
       const auto parsed =
           priority.is_string() ? parse_priority(priority.get<std::string>()) : std::nullopt;
       if (!parsed)
-        return reader_.expected(key_path(path, "priority"), "low, medium or high", priority);
+        return reader_.expected(key_path(path, "priority"), kPriorityChoices, priority);
       spec.priority = *parsed;
     }
     if (task.contains("weight")) {

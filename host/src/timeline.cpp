@@ -249,8 +249,8 @@ std::string TimelineRecorder::to_json() const {
 }
 
 std::string TimelineRecorder::to_svg() const {
-  // One lane per priority (high on top) after the paper's Figure 5; tasks that overlap in time
-  // within a lane get rows of their own.
+  // One lane per priority (high on top, base at the bottom) after the paper's Figure 5; tasks
+  // that overlap in time within a lane get rows of their own.
   const double duration = std::max(end_time_, 1e-6);
   const int left = 150, right = 30, top = 40, row_height = 34, lane_gap = 14, width = 1000;
   const double plot = width - left - right;
@@ -262,9 +262,10 @@ std::string TimelineRecorder::to_svg() const {
     int row;
   };
   std::vector<Placed> placed;
-  int lane_rows[3] = {0, 0, 0};
-  for (int lane = 0; lane < 3; ++lane) {
-    const live_priority priority = static_cast<live_priority>(2 - lane);
+  constexpr int kLanes = 4;
+  int lane_rows[kLanes] = {0, 0, 0, 0};
+  for (int lane = 0; lane < kLanes; ++lane) {
+    const live_priority priority = kPrioritiesByLevel[kLanes - 1 - lane];
     std::vector<double> row_ends;
     for (const TaskTimeline& task : tasks_) {
       if (task.priority != priority) continue;
@@ -279,9 +280,9 @@ std::string TimelineRecorder::to_svg() const {
     }
     lane_rows[lane] = std::max<int>(1, static_cast<int>(row_ends.size()));
   }
-  int lane_y[3];
+  int lane_y[kLanes];
   int y = top;
-  for (int lane = 0; lane < 3; ++lane) {
+  for (int lane = 0; lane < kLanes; ++lane) {
     lane_y[lane] = y;
     y += lane_rows[lane] * row_height + lane_gap;
   }
@@ -300,13 +301,12 @@ std::string TimelineRecorder::to_svg() const {
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<text x=\"" << left << "\" y=\"22\" font-size=\"15\">LIVE task timeline ("
       << blend_mode_name(session_.settings().blend_mode) << " blending)</text>\n";
-  const char* lane_names[3] = {"high", "medium", "low"};
-  for (int lane = 0; lane < 3; ++lane) {
+  for (int lane = 0; lane < kLanes; ++lane) {
     const int h = lane_rows[lane] * row_height;
     svg << "<rect x=\"" << left << "\" y=\"" << lane_y[lane] << "\" width=\"" << plot
         << "\" height=\"" << h << "\" fill=\"#f5f6f8\"/>\n";
-    svg << "<text x=\"10\" y=\"" << lane_y[lane] + h / 2 + 4 << "\">priority " << lane_names[lane]
-        << "</text>\n";
+    svg << "<text x=\"10\" y=\"" << lane_y[lane] + h / 2 + 4 << "\">priority "
+        << priority_name(kPrioritiesByLevel[kLanes - 1 - lane]) << "</text>\n";
   }
   for (const Placed& p : placed) {
     const TaskTimeline& task = *p.task;

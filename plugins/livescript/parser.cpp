@@ -720,8 +720,10 @@ class Parser {
         task.priority = LIVE_PRIORITY_MEDIUM;
       } else if (is_word("high")) {
         task.priority = LIVE_PRIORITY_HIGH;
+      } else if (is_word("base")) {
+        task.priority = LIVE_PRIORITY_BASE;
       } else {
-        expected("low, medium or high after 'priority'");
+        expected("base, low, medium or high after 'priority'");
       }
       advance();
     } else if (field == "weight") {

@@ -909,8 +909,11 @@ int live_task(lua_State* L) {
         request.priority = LIVE_PRIORITY_MEDIUM;
       } else if (std::strcmp(name, "high") == 0) {
         request.priority = LIVE_PRIORITY_HIGH;
+      } else if (std::strcmp(name, "base") == 0) {
+        request.priority = LIVE_PRIORITY_BASE;
       } else {
-        luaL_error(L, "live.task: priority: expected low, medium or high, found \"%s\"", name);
+        luaL_error(L, "live.task: priority: expected base, low, medium or high, found \"%s\"",
+                   name);
       }
     } else if (std::strcmp(key, "weight") == 0) {
       read_weight(L, state, anchors, value, request.weight);

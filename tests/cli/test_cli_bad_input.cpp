@@ -98,7 +98,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "--tasks",
                 "bad_priority.json",
                 "tasks[2].priority: ",
-                {"expected low, medium or high", "found \"urgent\""}},
+                {"expected base, low, medium or high", "found \"urgent\""}},
         BadFile{"UnknownWeightShape",
                 "--tasks",
                 "bad_weight_shape.json",

@@ -63,8 +63,8 @@ void expect_shape(const json& timeline) {
     }
     EXPECT_TRUE(task["id"].is_string());
     EXPECT_TRUE(task["mcm"].is_string());
-    EXPECT_TRUE(task["priority"] == "low" || task["priority"] == "medium" ||
-                task["priority"] == "high");
+    EXPECT_TRUE(task["priority"] == "base" || task["priority"] == "low" ||
+                task["priority"] == "medium" || task["priority"] == "high");
     EXPECT_TRUE(task["start"].is_number());
     EXPECT_TRUE(task["end"].is_number() || task["end"].is_null()) << "null when open";
     ASSERT_TRUE(task["states"].is_array());
@@ -171,6 +171,35 @@ TEST_F(CliTest, TimelineOfTheDemoHasTheDocumentedShape) {
     winners.push_back(w["tasks"]);
   EXPECT_EQ(winners, (std::vector<std::vector<std::string>>{
                          {"lean"}, {"lean", "bow"}, {"bow"}, {"lean", "bow"}, {"lean"}}));
+}
+
+// A base task (the lowest priority) is a task like any other in timeline.json, and has its own
+// lane, below low, in timeline.svg.
+TEST_F(CliTest, TimelineShowsABaseTaskWithItsPriorityAndItsOwnLane) {
+  write_file(work() / "base.json", R"({"tasks": [
+      {"id": "stance", "mcm": "pose", "bones": "all", "end": 4, "priority": "base",
+       "params": {"euler_deg": [0, 0, 10]}},
+      {"id": "look", "mcm": "pose", "bones": "Head", "start": 1, "end": 3,
+       "params": {"euler_deg": [0, 30, 0]}}]})");
+  live_ok({"run", "-q", "--tasks", "base.json", "-o", "out"});
+  const json timeline = read_json(work() / "out/timeline.json");
+  expect_shape(timeline);
+  const json* stance = find_by(timeline["tasks"], "id", "stance");
+  ASSERT_NE(stance, nullptr);
+  EXPECT_EQ((*stance)["priority"], "base");
+  // The head is the low task's while it runs, the base's around it.
+  const json* head = find_by(timeline["bones"], "bone", "Head");
+  ASSERT_NE(head, nullptr);
+  std::vector<std::vector<std::string>> winners;
+  for (const json& w : (*head)["winners"])
+    winners.push_back(w["tasks"]);
+  EXPECT_EQ(winners, (std::vector<std::vector<std::string>>{{"stance"}, {"look"}, {"stance"}}));
+  const std::string svg = read_file(work() / "out/timeline.svg");
+  const size_t low = svg.find(">priority low<");
+  const size_t base = svg.find(">priority base<");
+  ASSERT_NE(low, std::string::npos);
+  ASSERT_NE(base, std::string::npos);
+  EXPECT_GT(base, low) << "the base lane comes below the low one";
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "number"},
         BadScript{"UnknownPriority", kWave + "  task w: playback bones head priority urgent\nend\n",
                   2, 40,
-                  "expected low, medium or high after 'priority', found the name \"urgent\""},
+                  "expected base, low, medium or high after 'priority', found the name \"urgent\""},
         BadScript{"UnknownTaskField", kWave + "  task w: playback bones head duration 3\nend\n", 2,
                   31,
                   "expected a task field (bones, start, end, after, priority, weight, fade_in, "

@@ -572,7 +572,7 @@ TEST(LivescriptLanguage, EveryTaskFieldReachesTheRequest) {
       "  task three: pose bones head weight 0.75\n"
       "  task four: pose bones head weight rise 2\n"
       "  task five: pose bones head weight ease_in priority medium\n"
-      "  task six: pose bones head weight constant\n"
+      "  task six: pose bones head weight constant priority base\n"
       "end\n",
       "go");
   ASSERT_EQ(result.outcome, Outcome::done)
@@ -606,6 +606,7 @@ TEST(LivescriptLanguage, EveryTaskFieldReachesTheRequest) {
   EXPECT_EQ(result.scene.tasks[4].priority, LIVE_PRIORITY_MEDIUM);
   EXPECT_EQ(result.scene.tasks[5].weight_shape, LIVE_WEIGHT_CONSTANT);
   EXPECT_EQ(result.scene.tasks[5].weight_value, 1.0);
+  EXPECT_EQ(result.scene.tasks[5].priority, LIVE_PRIORITY_BASE);
 }
 
 TEST(LivescriptLanguage, ParametersAreTypedFromTheirValues) {

@@ -107,7 +107,7 @@ TEST_F(LuaErrorsTest, BadTaskFieldsAreNamed) {
   order_fails("  live.task{mcm = 'pose', bones = {'legs', 3}}", 2,
               "live.task: bones[2]: expected a bone or group name, found 3");
   order_fails("  live.task{mcm = 'pose', bones = 'all', priority = 'urgent'}", 2,
-              "live.task: priority: expected low, medium or high, found \"urgent\"");
+              "live.task: priority: expected base, low, medium or high, found \"urgent\"");
   order_fails("  live.task{mcm = 'pose', bones = 'all', start = '0'}", 2,
               "live.task: start: expected a number, found \"0\"");
   order_fails("  live.task{mcm = 'pose', bones = 'all', start = 0/0}", 2,

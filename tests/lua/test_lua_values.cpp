@@ -66,7 +66,7 @@ live.order("two", function()
     fade_in = 0.2, fade_out = 0.7}
   live.info(name)
   live.task{mcm = "pose", bones = "all", ["end"] = "open", weight = 0.5, priority = "medium"}
-  live.task{mcm = "pose", bones = "all", ["end"] = math.huge, weight = "bell"}
+  live.task{mcm = "pose", bones = "all", ["end"] = math.huge, weight = "bell", priority = "base"}
 end)
 )"),
             LIVE_OK);
@@ -104,6 +104,7 @@ end)
   EXPECT_EQ(capture_->tasks[2].priority, static_cast<uint32_t>(LIVE_PRIORITY_MEDIUM));
   EXPECT_EQ(capture_->tasks[3].end, HUGE_VAL);
   EXPECT_EQ(capture_->tasks[3].weight_shape, static_cast<uint32_t>(LIVE_WEIGHT_BELL));
+  EXPECT_EQ(capture_->tasks[3].priority, static_cast<uint32_t>(LIVE_PRIORITY_BASE));
   // live.task answers the task's name, nil without one.
   ASSERT_EQ(capture_->diagnostics.size(), 2u);
   EXPECT_EQ(capture_->diagnostics[0].message, "nil");

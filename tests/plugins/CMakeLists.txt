@@ -30,11 +30,15 @@ live_add_test_plugin(accepts_anything SOURCES ${_libs}/good_c.c
               C_PLUGIN_TRUSTS_PARAMETERS)
 live_add_test_plugin(abi_major_2 SOURCES ${_libs}/good_c.c
   DEFINITIONS C_PLUGIN_NAME="abi_major_2" C_PLUGIN_ID="org.live.test.abi_major_2"
-              C_PLUGIN_ABI_MAJOR=2)
+              C_PLUGIN_ABI_MAJOR=2 C_PLUGIN_ABI_MINOR=0)
+# Built against ABI 1.0 (before the base priority was appended): a host of a later minor loads it.
+live_add_test_plugin(abi_minor_0 SOURCES ${_libs}/good_c.c
+  DEFINITIONS C_PLUGIN_NAME="abi_minor_0" C_PLUGIN_ID="org.live.test.abi-minor-0"
+              C_PLUGIN_ABI_MINOR=0)
 live_add_test_plugin(init_refuses SOURCES ${_libs}/good_c.c
   DEFINITIONS C_PLUGIN_NAME="init_refuses" C_PLUGIN_ID="org.live.test.init_refuses"
               C_PLUGIN_INIT_REFUSES)
-foreach(_c_plugin good_c accepts_anything abi_major_2 init_refuses)
+foreach(_c_plugin good_c accepts_anything abi_major_2 abi_minor_0 init_refuses)
   target_compile_options(live_test_plugin_${_c_plugin} PRIVATE -Wpedantic -Wstrict-prototypes)
   target_link_libraries(live_test_plugin_${_c_plugin} PRIVATE m)
 endforeach()

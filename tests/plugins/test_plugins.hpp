@@ -60,6 +60,7 @@ struct SoundPlugin {
 inline const std::vector<SoundPlugin>& sound_plugins() {
   static const std::vector<SoundPlugin> kSound = {
       {"accepts_anything", "org.live.test.accepts-anything", "accepts_anything"},
+      {"abi_minor_0", "org.live.test.abi-minor-0", "abi_minor_0"},
       {"crash_in_evaluate", "org.live.test.crash-in-evaluate", "crash_in_evaluate"},
       {"duplicate_mcm_id", "org.live.test.duplicate-mcm-id", "pose"},
       {"duplicate_plugin_id", "org.live.pose", "duplicate_plugin_id"},

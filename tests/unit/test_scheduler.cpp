@@ -185,6 +185,55 @@ TEST_F(SchedulerTest, CooperatingTasksOnDifferentBonesPassThrough) {
   EXPECT_EQ(rotation("RightArm").w, 1.0f) << "a bone no task drives keeps its rest rotation";
 }
 
+// Base, the lowest priority: a base task drives a bone only where no task of low, medium or
+// high priority drives it, and is never averaged with a low one, whatever the weights.
+TEST_F(SchedulerTest, ABaseTaskDrivesOnlyTheBonesNoOtherTaskDrives) {
+  start(BlendMode::quaternion);
+  const TaskRef base = add(pose("idle", {"all"}, 0, 5, LIVE_PRIORITY_BASE, {0, 0, 20}, 1000));
+  add(pose("arm", {"left_arm"}, 0, 5, LIVE_PRIORITY_LOW, {0, 0, 60}, 1));
+  add(pose("head", {"Head"}, 0, 5, LIVE_PRIORITY_HIGH, {10, 20, 0}));
+  run_until(2.0);
+  for (const char* name : {"LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"}) {
+    EXPECT_LT(test::angle_between(rotation(name), test::from_degrees(0, 0, 60)), 1e-6)
+        << name << ": the low task alone, though the base weighs 1000 times more";
+  }
+  EXPECT_LT(test::angle_between(rotation("Head"), test::from_degrees(10, 20, 0)), 1e-6);
+  for (const char* name : {"RightArm", "Spine", "LeftUpLeg"}) {
+    EXPECT_LT(test::angle_between(rotation(name), test::from_degrees(0, 0, 20)), 1e-6)
+        << name << ": the base where nothing else drives";
+  }
+  EXPECT_EQ(state(base), LIVE_TASK_RUN);
+  std::vector<uint32_t> winners;
+  session_->scheduler(0).bone_winners(bone("LeftArm"), winners);
+  EXPECT_EQ(winners, (std::vector<uint32_t>{1})) << "the low task alone wins the left arm";
+  EXPECT_EQ(std::string(priority_name(LIVE_PRIORITY_BASE)), "base");
+  EXPECT_EQ(parse_priority("base"), LIVE_PRIORITY_BASE);
+  EXPECT_LT(blend_level(LIVE_PRIORITY_BASE), blend_level(LIVE_PRIORITY_LOW));
+}
+
+// A higher task fading in over a base moves the bone from the base result to its own by the
+// fade, and back when it fades out; a base hidden on every bone waits in STANDBY.
+TEST_F(SchedulerTest, ABaseTaskHandsOverWithFadesAndWaitsInStandbyWhenHidden) {
+  start(BlendMode::quaternion, 10.0);
+  add(pose("idle", {"Head"}, 0, 10, LIVE_PRIORITY_BASE, {0, 20, 0}));
+  TaskSpec look = pose("look", {"Head"}, 2, 6, LIVE_PRIORITY_LOW, {0, 80, 0});
+  look.fade_in = 1.0;
+  look.fade_out = 1.0;
+  add(look);
+  const TaskRef hidden = add(pose("hidden", {"Neck"}, 0, 10, LIVE_PRIORITY_BASE, {10, 0, 0}));
+  add(pose("neck", {"Neck"}, 0, 10, LIVE_PRIORITY_MEDIUM, {0, 0, 30}));
+  int checked = 0;
+  run_until(8.0, [&] {
+    const double t = session_->time();
+    const float in = fade_factor(t, 2.0, 6.0, 1.0, 1.0);
+    const double expected = t < 2.0 || t >= 6.0 ? 20.0 : 20.0 + 60.0 * in;
+    ASSERT_NEAR(test::to_degrees(rotation("Head")).y, expected, 1e-3) << "t = " << t;
+    ++checked;
+  });
+  EXPECT_GT(checked, 70);
+  EXPECT_EQ(state(hidden), LIVE_TASK_STANDBY) << "the medium task holds its only bone";
+}
+
 TEST_F(SchedulerTest, StandbyKeepsTheTasksOwnTimeRunning) {
   start(BlendMode::quaternion);
   // A low task sweeping its keys over 0-10 s, hidden by a high task from 2 to 6 s.

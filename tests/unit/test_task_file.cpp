@@ -36,11 +36,12 @@ TEST_F(TaskFileTest, ReadsEveryField) {
                 "weight": { "shape": "keys", "keys": [[0, 1], [1, 3]] },
                 "params": { "euler_deg": [30, 0, -10], "order": "YXZ",
                             "keys": [[0, 1, 2, 3], [1, 4, 5, 6]] } },
-              { "mcm": "pose", "bones": "Head" }]})");
+              { "mcm": "pose", "bones": "Head" },
+              { "mcm": "pose", "bones": "all", "priority": "base" }]})");
   ASSERT_TRUE(file) << file.error().message;
   EXPECT_EQ(file.value().blend_mode, BlendMode::euler);
   EXPECT_EQ(file.value().euler_order, EulerOrder::ZYX);
-  ASSERT_EQ(file.value().tasks.size(), 2u);
+  ASSERT_EQ(file.value().tasks.size(), 3u);
   const TaskSpec& t = file.value().tasks[0];
   EXPECT_EQ(t.id, "t1");
   EXPECT_EQ(t.bones, (std::vector<std::string>{"RightForeArm", "legs"}));
@@ -66,11 +67,12 @@ TEST_F(TaskFileTest, ReadsEveryField) {
   EXPECT_EQ(d.params.values().size(), 3u);
   EXPECT_EQ(d.params.values()[0].id, "euler_deg");
   EXPECT_EQ(d.params.find("order")->text, "XYZ");
+  EXPECT_EQ(file.value().tasks[2].priority, LIVE_PRIORITY_BASE);
 }
 
 TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
   EXPECT_EQ(refusal(one_task(R"("priority": "urgent")")),
-            R"(tasks.json: tasks[0].priority: expected low, medium or high, found "urgent")");
+            R"(tasks.json: tasks[0].priority: expected base, low, medium or high, found "urgent")");
   EXPECT_EQ(refusal(one_task(R"("start": 5, "end": 1)")),
             "tasks.json: tasks[0].end: expected an end after the start (5), found 1");
   EXPECT_EQ(refusal(one_task(R"("start": -1)")),

@@ -22,10 +22,16 @@
 extern "C" {
 #endif
 
+/* From the highest to the lowest: HIGH, MEDIUM, LOW, then BASE, the lowest of all (appended in
+ * ABI 1.1, hence its value). A base task drives a bone only where no task of low, medium or high
+ * priority does (a standing idle under everything else) and is never averaged with them; a
+ * higher task fading in moves the bone from the base result to its own, as between any two
+ * levels. Compare priorities by this order, not by their values. */
 typedef enum live_priority {
   LIVE_PRIORITY_LOW = 0,
   LIVE_PRIORITY_MEDIUM = 1,
-  LIVE_PRIORITY_HIGH = 2
+  LIVE_PRIORITY_HIGH = 2,
+  LIVE_PRIORITY_BASE = 3
 } live_priority;
 
 typedef enum live_task_state {
@@ -69,7 +75,7 @@ typedef struct live_task_info {
   const uint32_t* bones; /* skeleton indices, ascending (so parents come first), unique */
   double start;          /* seconds */
   double end;            /* seconds; +infinity (HUGE_VAL) when the end is open */
-  uint32_t priority;     /* a live_priority */
+  uint32_t priority;     /* a live_priority (BASE is the lowest, see above) */
   double fade_in;        /* seconds */
   double fade_out;       /* seconds */
 } live_task_info;

@@ -16,7 +16,7 @@ extern "C" {
 #endif
 
 #define LIVE_ABI_VERSION_MAJOR 1
-#define LIVE_ABI_VERSION_MINOR 0
+#define LIVE_ABI_VERSION_MINOR 1
 #define LIVE_ABI_VERSION_REVISION 0
 
 typedef struct live_version {

@@ -9,7 +9,8 @@
  * the broken rule is the only thing that differs from a sound plugin:
  *
  *   C_PLUGIN_TRUSTS_PARAMETERS  declares its parameters and then accepts any set, of any shape;
- *   C_PLUGIN_ABI_MAJOR=2        the entry claims another ABI major;
+ *   C_PLUGIN_ABI_MAJOR=2        the entry claims another ABI major (with C_PLUGIN_ABI_MINOR=0:
+ *                               a plugin of ABI 2.0, whatever this header's minor);
  *   C_PLUGIN_INIT_REFUSES       init() returns false;
  *   C_PLUGIN_HIDDEN_ENTRY       the entry is defined but not exported (no LIVE_EXPORT, hidden
  *                               visibility): a plugin author's likeliest way to lose the symbol.
@@ -36,6 +37,9 @@
 #endif
 #ifndef C_PLUGIN_ABI_MAJOR
 #define C_PLUGIN_ABI_MAJOR LIVE_ABI_VERSION_MAJOR
+#endif
+#ifndef C_PLUGIN_ABI_MINOR
+#define C_PLUGIN_ABI_MINOR LIVE_ABI_VERSION_MINOR
 #endif
 
 static const char* const kAxes[] = {"x", "y", "z"};
@@ -73,7 +77,7 @@ static const live_plugin_descriptor kPluginDescriptor = {
     "A plugin written in plain C (good_c.c says which rule a build breaks, if any)."};
 
 static const live_mcm_descriptor kMcmDescriptor = {
-    {C_PLUGIN_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    {C_PLUGIN_ABI_MAJOR, C_PLUGIN_ABI_MINOR, LIVE_ABI_VERSION_REVISION},
     C_PLUGIN_NAME,
     "Good C",
     "LIVE tests",
@@ -302,7 +306,7 @@ const live_entry live_plugin_entry = {
 #else
 LIVE_DEFINE_ENTRY = {
 #endif
-    {C_PLUGIN_ABI_MAJOR, LIVE_ABI_VERSION_MINOR, LIVE_ABI_VERSION_REVISION},
+    {C_PLUGIN_ABI_MAJOR, C_PLUGIN_ABI_MINOR, LIVE_ABI_VERSION_REVISION},
     &kPluginDescriptor,
     init,
     deinit,

@@ -32,7 +32,7 @@ const char* blend_mode_name(BlendMode mode);
 
 // One task as the jobs see it in one frame.
 struct TaskFrame {
-  uint8_t priority = 0;                         // a live_priority
+  uint8_t priority = 0;                         // its blend_level() (task.hpp): higher wins
   bool active = false;                          // started and not ended: it may drive its bones
   float fade = 1.0f;                            // coverage in [0, 1] from its fade-in and fade-out
   float weight = 1.0f;                          // its weight function at this frame
@@ -61,7 +61,7 @@ struct BoneTaskMap {
   };
   std::vector<Run> runs;
 
-  // `task_bones[t]` lists the bones of task t (ascending); `priorities[t]` its priority.
+  // `task_bones[t]` lists the bones of task t (ascending); `priorities[t]` its blend level.
   static BoneTaskMap build(uint32_t bone_count, std::span<const std::vector<uint32_t>> task_bones,
                            std::span<const uint8_t> priorities);
 };

@@ -32,8 +32,31 @@ struct TaskSpec {
   ParamSet params;            // complete, in the MCM's declaration order
 };
 
+// "base", "low", "medium" or "high".
 std::optional<live_priority> parse_priority(std::string_view name);
 const char* priority_name(live_priority priority);
+// What the parse_priority() error messages say is expected.
+inline constexpr const char* kPriorityChoices = "base, low, medium or high";
+
+// The blending layer's level of a priority, the one place where priorities become an order:
+// base 0, low 1, medium 2, high 3 (live_priority's values keep the ABI's order of appending). A
+// higher level hides the lower ones on the bones it drives (blend.hpp).
+inline constexpr uint8_t blend_level(live_priority priority) {
+  switch (priority) {
+    case LIVE_PRIORITY_BASE:
+      return 0;
+    case LIVE_PRIORITY_LOW:
+      return 1;
+    case LIVE_PRIORITY_MEDIUM:
+      return 2;
+    case LIVE_PRIORITY_HIGH:
+      return 3;
+  }
+  return 1;
+}
+// The priorities from the lowest level to the highest.
+inline constexpr live_priority kPrioritiesByLevel[] = {LIVE_PRIORITY_BASE, LIVE_PRIORITY_LOW,
+                                                       LIVE_PRIORITY_MEDIUM, LIVE_PRIORITY_HIGH};
 const char* task_state_name(live_task_state state);
 
 }  // namespace live
