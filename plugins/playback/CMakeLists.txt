@@ -1,7 +1,7 @@
-# The playback MCM. Its runtime (sampling, cycles, closest entry, root motion) is a small static
-# library of its own, so that the tests and the benchmark drive it directly; the plugin links it
-# like any other library and, like every plugin, sees only the SDK.
-add_library(live_playback_player STATIC playback_player.cpp)
+# The playback MCM. Its runtime (sampling, cycles, closest entry, root motion and its modes) is a
+# small static library of its own, so that the tests and the benchmark drive it directly; the
+# plugin links it like any other library and, like every plugin, sees only the SDK.
+add_library(live_playback_player STATIC playback_player.cpp playback_root.cpp)
 target_include_directories(live_playback_player PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(live_playback_player PUBLIC LiveSDK::sdk glm::glm)
 target_compile_features(live_playback_player PUBLIC cxx_std_20)

@@ -829,15 +829,31 @@ glm::vec3 ClipPlayer::root_position(double clip_time) {
   return within + static_cast<float>(p.cycle) * displacement_;
 }
 
-uint32_t ClipPlayer::closest_frame(const glm::quat* pose, const glm::quat& root_yaw, double* time) {
+glm::vec3 ClipPlayer::periodic_root_position(double clip_time) {
+  if (root_track_ == nullptr || !cyclic_) return root_position(clip_time);
+  const Phase p = phase(clip_time);
+  const glm::vec3 within = p.closing >= 0.0f
+                               ? root_last_ + (root_first_ + displacement_ - root_last_) * p.closing
+                               : sample_translation(*root_track_, p.time, root_cursor_);
+  const double into_cycle = p.closing >= 0.0f
+                                ? static_cast<double>(end_) - start_ + double(p.closing) * h_
+                                : static_cast<double>(p.time) - start_;
+  return within - static_cast<float>(into_cycle / period_) * displacement_;
+}
+
+uint32_t ClipPlayer::closest_frame(const glm::quat* pose, const glm::quat& root_yaw, double* time,
+                                   bool keep_pose_heading) {
   uint32_t best = 0;
   double best_distance = HUGE_VAL;
+  const float pose_heading = drives_root_ ? yaw_of(pose[0]) : 0.0f;
   for (uint32_t f = 0; f < frame_count_; ++f) {
     sample(frame_time(f), scratch_.data());
     double distance = 0.0;
     for (uint32_t i = 0; i < bone_count_; ++i) {
       // Bone 0 comes first when the task drives it (bones ascend).
-      const glm::quat q = i == 0 && drives_root_ ? root_yaw * scratch_[0] : scratch_[i];
+      glm::quat q = scratch_[i];
+      if (i == 0 && drives_root_)
+        q = keep_pose_heading ? with_yaw(scratch_[0], pose_heading) : root_yaw * scratch_[0];
       const double angle = angle_between(pose[i], q);
       distance += angle * angle;
     }

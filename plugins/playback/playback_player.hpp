@@ -55,6 +55,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "playback_root.hpp"  // yaw_rotation()
+
 namespace live::playback {
 
 // Shortest-arc slerp, accurate to a few 1e-7 rad; the polynomial sine keeps it cheap.
@@ -151,14 +153,20 @@ class ClipPlayer {
   // cycle. Zero when the clip has no translation track on bone 0.
   bool has_root_translation() const { return root_track_ != nullptr; }
   glm::vec3 root_position(double clip_time);
+  // The same without the travel of the cycles: a cyclic clip's root path less its per-cycle
+  // displacement spread evenly over the cycle, so that it comes back to where it was at every
+  // cycle (for a root that moves in place); root_position() for a one-shot clip.
+  glm::vec3 periodic_root_position(double clip_time);
   // The horizontal displacement of one cycle (of the whole clip when one-shot).
   glm::vec3 cycle_displacement() const { return displacement_; }
 
   // The start of the clip frame (at frame_interval() spacing within the key span, the closing
   // duplicate left out) whose pose over the task's bones is closest to `pose` (sum of squared
-  // rotation angles). `root_yaw` turns the clip's root rotation as root motion will. Returns the
-  // frame's index; `*time` is its clip time.
-  uint32_t closest_frame(const glm::quat* pose, const glm::quat& root_yaw, double* time);
+  // rotation angles). `root_yaw` turns the clip's root rotation as root motion will; with
+  // `keep_pose_heading`, the clip's root rotation takes the pose's heading instead (a root moved
+  // in place). Returns the frame's index; `*time` is its clip time.
+  uint32_t closest_frame(const glm::quat* pose, const glm::quat& root_yaw, double* time,
+                         bool keep_pose_heading = false);
   uint32_t frame_count() const { return frame_count_; }
   double frame_time(uint32_t frame) const { return start_ + frame * static_cast<double>(h_); }
 
@@ -255,11 +263,6 @@ class ClipPlayer {
 inline float smooth_ramp(float x) {
   x = x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x);
   return x * x * (3.0f - 2.0f * x);
-}
-
-// The rotation about +Y by `angle` radians.
-inline glm::quat yaw_rotation(float angle) {
-  return glm::quat(std::cos(0.5f * angle), 0.0f, std::sin(0.5f * angle), 0.0f);
 }
 
 // The yaw that turns a horizontal travel direction onto a heading (radians about +Y, 0 = +Z,

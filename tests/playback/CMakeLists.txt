@@ -2,6 +2,11 @@
 live_add_test(live_playback_player_test test_playback_player.cpp)
 target_link_libraries(live_playback_player_test PRIVATE live_playback_player live_io)
 
+# The root modes: their jobs (linked from the player's library) and the plugin in a session.
+live_add_test(live_playback_root_test test_playback_root.cpp)
+target_link_libraries(live_playback_root_test PRIVATE live_playback_player)
+add_dependencies(live_playback_root_test live_plugin_playback)
+
 live_add_test(live_playback_cli_test test_playback_cli.cpp)
 target_include_directories(live_playback_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(live_playback_cli_test live_plugin_playback)

@@ -83,5 +83,42 @@ TEST(PlaybackNoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
   EXPECT_GE(changes, 4) << "the frames covered RUN, STANDBY and KILL transitions";
 }
 
+// The root modes: an in-place idle under everything (STANDBY while a walk hides it, RUN again,
+// its steps read from the previous pose every frame) and a sit warped onto a root goal.
+TEST(PlaybackNoAllocation, RootModesAllocateNothingOnceTheTasksHaveStarted) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  Session session(default_scene(), plugins, SessionSettings{},
+                  [](live_log_level, const std::string&) {});
+  TaskSpec idle = playback(plugins, "idle", "walk", 0, kOpenEnd, LIVE_PRIORITY_BASE);
+  idle.params.find("root_motion")->number = 1;
+  idle.params.find("root_mode")->text = "in_place";
+  TaskSpec walk = playback(plugins, "walk", "walk", 0, 3, LIVE_PRIORITY_MEDIUM);
+  walk.params.find("root_motion")->number = 1;
+  walk.fade_out = 0.5;
+  TaskSpec sit = playback(plugins, "sit", "sit", 0, 9, LIVE_PRIORITY_HIGH);
+  sit.params.find("cyclic")->number = 0;
+  sit.params.find("root_motion")->number = 1;
+  sit.params.find("root_goal_object")->text = "chair";
+  sit.params.find("root_goal_heading")->numbers = {90.0};
+  sit.kill_at = 0.2;  // it starts at frame 0 with the others, then leaves the idle alone
+  sit.fade_out = 0.5;
+  for (const TaskSpec* spec : {&idle, &walk, &sit}) {
+    auto added = session.add_task(*spec);
+    ASSERT_TRUE(added) << added.error().message;
+  }
+  session.step();
+  std::vector<live_task_state> idle_states;
+  idle_states.reserve(16);  // the test's own record, not counted
+  const long before = g_allocations.load();
+  for (int frame = 1; frame < 200; ++frame) {
+    session.step();
+    for (const TaskEvent& e : session.scheduler(0).events())
+      if (e.task == 0) idle_states.push_back(e.to);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(idle_states, (std::vector<live_task_state>{LIVE_TASK_STANDBY, LIVE_TASK_RUN}));
+}
+
 }  // namespace
 }  // namespace live
