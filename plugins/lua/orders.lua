@@ -3,7 +3,8 @@
 -- tasks.
 
 local REACH = 0.4      -- m: a walk stops with the root this far from the object's centre
-local WALK_FADE = 0.3  -- s: the walk's fade-out, and the stand's overlap and fade-in
+local WALK_FADE = 0.3  -- s: the walk's fade-out into the stand
+local WALK_BOUND = 6   -- s: what a walk may take beyond twice its distance at the walk's speed
 
 local sqrt = math.sqrt
 
@@ -15,24 +16,22 @@ local function walk_to(o)
   local distance = sqrt(dx * dx + dz * dz)
   local d = live.clip("walk").root_displacement
   local speed = sqrt(d.x * d.x + d.z * d.z) / live.clip("walk").duration
-  local walk_time = (distance - REACH) / speed
-  -- While the walk fades out, the root eases to a stop: about half the way at full speed.
-  local walk_end = walk_time + WALK_FADE / 2
+  -- The walk ends itself once it stands at the goal: its end only bounds it.
+  local walk_bound = WALK_BOUND + 2 * distance / speed
   if distance - REACH <= 0 then
     live.info("already within reach of " .. object.name)
     return
   end
   live.task{
-    name = "walk", mcm = "playback", bones = {"lower_body", "arms"},
-    start = 0, ["end"] = walk_end, priority = "medium", fade_out = WALK_FADE,
-    params = {clip = "walk", cyclic = true, init_time = 0.4, root_motion = true,
-              heading_object = object.name},
+    name = "walk", mcm = "locomotion", bones = {"all"},
+    start = 0, ["end"] = walk_bound, priority = "medium", fade_out = WALK_FADE,
+    params = {goal_object = object.name, stop_distance = REACH},
   }
-  -- The stand leaves the hips to nobody, so the root stays where the walk left it.
+  -- Under the walk, and what it fades into; the hips are left to nobody, so the root stays
+  -- where the walk stopped, facing the object.
   live.task{
     name = "stand", mcm = "playback", bones = {"legs", "upper_body"},
-    after = "walk", start = -WALK_FADE, priority = "low", fade_in = WALK_FADE,
-    params = {clip = "stand"},
+    start = 0, priority = "low", params = {clip = "stand"},
   }
 end
 
@@ -40,26 +39,26 @@ live.order("walk to <object>", walk_to)
 live.order("go to <object>", walk_to)
 
 live.order("grasp <object>", function(o)
+  -- The palm onto the face that looks at the character, turned against it (the effector is the
+  -- palm's centre); the spine and the shoulder help the arm, the spine least. The fades carry
+  -- the arm from the pose under it and back.
   live.task{
-    name = "reach", mcm = "playback", bones = {"right_arm"},
-    start = 0, ["end"] = 3, priority = "medium", fade_out = 0.5,
-    params = {clip = "reach", init_time = 0.5},
-  }
-  live.task{
-    name = "grasp", mcm = "ik", bones = {"right_arm"},
-    start = 0.5, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
-    params = {chain = {"right_arm"}, goal_object = o.object.name,
-              effector_offset = {-0.08, 0, 0},  -- the palm
-              threshold = 0.01},
+    name = "grasp", mcm = "ik", bones = {"spine", "right_arm"},
+    start = 0, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
+    params = {chain = {"Spine", "RightHand"}, goal_object = o.object.name, contact = "surface",
+              effector_offset = {-0.085, 0, 0}, joint_weights = {0.1, 0.2, 0.5, 1, 1, 1},
+              threshold = 0.005},
   }
 end)
 
 live.order("look at <object>", function(o)
+  -- The head's forward axis aimed at the object from the eyes, the turn shared by the chest,
+  -- the neck and the head, the head most.
   live.task{
-    name = "look", mcm = "ik", bones = {"head"},
+    name = "look", mcm = "ik", bones = {"Chest", "head"},
     start = 0, ["end"] = 3, priority = "high", fade_in = 0.5, fade_out = 0.5,
-    params = {chain = {"head"}, goal_object = o.object.name, effector_offset = {0, 0, 1},
-              threshold = 0.01},
+    params = {chain = {"Chest", "Head"}, goal_object = o.object.name, aim_axis = {0, 0, 1},
+              effector_offset = {0, 0.1, 0.05}, joint_weights = {0.2, 0.5, 1}},
   }
 end)
 

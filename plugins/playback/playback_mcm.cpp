@@ -258,9 +258,9 @@ class PlaybackMcm final : public live::sdk::Mcm {
     const std::string object = params.text("heading_object");
     live_scene_object found{};
     if (!object.empty() && !host_.find_object(object.c_str(), found)) {
-      return error.invalid_parameter(
-          "heading_object",
-          "expected an object of the scene (" + object_names() + "), found " + quoted(object));
+      return error.invalid_parameter("heading_object", "expected an object of the scene (" +
+                                                           host_.object_names() + "), found " +
+                                                           quoted(object));
     }
     if (const live_status refused = validate_root(task, params, error); refused != LIVE_OK)
       return refused;
@@ -310,7 +310,7 @@ class PlaybackMcm final : public live::sdk::Mcm {
     if (!goal_object.empty() && !host_.find_object(goal_object.c_str(), found)) {
       return error.invalid_parameter(
           "root_goal_object",
-          "expected an object of the scene (" + object_names() + "), found " + quoted(goal_object));
+          "expected an object of the scene (" + host_.object_names() + "), found " + quoted(goal_object));
     }
     return LIVE_OK;
   }
@@ -409,9 +409,9 @@ class PlaybackMcm final : public live::sdk::Mcm {
       live_scene_object target{};
       if (!object.empty()) {
         if (!host_.find_object(object.c_str(), target)) {
-          error.invalid_parameter(
-              "heading_object",
-              "expected an object of the scene (" + object_names() + "), found " + quoted(object));
+          error.invalid_parameter("heading_object", "expected an object of the scene (" +
+                                                        host_.object_names() + "), found " +
+                                                        quoted(object));
           return nullptr;
         }
         const glm::vec3 to = to_glm(target.position) - settings.root_start;
@@ -452,41 +452,16 @@ class PlaybackMcm final : public live::sdk::Mcm {
           "clip", "this host offers no clip library (" + std::string(LIVE_HOST_CHARACTER_ID) + ")");
     }
     if (name.empty()) {
-      return error.invalid_parameter("clip", "expected a clip of character " +
-                                                 quoted(character_.name) + " (" + clip_names() +
-                                                 "), found none");
+      return error.invalid_parameter(
+          "clip", "expected a clip of character " + quoted(character_.name) + " (" +
+                      host_.clip_names(character_.index) + "), found none");
     }
     if (library_->find_clip(host_.c_host(), character_.index, name.c_str(), &clip) != LIVE_OK) {
-      return error.invalid_parameter("clip", "expected a clip of character " +
-                                                 quoted(character_.name) + " (" + clip_names() +
-                                                 "), found " + quoted(name));
+      return error.invalid_parameter(
+          "clip", "expected a clip of character " + quoted(character_.name) + " (" +
+                      host_.clip_names(character_.index) + "), found " + quoted(name));
     }
     return LIVE_OK;
-  }
-
-  std::string clip_names() const {
-    std::string names;
-    const uint32_t count = library_->clip_count != nullptr
-                               ? library_->clip_count(host_.c_host(), character_.index)
-                               : 0;
-    for (uint32_t c = 0; c < count; ++c) {
-      live_clip_view view{};
-      if (library_->get_clip(host_.c_host(), character_.index, c, &view) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(view.name);
-    }
-    return names.empty() ? "it has none" : names;
-  }
-
-  std::string object_names() const {
-    const live_host* host = host_.c_host();
-    std::string names;
-    const uint32_t count = host->object_count != nullptr ? host->object_count(host) : 0;
-    for (uint32_t o = 0; o < count; ++o) {
-      live_scene_object object{};
-      if (host->get_object(host, o, &object) != LIVE_OK) continue;
-      names += (names.empty() ? "" : ", ") + quoted(object.name);
-    }
-    return names.empty() ? "it has none" : names;
   }
 
   live::sdk::Host host_;
