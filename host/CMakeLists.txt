@@ -23,6 +23,7 @@ add_library(live_host STATIC
   src/forward_kinematics.cpp
   src/humanoid.cpp
   src/humanoid_clips.cpp
+  src/idle.cpp
   src/math.cpp
   src/motion_metrics.cpp
   src/motion_report.cpp

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "live/host/demo.hpp"
+#include "live/host/idle.hpp"
 #include "live/io/gltf_export.hpp"
 #include "live/io/load.hpp"
 #include "task_file_writer.hpp"
@@ -29,6 +30,7 @@ std::shared_ptr<Character> clone_character(const Character& source) {
   copy->bone_properties = source.bone_properties;
   copy->end_sites = source.end_sites;
   copy->warnings = source.warnings;
+  copy->idle = source.idle;
   for (size_t c = 0; c < source.library.size(); ++c)
     (void)copy->library.add(source.library.at(c));
   return copy;
@@ -293,6 +295,11 @@ Document::Run Document::build_run(const std::vector<TaskSpec>& tasks, bool with_
     for (const TaskFile::Record& record : file_.records)
       (void)run.session->add_recording(record.spec);
   }
+  // The idle under the list's tasks, as `live run` keeps it.
+  if (file_.idle) {
+    if (auto idle = add_idle_tasks(*run.session, plugins_); !idle)
+      run.idle_refusal = idle.error().message;
+  }
   return run;
 }
 
@@ -303,6 +310,7 @@ void Document::rebuild() {
   session_ = std::move(run.session);
   refs_ = std::move(run.refs);
   refusals_ = std::move(run.refusals);
+  idle_refusal_ = std::move(run.idle_refusal);
   timeline_ = std::make_unique<TimelineRecorder>(*session_);
   ++run_generation_;
   do {

@@ -117,6 +117,9 @@ class Document : public QObject {
   // Per task of the list: where it runs, or nothing when the session refused it (then why).
   std::optional<TaskRef> task_ref(size_t index) const { return refs_[index]; }
   const std::string& task_refusal(size_t index) const { return refusals_[index]; }
+  // Why the host could not keep the characters' idle in the last rebuild (live/host/idle.hpp),
+  // or empty; the task file's "idle": false turns it off.
+  const std::string& idle_refusal() const { return idle_refusal_; }
   live_task_state task_state(size_t index) const;
   // The row of the task in timeline().tasks(), or -1.
   int timeline_row(size_t index) const;
@@ -154,6 +157,7 @@ class Document : public QObject {
     std::unique_ptr<Session> session;
     std::vector<std::optional<TaskRef>> refs;
     std::vector<std::string> refusals;
+    std::string idle_refusal;
   };
   // A session over a copy of the scene with the list's tasks (refused ones left out).
   Run build_run(const std::vector<TaskSpec>& tasks, bool with_records) const;
@@ -171,6 +175,7 @@ class Document : public QObject {
   std::unique_ptr<TimelineRecorder> timeline_;
   std::vector<std::optional<TaskRef>> refs_;
   std::vector<std::string> refusals_;
+  std::string idle_refusal_;
   std::vector<int> timeline_rows_;
   uint64_t run_generation_ = 0;
   std::vector<std::filesystem::path> order_scripts_;

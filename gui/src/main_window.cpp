@@ -79,6 +79,9 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
   connect(document_.get(), &Document::modified_changed, this, &MainWindow::refresh_title);
   connect(document_.get(), &Document::tasks_changed, this, [this] {
     if (selected_ >= static_cast<int>(document_->tasks().size())) select_task(-1);
+    // The run goes on without the idle the host could not keep: say why, without a dialog.
+    if (!document_->idle_refusal().empty())
+      statusBar()->showMessage(QString::fromStdString(document_->idle_refusal()), 10000);
   });
   refresh_title();
   statusBar()->showMessage(QString("%1 plugins loaded, %2 skipped")

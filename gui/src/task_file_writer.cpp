@@ -70,6 +70,7 @@ std::string format_task_file(const TaskFile& file, const PluginRegistry& plugins
   ordered_json root = ordered_json::object();
   if (file.blend_mode) root["blend_mode"] = blend_mode_name(*file.blend_mode);
   if (file.euler_order) root["euler_order"] = sdk::euler_order_name(*file.euler_order);
+  if (!file.idle) root["idle"] = false;
   ordered_json tasks = ordered_json::array();
   for (const TaskSpec& spec : file.tasks) {
     ordered_json task = ordered_json::object();

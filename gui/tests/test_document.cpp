@@ -235,6 +235,26 @@ class TestDocument : public QObject {
     QCOMPARE(TimelineWidget::lane_of(LIVE_PRIORITY_LOW), 2);
   }
 
+  // The document's run keeps the host's idle under its tasks, as `live run` does, unless the
+  // task file turns it off; the idle is no task of the list.
+  void the_run_keeps_the_idle_unless_the_file_turns_it_off() {
+    auto has_idle = [this] {
+      const Scheduler& scheduler = doc().session().scheduler(0);
+      for (uint32_t t = 0; t < scheduler.task_count(); ++t)
+        if (scheduler.task_spec(t).id == "idle" &&
+            scheduler.task_spec(t).priority == LIVE_PRIORITY_BASE)
+          return true;
+      return false;
+    };
+    QVERIFY(has_idle());
+    QVERIFY(doc().idle_refusal().empty());
+    QCOMPARE(doc().tasks().size(), size_t{8});
+    TaskFile file = doc().task_file();
+    file.idle = false;
+    doc().set_task_file(file);
+    QVERIFY(!has_idle());
+  }
+
   void a_task_the_host_refuses_changes_nothing() {
     window().select_task(-1);
     window().editor()->set_spec(pose_task(plugins_, "bad", "NoSuchBone", 1.0, 5.0));
@@ -290,17 +310,20 @@ class TestDocument : public QObject {
     for (const TimelineWidget::Bar& bar : timeline.bars())
       QVERIFY(doc().tasks()[bar.task].id.rfind("fig5-", 0) == 0);
     doc().seek(25.0);
-    // Who won it: fig5-task1 from 2 s, fig5-task2 from 10 s, then 2 and 3 blended from 20 s.
+    // Who won it: the host's idle until 2 s (it drives every bone under the list's tasks),
+    // fig5-task1 from 2 s, fig5-task2 from 10 s, then 2 and 3 blended from 20 s.
     const BoneTimeline* bone = nullptr;
     for (const BoneTimeline* b : doc().timeline().driven_bones())
       if (b->bone == "RightForeArm") bone = b;
     QVERIFY(bone != nullptr);
-    QVERIFY(bone->winners.size() >= 2);
-    QCOMPARE(bone->winners[0].tasks, (std::vector<std::string>{"fig5-task1"}));
+    QVERIFY(bone->winners.size() >= 3);
+    QCOMPARE(bone->winners[0].tasks, (std::vector<std::string>{"idle"}));
+    QCOMPARE(bone->winners[0].from, 0.0);
+    QCOMPARE(bone->winners[1].tasks, (std::vector<std::string>{"fig5-task1"}));
     const double frame = 1.0 / doc().fps();
-    QVERIFY(bone->winners[0].from >= 2.0 && bone->winners[0].from <= 2.0 + frame + 1e-9);
-    QCOMPARE(bone->winners[1].tasks, (std::vector<std::string>{"fig5-task2"}));
-    QVERIFY(bone->winners[1].from >= 10.0 && bone->winners[1].from <= 10.0 + frame + 1e-9);
+    QVERIFY(bone->winners[1].from >= 2.0 && bone->winners[1].from <= 2.0 + frame + 1e-9);
+    QCOMPARE(bone->winners[2].tasks, (std::vector<std::string>{"fig5-task2"}));
+    QVERIFY(bone->winners[2].from >= 10.0 && bone->winners[2].from <= 10.0 + frame + 1e-9);
     std::vector<uint32_t> now;
     doc().session().scheduler(0).bone_winners(static_cast<uint32_t>(forearm), now);
     QCOMPARE(now.size(), size_t{2});

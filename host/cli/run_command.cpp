@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "live/host/demo.hpp"
 #include "live/host/files.hpp"
+#include "live/host/idle.hpp"
 #include "live/host/motion_report.hpp"
 #include "live/host/orders.hpp"
 #include "live/host/pose_csv.hpp"
@@ -50,6 +51,7 @@ struct RunOptions {
   std::vector<std::string> orders;  // for the decision unit, run one after the other
   std::string decision = "livescript";
   std::vector<std::string> scripts;  // order libraries loaded after the unit's own
+  bool no_idle = false;              // no idle task under the others (idle.hpp)
   bool quiet = false;
 };
 
@@ -173,7 +175,10 @@ int run_command(const std::vector<std::string>& args) {
       "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
       "character", po::value(&options.character),
       "the character --out and --bvh write; default: the scene's first")(
-      "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+      "no-idle", po::bool_switch(&options.no_idle),
+      "keep no idle under the tasks: undriven bones show the rest pose (as a task file's "
+      "\"idle\": false)")("quiet,q", po::bool_switch(&options.quiet),
+                          "print only where the outputs are");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
@@ -262,6 +267,10 @@ int run_command(const std::vector<std::string>& args) {
   if (!added) return fail(added.error().message);
   auto records = add_records(session, tasks.value());
   if (!records) return fail(records.error().message);
+  // The idle under everything, from frame 0: after the file's tasks, whose ids it leaves alone.
+  if (!options.no_idle && tasks.value().idle) {
+    if (auto idle = add_idle_tasks(session, plugins); !idle) return fail(idle.error().message);
+  }
 
   // The decision unit and its scripts are checked before the run, the orders as they come.
   std::unique_ptr<DecisionUnit> decision;

@@ -18,7 +18,8 @@ const Clip* ClipLibrary::find(std::string_view name) const {
 std::vector<std::string> ClipLibrary::names() const {
   std::vector<std::string> names;
   names.reserve(clips_.size());
-  for (const auto& clip : clips_) names.push_back(clip->name);
+  for (const auto& clip : clips_)
+    names.push_back(clip->name);
   return names;
 }
 
@@ -92,9 +93,15 @@ constexpr float kDefaultBodyMass = 70.0f;  // kg, shared by volume when the desc
 
 Error description_error(const CharacterDescription& description, const std::string& path,
                         const std::string& what) {
-  const std::string file = description.source.empty() ? "character description"
-                                                      : description.source;
+  const std::string file =
+      description.source.empty() ? "character description" : description.source;
   return Error{file + ": " + path + ": " + what, path};
+}
+
+bool has_humanoid_limbs(const Skeleton& skeleton) {
+  for (const char* group : {"left_arm", "right_arm", "left_leg", "right_leg"})
+    if (skeleton.find_group(group) == nullptr) return false;
+  return true;
 }
 
 }  // namespace
@@ -106,15 +113,16 @@ Result<std::shared_ptr<Character>> build_character(ImportedModel model,
 
   SkeletonSettings settings = model.skeleton;
   std::set<std::string> bone_names;
-  for (const BoneSettings& bone : settings.bones) bone_names.insert(bone.name);
+  for (const BoneSettings& bone : settings.bones)
+    bone_names.insert(bone.name);
   if (!desc.groups.empty()) {
     std::set<std::string> known = bone_names;
     for (const BoneGroupSettings& group : desc.groups) {
       for (size_t m = 0; m < group.members.size(); ++m)
         if (known.count(group.members[m]) == 0)
-          return description_error(desc, "groups." + group.name + "[" + std::to_string(m) + "]",
-                                   "no bone or earlier group is named \"" + group.members[m] +
-                                       "\"");
+          return description_error(
+              desc, "groups." + group.name + "[" + std::to_string(m) + "]",
+              "no bone or earlier group is named \"" + group.members[m] + "\"");
       known.insert(group.name);
     }
     settings.groups = desc.groups;
@@ -187,6 +195,14 @@ Result<std::shared_ptr<Character>> build_character(ImportedModel model,
     apply(desc.defaults, properties);
     const auto it = desc.bones.find(skeleton.bone_name(bone));
     if (it != desc.bones.end()) apply(it->second, properties);
+  }
+
+  // The idle: the description's, else the library's `idle` clip for a character with the
+  // humanoid's limbs (a retargeted humanoid), when it has one.
+  if (desc.idle_given) {
+    character->idle = desc.idle;
+  } else if (has_humanoid_limbs(skeleton)) {
+    character->idle = playback_idle({"idle"}, false, model.source);
   }
 
   character->shape = std::move(model.shape);

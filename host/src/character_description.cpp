@@ -33,9 +33,9 @@ Result<glm::vec3> read_vec3(const jsonio::Reader& reader, const json& value,
 Result<JointLimit> read_limit(const jsonio::Reader& reader, const json& value,
                               const std::string& path, bool& twist_axis_given) {
   if (!value.is_object()) return reader.expected(path, "an object", value);
-  if (auto bad = reader.check_keys(value, path,
-                                   {"twist_axis", "swing_deg", "twist_deg", "euler_order",
-                                    "min_deg", "max_deg"}))
+  if (auto bad = reader.check_keys(
+          value, path,
+          {"twist_axis", "swing_deg", "twist_deg", "euler_order", "min_deg", "max_deg"}))
     return *bad;
   JointLimit limit;
   const bool swing_twist = value.contains("swing_deg") || value.contains("twist_deg");
@@ -44,11 +44,12 @@ Result<JointLimit> read_limit(const jsonio::Reader& reader, const json& value,
   if (swing_twist && euler)
     return reader.fail(path, "give either swing_deg/twist_deg or euler_order/min_deg/max_deg");
   if (!swing_twist && !euler)
-    return reader.fail(path, "expected swing_deg and twist_deg, or euler_order, min_deg and "
-                             "max_deg");
+    return reader.fail(path,
+                       "expected swing_deg and twist_deg, or euler_order, min_deg and "
+                       "max_deg");
   if (value.contains("twist_axis")) {
-    auto axis = read_vec3(reader, value["twist_axis"], jsonio::key_path(path, "twist_axis"), -1e3,
-                          1e3);
+    auto axis =
+        read_vec3(reader, value["twist_axis"], jsonio::key_path(path, "twist_axis"), -1e3, 1e3);
     if (!axis) return axis.error();
     if (glm::length(axis.value()) < 1e-6f)
       return reader.fail(jsonio::key_path(path, "twist_axis"), "expected a non-zero direction");
@@ -71,8 +72,7 @@ Result<JointLimit> read_limit(const jsonio::Reader& reader, const json& value,
       if (!low) return low.error();
       auto high = reader.number(twist[1], jsonio::index_path(twist_path, 1), -180, 180);
       if (!high) return high.error();
-      if (low.value() > high.value())
-        return reader.fail(twist_path, "expected min <= max");
+      if (low.value() > high.value()) return reader.fail(twist_path, "expected min <= max");
       limit.twist_min = static_cast<float>(low.value() * kDegrees);
       limit.twist_max = static_cast<float>(high.value() * kDegrees);
     }
@@ -130,7 +130,66 @@ Result<BonePropertiesOverride> read_properties(const jsonio::Reader& reader, con
   return properties;
 }
 
+// "idle": a clip name, null, or {"mcm", "bones", "params"}.
+Result<std::optional<IdleDescription>> read_idle(const jsonio::Reader& reader, const json& value) {
+  const std::string path = "idle";
+  if (value.is_null()) return std::optional<IdleDescription>{};
+  if (value.is_string()) {
+    if (value.get<std::string>().empty())
+      return reader.expected(path, "a clip name, null or an object", value);
+    return std::optional<IdleDescription>{
+        playback_idle({value.get<std::string>()}, true, reader.source())};
+  }
+  if (!value.is_object())
+    return reader.expected(path, "a clip name, null, or an object {\"mcm\", \"bones\", \"params\"}",
+                           value);
+  if (auto bad = reader.check_keys(value, path, {"mcm", "bones", "params"})) return *bad;
+  IdleDescription idle;
+  idle.source = reader.source();
+  if (!value.contains("mcm")) return reader.fail(path, "expected an \"mcm\"");
+  auto mcm = reader.text(value["mcm"], jsonio::key_path(path, "mcm"));
+  if (!mcm) return mcm.error();
+  if (mcm.value().empty())
+    return reader.expected(jsonio::key_path(path, "mcm"), "an MCM id", value["mcm"]);
+  idle.mcm = mcm.value();
+  if (value.contains("bones")) {
+    const json& bones = value["bones"];
+    const std::string bones_path = jsonio::key_path(path, "bones");
+    idle.bones.clear();
+    if (bones.is_string()) {
+      idle.bones.push_back(bones.get<std::string>());
+    } else if (bones.is_array() && !bones.empty()) {
+      for (size_t b = 0; b < bones.size(); ++b) {
+        auto name = reader.text(bones[b], jsonio::index_path(bones_path, b));
+        if (!name) return name.error();
+        idle.bones.push_back(name.value());
+      }
+    } else {
+      return reader.expected(bones_path, "a bone or group name, or an array of them", bones);
+    }
+  }
+  if (value.contains("params")) {
+    const json& params = value["params"];
+    if (!params.is_object())
+      return reader.expected(jsonio::key_path(path, "params"), "an object of parameters", params);
+    idle.params = params.dump();
+  }
+  return std::optional<IdleDescription>{std::move(idle)};
+}
+
 }  // namespace
+
+IdleDescription playback_idle(std::vector<std::string> clips, bool required, std::string source) {
+  IdleDescription idle;
+  idle.mcm = "playback";
+  idle.bones = {"all"};
+  idle.params = R"({"cyclic": true, "root_motion": true, "root_mode": "in_place"})";
+  idle.clip_param = "clip";
+  idle.clips = std::move(clips);
+  idle.required = required;
+  idle.source = std::move(source);
+  return idle;
+}
 
 Result<CharacterDescription> parse_character_description(std::string_view text,
                                                          const std::string& source) {
@@ -139,7 +198,7 @@ Result<CharacterDescription> parse_character_description(std::string_view text,
   if (!parsed) return parsed.error();
   const json& root = parsed.value();
   if (!root.is_object()) return reader.expected("", "an object", root);
-  if (auto bad = reader.check_keys(root, "", {"groups", "defaults", "bones", "bvh_scale"}))
+  if (auto bad = reader.check_keys(root, "", {"groups", "defaults", "bones", "bvh_scale", "idle"}))
     return *bad;
 
   CharacterDescription description;
@@ -179,8 +238,7 @@ Result<CharacterDescription> parse_character_description(std::string_view text,
         progressed = true;
       }
       if (!progressed)
-        return reader.fail("groups." + pending.front().name,
-                           "groups name each other in a circle");
+        return reader.fail("groups." + pending.front().name, "groups name each other in a circle");
     }
   }
   if (root.contains("defaults")) {
@@ -202,6 +260,12 @@ Result<CharacterDescription> parse_character_description(std::string_view text,
     if (!scale) return scale.error();
     description.bvh_scale = static_cast<float>(scale.value());
   }
+  if (root.contains("idle")) {
+    auto idle = read_idle(reader, root["idle"]);
+    if (!idle) return idle.error();
+    description.idle_given = true;
+    description.idle = std::move(idle.value());
+  }
   return description;
 }
 
@@ -212,7 +276,8 @@ enum class Part { none, arm, leg, spine, head, hips };
 
 std::string lower(std::string_view text) {
   std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : out)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
 
@@ -251,16 +316,16 @@ Side side_of(std::string_view raw, const std::string& name) {
 
 Part part_of(const std::string& name) {
   if (contains_any(name, {"head", "neck", "jaw", "eye", "skull"})) return Part::head;
-  if (contains_any(name, {"shoulder", "clavicle", "collar", "arm", "humerus", "elbow", "radius",
-                          "wrist", "hand", "finger", "thumb", "index", "middle", "ring", "pinky",
-                          "palm", "carpal"}))
+  if (contains_any(
+          name, {"shoulder", "clavicle", "collar", "arm", "humerus", "elbow", "radius", "wrist",
+                 "hand", "finger", "thumb", "index", "middle", "ring", "pinky", "palm", "carpal"}))
     return Part::arm;
-  if (contains_any(name, {"upleg", "thigh", "femur", "knee", "shin", "tibia", "calf", "leg",
-                          "foot", "ankle", "toe", "heel"}))
+  if (contains_any(name, {"upleg", "thigh", "femur", "knee", "shin", "tibia", "calf", "leg", "foot",
+                          "ankle", "toe", "heel"}))
     return Part::leg;
   if (contains_any(name, {"hip", "pelvis", "root"})) return Part::hips;
-  if (contains_any(name, {"spine", "back", "thorax", "chest", "torso", "abdomen", "waist",
-                          "belly", "stomach"}))
+  if (contains_any(name, {"spine", "back", "thorax", "chest", "torso", "abdomen", "waist", "belly",
+                          "stomach"}))
     return Part::spine;
   return Part::none;
 }

@@ -245,8 +245,8 @@ std::shared_ptr<Character> make_humanoid_character(const std::string& name) {
       properties.shape_size = {0.30f, 0.16f, 0.20f};
       properties.shape_center = {0.0f, -0.02f, 0.0f};
       properties.limit.twist_axis = {0, 1, 0};
-      character->shape.meshes.push_back(box_mesh(bone_name, bone, properties.shape_center,
-                                                 properties.shape_size, color));
+      character->shape.meshes.push_back(
+          box_mesh(bone_name, bone, properties.shape_center, properties.shape_size, color));
       continue;
     }
     if (bone_name == "Head") {
@@ -282,6 +282,8 @@ std::shared_ptr<Character> make_humanoid_character(const std::string& name) {
     properties.shape_center = (from + to) * 0.5f;
     character->shape.meshes.push_back(capsule_mesh(bone_name, bone, from, to, radius, color));
   }
+  // Its idle: the library's `idle` clip once it has one (the captured clips), else `stand`.
+  character->idle = playback_idle({"idle", "stand"}, false, "builtin:humanoid");
   return character;
 }
 

@@ -37,7 +37,7 @@ class TaskFileReader {
     const json& root = parsed.value();
     if (!root.is_object()) return reader_.expected("", "a JSON object with \"tasks\"", root);
     if (auto bad = reader_.check_keys(
-            root, "", {"description", "blend_mode", "euler_order", "tasks", "record"})) {
+            root, "", {"description", "blend_mode", "euler_order", "tasks", "record", "idle"})) {
       return *bad;
     }
     TaskFile file;
@@ -57,6 +57,12 @@ class TaskFileReader {
         return reader_.expected("euler_order", "one of XYZ, XZY, YXZ, YZX, ZXY, ZYX", order);
       }
       file.euler_order = parsed_order;
+    }
+    if (root.contains("idle")) {
+      if (!root["idle"].is_boolean())
+        return reader_.expected("idle", "true or false (whether the host keeps the idle)",
+                                root["idle"]);
+      file.idle = root["idle"].get<bool>();
     }
     if (!root.contains("tasks")) return reader_.fail("", "expected a \"tasks\" array");
     const json& tasks = root["tasks"];
@@ -214,8 +220,7 @@ class TaskFileReader {
       const json& priority = task["priority"];
       const auto parsed =
           priority.is_string() ? parse_priority(priority.get<std::string>()) : std::nullopt;
-      if (!parsed)
-        return reader_.expected(key_path(path, "priority"), kPriorityChoices, priority);
+      if (!parsed) return reader_.expected(key_path(path, "priority"), kPriorityChoices, priority);
       spec.priority = *parsed;
     }
     if (task.contains("weight")) {

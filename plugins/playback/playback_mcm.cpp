@@ -308,9 +308,9 @@ class PlaybackMcm final : public live::sdk::Mcm {
     }
     live_scene_object found{};
     if (!goal_object.empty() && !host_.find_object(goal_object.c_str(), found)) {
-      return error.invalid_parameter(
-          "root_goal_object",
-          "expected an object of the scene (" + host_.object_names() + "), found " + quoted(goal_object));
+      return error.invalid_parameter("root_goal_object", "expected an object of the scene (" +
+                                                             host_.object_names() + "), found " +
+                                                             quoted(goal_object));
     }
     return LIVE_OK;
   }

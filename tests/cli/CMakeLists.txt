@@ -3,6 +3,7 @@
 live_add_test(live_cli_tests
   test_cli_bad_input.cpp
   test_cli_clips.cpp
+  test_cli_idle.cpp
   test_cli_metrics.cpp
   test_cli_poses.cpp
   test_cli_progress.cpp

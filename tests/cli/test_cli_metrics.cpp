@@ -130,7 +130,8 @@ TEST_F(CliTest, AHandOverWithoutAFadeJumpsWhereOneWithFadesDoesNot) {
   // planted.json's wave turns the right arm 60 degrees about Z between 0.5 and 2.5 s with fades
   // of 0.5 s: a smoothstep, whose angular speed peaks at 1.5 * 60 / 0.5 = 180 deg/s and changes
   // by less than 50 deg/s a frame. The same wave without fades turns 60 degrees in one frame:
-  // 1800 deg/s at 30 fps, from and back to stillness, at its start and its end.
+  // 1800 deg/s at 30 fps, from and back to stillness, at its start and its end. Both without the
+  // host's idle, so that the arm turns from and back to its rest rotation, the figures' origin.
   live_ok({"run", "-q", "--tasks", metrics_fixture("planted.json"), "--duration", "3"});
   const nlohmann::json faded = bone_motion(
       character_report(read_json(work() / "live-output/metrics.json"), "humanoid"), "RightArm");
@@ -139,7 +140,7 @@ TEST_F(CliTest, AHandOverWithoutAFadeJumpsWhereOneWithFadesDoesNot) {
   EXPECT_EQ(faded["at_boundaries"]["jump_task"], "wave");
   EXPECT_LT(faded["at_boundaries"]["jump_deg_s"].get<double>(), 50.0);
 
-  write_file(work() / "hard.json", R"({ "tasks": [
+  write_file(work() / "hard.json", R"({ "idle": false, "tasks": [
     { "id": "wave", "mcm": "pose", "bones": ["RightArm"], "start": 0.5, "end": 2.5,
       "params": { "euler_deg": [0, 0, 60] } } ] })");
   live_ok({"run", "-q", "--tasks", "hard.json", "--duration", "3", "-o", "hard"});
@@ -187,7 +188,10 @@ TEST_F(CliTest, TheDefaultDemoShowsItsFootContactsAndLargeSlides) {
   std::vector<std::string> ids, timeline_ids;
   for (const nlohmann::json& task : humanoid["tasks"])
     ids.push_back(task["id"]);
-  for (const nlohmann::json& task : read_json(work() / "live-output/timeline.json")["tasks"])
+  // The timeline kept in a variable: a loop over a member of read_json()'s temporary reads freed
+  // memory.
+  const nlohmann::json timeline = read_json(work() / "live-output/timeline.json");
+  for (const nlohmann::json& task : timeline["tasks"])
     timeline_ids.push_back(task["id"]);
   EXPECT_EQ(ids, timeline_ids);
   EXPECT_GE(ids.size(), 3u) << "a walk, a stand and a grasp at least";

@@ -64,8 +64,9 @@ TEST_F(CliTest, DumpPosesHasTheDocumentedHeaderAndOneRowPerFrameAndBone) {
 }
 
 TEST_F(CliTest, DumpPosesHoldsTheTasksRotationAndLeavesTheRestAlone) {
+  // Without the idle, the bones no task drives keep their rest rotation.
   live_ok({"run", "-q", "--tasks", task_fixture("pose_hold.json"), "--duration", "3", "--fps", "10",
-           "--dump-poses", "poses.csv", "-o", "out"});
+           "--dump-poses", "poses.csv", "-o", "out", "--no-idle"});
   const PoseTable poses = read_poses(work() / "poses.csv");
   const glm::dquat held = xyz_degrees(30, 0, 0);
   for (long frame = 0; frame <= 30; ++frame) {

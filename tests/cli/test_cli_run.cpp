@@ -90,12 +90,16 @@ TEST_F(CliTest, BuiltinDemoShowsFigure5OnTheRightForearm) {
   EXPECT_FALSE(contains(summary_task(summary, "fig5-task2"), "STANDBY"));
   EXPECT_FALSE(contains(summary_task(summary, "fig5-task3"), "STANDBY"));
 
-  // ori2 = (0, 80, 0), ori3 = (30, 20, 0): (2 ori2 + 3 ori3) / 5 = (18, 44, 0).
+  // ori2 = (0, 80, 0), ori3 = (30, 20, 0): (2 ori2 + 3 ori3) / 5 = (18, 44, 0). Before and after
+  // them the host's idle holds the forearm in its stance (the `stand` clip's elbow, 10 degrees
+  // about Y), never averaged with them.
   const std::vector<std::string> bone = summary_bone(summary, "humanoid.RightForeArm");
-  ASSERT_EQ(bone.size(), 3u) << summary;
-  EXPECT_EQ(squeeze_spaces(bone[0]), "2.00- 10.00 s fig5-task1: (0.0, 40.0, 0.0)");
-  EXPECT_EQ(squeeze_spaces(bone[1]), "10.00- 20.00 s fig5-task2: (0.0, 80.0, 0.0)");
-  EXPECT_EQ(squeeze_spaces(bone[2]), "20.00- 30.00 s fig5-task2 + fig5-task3: (18.0, 44.0, 0.0)");
+  ASSERT_EQ(bone.size(), 5u) << summary;
+  EXPECT_EQ(squeeze_spaces(bone[0]), "0.00- 2.00 s idle: (0.0, 10.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[1]), "2.00- 10.00 s fig5-task1: (0.0, 40.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[2]), "10.00- 20.00 s fig5-task2: (0.0, 80.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[3]), "20.00- 30.00 s fig5-task2 + fig5-task3: (18.0, 44.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[4]), "30.00- 32.00 s idle: (0.0, 10.0, 0.0)");
 
   // The same in the poses, frame by frame, to float precision.
   const PoseTable poses = read_poses(work() / "live-output/poses.csv");
@@ -108,7 +112,7 @@ TEST_F(CliTest, BuiltinDemoShowsFigure5OnTheRightForearm) {
   for (long frame : {600L, 750L, 899L}) {
     EXPECT_TRUE(same_rotation(poses.at(frame, "RightForeArm").q, xyz_degrees(18, 44, 0))) << frame;
   }
-  EXPECT_TRUE(same_rotation(poses.at(59, "RightForeArm").q, glm::dquat(1, 0, 0, 0)));
+  EXPECT_TRUE(same_rotation(poses.at(59, "RightForeArm").q, xyz_degrees(0, 10, 0)));
 }
 
 TEST_F(CliTest, QuietPrintsOnlyWhereTheOutputsAre) {

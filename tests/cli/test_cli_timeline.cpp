@@ -111,7 +111,12 @@ TEST_F(CliTest, TimelineOfFigure5HasItsStatesAndWinnersExactly) {
   EXPECT_EQ(timeline["fps"].get<double>(), 30.0);
   EXPECT_EQ(timeline["duration"].get<double>(), 32.0);
   EXPECT_EQ(timeline["blend_mode"], "euler");
-  ASSERT_EQ(timeline["tasks"].size(), 3u);
+  // The paper's three tasks, then the host's idle under them (base priority, the whole run).
+  ASSERT_EQ(timeline["tasks"].size(), 4u);
+  EXPECT_EQ(timeline["tasks"][3]["id"], "idle");
+  EXPECT_EQ(timeline["tasks"][3]["priority"], "base");
+  expect_states(timeline, "idle",
+                {{"START", 0, 0.033333}, {"RUN", 0.033333, 32}, {"KILL", 32, 32}});
 
   const json& task2 = timeline["tasks"][1];
   EXPECT_EQ(task2["id"], "task2");
@@ -135,12 +140,18 @@ TEST_F(CliTest, TimelineOfFigure5HasItsStatesAndWinnersExactly) {
       timeline, "task3",
       {{"WAIT", 0, 20}, {"START", 20, 20.033333}, {"RUN", 20.033333, 30}, {"KILL", 30, 32}});
 
-  ASSERT_EQ(timeline["bones"].size(), 1u) << "only the bone a task drives";
-  const json& bone = timeline["bones"][0];
+  // The idle drives every bone; on the forearm it shows only where no task of Figure 5 does, so
+  // the paper's three intervals are as they were without it.
+  ASSERT_EQ(timeline["bones"].size(), static_cast<size_t>(kHumanoidBones));
+  const json* found = find_by(timeline["bones"], "bone", "RightForeArm");
+  ASSERT_NE(found, nullptr);
+  const json& bone = *found;
   EXPECT_EQ(bone["character"], "humanoid");
-  EXPECT_EQ(bone["bone"], "RightForeArm");
-  const std::vector<Winners> expected = {
-      {2, 10, {"task1"}}, {10, 20, {"task2"}}, {20, 30, {"task2", "task3"}}};
+  const std::vector<Winners> expected = {{0, 2, {"idle"}},
+                                         {2, 10, {"task1"}},
+                                         {10, 20, {"task2"}},
+                                         {20, 30, {"task2", "task3"}},
+                                         {30, 32, {"idle"}}};
   ASSERT_EQ(bone["winners"].size(), expected.size()) << bone["winners"].dump();
   for (size_t i = 0; i < expected.size(); ++i) {
     const json& w = bone["winners"][i];
@@ -154,7 +165,7 @@ TEST_F(CliTest, TimelineOfTheDemoHasTheDocumentedShape) {
   live_ok({"run", "--tasks", "builtin:demo", "-q", "--timeline", "demo.json"});
   const json timeline = read_json(work() / "demo.json");
   expect_shape(timeline);
-  ASSERT_EQ(timeline["tasks"].size(), 8u);
+  ASSERT_EQ(timeline["tasks"].size(), 9u) << "the demo's eight tasks and the host's idle";
   // The open-ended lean has no end; it waits in STANDBY while the high-priority bow holds the
   // spine, and comes back to RUN.
   const json* lean = find_by(timeline["tasks"], "id", "lean");
@@ -169,14 +180,21 @@ TEST_F(CliTest, TimelineOfTheDemoHasTheDocumentedShape) {
   std::vector<std::vector<std::string>> winners;
   for (const json& w : (*spine)["winners"])
     winners.push_back(w["tasks"]);
-  EXPECT_EQ(winners, (std::vector<std::vector<std::string>>{
-                         {"lean"}, {"lean", "bow"}, {"bow"}, {"lean", "bow"}, {"lean"}}));
+  // Under the lean's fade-in, its first second, the idle shows through.
+  EXPECT_EQ(winners, (std::vector<std::vector<std::string>>{{"idle"},
+                                                            {"lean", "idle"},
+                                                            {"lean"},
+                                                            {"lean", "bow"},
+                                                            {"bow"},
+                                                            {"lean", "bow"},
+                                                            {"lean"}}));
 }
 
 // A base task (the lowest priority) is a task like any other in timeline.json, and has its own
 // lane, below low, in timeline.svg.
 TEST_F(CliTest, TimelineShowsABaseTaskWithItsPriorityAndItsOwnLane) {
-  write_file(work() / "base.json", R"({"tasks": [
+  // Without the host's idle, another base task on every bone, which would average with it.
+  write_file(work() / "base.json", R"({"idle": false, "tasks": [
       {"id": "stance", "mcm": "pose", "bones": "all", "end": 4, "priority": "base",
        "params": {"euler_deg": [0, 0, 10]}},
       {"id": "look", "mcm": "pose", "bones": "Head", "start": 1, "end": 3,

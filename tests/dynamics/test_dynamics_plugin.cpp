@@ -242,8 +242,9 @@ TEST_F(CliTest, DynamicsArmOnAWalkingBodyRunsThroughLive) {
 
 TEST_F(CliTest, DynamicsBodyThatBlowsUpIsStoppedAndReported) {
   const ProcessResult result =
+      // No idle: the arm then goes back to the rest rotation, a pose known exactly.
       live({"run", "-q", "--tasks", dynamics_fixture("blow_up.json"), "--duration", "1", "--fps",
-            "30", "--dump-poses", "poses.csv", "-o", "out"});
+            "30", "--dump-poses", "poses.csv", "-o", "out", "--no-idle"});
   // A failed task makes the run fail, its outputs written.
   ASSERT_EQ(result.exit_code, 1) << result.describe();
   EXPECT_TRUE(contains(result.stderr_text,

@@ -115,8 +115,10 @@ TEST_F(CliTest, IkOutOfReachShowsTheDistanceLeftOnTheTimeline) {
       last.substr(prefix.size(), last.find(' ', prefix.size()) - prefix.size());
   const std::string status = "ended " + metres + " m from its goal";
   const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
-  ASSERT_EQ(timeline["tasks"].size(), 1u);
+  // The file's task, then the host's idle (which says nothing).
+  ASSERT_EQ(timeline["tasks"].size(), 2u);
   EXPECT_EQ(timeline["tasks"][0]["status"], status);
+  EXPECT_EQ(timeline["tasks"][1]["id"], "idle");
   EXPECT_TRUE(contains(read_file(work() / "out" / "summary.txt"), "    status: " + status));
   EXPECT_TRUE(contains(read_file(work() / "out" / "timeline.svg"), "far (ik): " + status));
 }
@@ -126,10 +128,12 @@ TEST_F(CliTest, IkReachedGoalSaysSoOnTheTimeline) {
   live_ok({"run", "-q", "--tasks", ik_fixture("reach_right_hand.json"), "--duration", "2", "-o",
            "out"});
   const nlohmann::json timeline = read_json(work() / "out" / "timeline.json");
-  ASSERT_EQ(timeline["tasks"].size(), 3u);
+  // The file's three tasks, then the host's idle.
+  ASSERT_EQ(timeline["tasks"].size(), 4u);
   EXPECT_EQ(timeline["tasks"][2]["id"], "reach");
   EXPECT_EQ(timeline["tasks"][2]["status"], "goal reached");
   EXPECT_FALSE(timeline["tasks"][0].contains("status"));  // a pose task says nothing
+  EXPECT_FALSE(timeline["tasks"][3].contains("status"));  // nor the idle's playback
 }
 
 // A Catmull-Rom curve through the points, spread evenly over u, written out here from its

@@ -32,8 +32,9 @@ TEST_F(CliTest, LivescriptRunsAnOrderOfAnExtraScript) {
   std::vector<std::string> ids;
   for (const nlohmann::json& task : timeline["tasks"])
     ids.push_back(task["id"]);
-  // The nod (extra_orders.live), then the shipped library's wave.
-  EXPECT_EQ(ids, (std::vector<std::string>{"nod", "wave"})) << timeline.dump();
+  // The host's idle (added before the first order), the nod (extra_orders.live), then the
+  // shipped library's wave.
+  EXPECT_EQ(ids, (std::vector<std::string>{"idle", "nod", "wave"})) << timeline.dump();
 }
 
 TEST_F(CliTest, LivescriptRefusesAScriptWithASyntaxErrorNamingItsLineAndColumn) {

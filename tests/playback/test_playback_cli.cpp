@@ -18,11 +18,12 @@ fs::path playback_data(const std::string& name) {
 class PlaybackCli : public CliTest {
  protected:
   // Runs `live run` on a scene and a task file; returns the poses it wrote.
+  // Without the idle: these runs compare clips, on characters whose libraries (so idles) differ.
   PoseTable run(const std::string& scene, const std::string& tasks, double duration) {
     const fs::path csv = work() / (tasks + ".csv");
     live_ok({"run", "--scene", playback_data(scene).string(), "--tasks",
              playback_data(tasks).string(), "--duration", std::to_string(duration), "--fps", "30",
-             "--output", (work() / "out").string(), "--dump-poses", csv.string()});
+             "--output", (work() / "out").string(), "--dump-poses", csv.string(), "--no-idle"});
     return read_poses(csv);
   }
 };
@@ -196,7 +197,8 @@ TEST_F(PlaybackCli, AClipGivenAsAFileAndANamePlaysLikeTheLibrarysOwn) {
   // A file the scene never loaded: its first clip, on the built-in humanoid of the default scene.
   const fs::path csv = work() / "file.csv";
   live_ok({"run", "--tasks", playback_data("humanoid_makehuman_from_file.json").string(),
-           "--duration", "1", "--dump-poses", csv.string(), "-o", (work() / "out").string()});
+           "--duration", "1", "--dump-poses", csv.string(), "-o", (work() / "out").string(),
+           "--no-idle"});
   const PoseTable from_file = read_poses(csv);
   const PoseTable from_scene = run("humanoid_makehuman.scene.json", "humanoid_makehuman.json", 1.0);
   ASSERT_EQ(from_file.rows.size(), from_scene.rows.size());

@@ -129,9 +129,10 @@ expect_contains("${plugins_OUT}" "file: ${_prefix}/lib/live/plugins/pose.so\n" "
 expect_contains("${plugins_OUT}" "Skipped (0):" "live plugins")
 
 # 5. Run the example's task file and read the poses back: the bones its tasks drive swing about
-# their axis, and no other bone leaves its rest rotation (identity on the built-in humanoid).
+# their axis, and no other bone leaves its rest rotation (identity on the built-in humanoid);
+# --no-idle, or the host's idle would hold them in its stance.
 run(live_run ${_prefix}/bin/live run --plugin-path ${_example} --tasks ${_example_source}/tasks.json
-    --output ${_root}/out --duration 3)
+    --output ${_root}/out --duration 3 --no-idle)
 set(_poses ${_root}/out/poses.csv)
 if(NOT EXISTS ${_poses})
   fail("live run wrote no ${_poses}")

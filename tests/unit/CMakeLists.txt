@@ -7,6 +7,7 @@ live_add_test(live_unit_tests
   test_recorder.cpp
   test_euler.cpp
   test_forward_kinematics.cpp
+  test_idle.cpp
   test_math.cpp
   test_motion_metrics.cpp
   test_motion_report.cpp

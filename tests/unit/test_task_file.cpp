@@ -108,7 +108,19 @@ TEST_F(TaskFileTest, EachRefusalNamesThePlaceWhatWasExpectedAndWhatWasFound) {
             R"(tasks.json: tasks[1].id: expected an id no other task has, found "a")");
   EXPECT_EQ(refusal(R"({"task": []})"),
             "tasks.json: task: unknown key; expected one of description, blend_mode, euler_order, "
-            "tasks, record");
+            "tasks, record, idle");
+  EXPECT_EQ(
+      refusal(R"({"idle": "no", "tasks": []})"),
+      R"(tasks.json: idle: expected true or false (whether the host keeps the idle), found "no")");
+}
+
+TEST_F(TaskFileTest, IdleIsOnUnlessTheFileTurnsItOff) {
+  auto on = parse(R"({"tasks": []})");
+  ASSERT_TRUE(on) << on.error().message;
+  EXPECT_TRUE(on.value().idle);
+  auto off = parse(R"({"idle": false, "tasks": []})");
+  ASSERT_TRUE(off) << off.error().message;
+  EXPECT_FALSE(off.value().idle);
 }
 
 TEST_F(TaskFileTest, ANumberTooLargeForADoubleIsMalformedJsonAtItsPlace) {

@@ -81,13 +81,38 @@ struct BoneProperties {
 //                                           "twist_deg": [-90, 90]}},
 //               "RightUpLeg": {"limits": {"euler_order": "XYZ", "min_deg": [-120, -40, -30],
 //                                         "max_deg": [30, 40, 60]}}},
-//     "bvh_scale": 0.01 }
-// Every key is optional. Groups may name bones or groups defined before them.
+//     "bvh_scale": 0.01,
+//     "idle": "Idle" }
+// Every key is optional. Groups may name bones or groups defined before them. "idle" names the
+// task the host keeps under every other (IdleDescription): a clip of the character's library,
+// played in place by the playback MCM; null for none; or {"mcm": "...", "bones": [...],
+// "params": {...}} for any MCM. Without the key, a character whose bones make the humanoid's
+// limb groups (left_arm, right_arm, left_leg, right_leg) gets its library's `idle` clip, if any.
 struct BonePropertiesOverride {
   std::optional<float> mass, stiffness, damping;
   std::optional<JointLimit> limit;
   bool twist_axis_given = false;  // else the limit's twist axis is the bone's own direction
 };
+
+// The task the host keeps on a character for the whole run, under every other (the idle; see
+// idle.hpp): an MCM, its bones and its parameters, and nothing else the host would have to know
+// about that MCM. The built-in humanoid plays its clip `idle`, else `stand`, with playback.
+struct IdleDescription {
+  std::string mcm = "playback";
+  std::vector<std::string> bones{"all"};
+  std::string params = "{}";  // the task's "params", a JSON object as in a task file
+  // When not empty, the parameter `clip_param` is set, when the run starts, to the first of
+  // `clips` that the character's library holds. None there: an error when `required` (the
+  // description named the clip), else no idle (a default that does not apply).
+  std::string clip_param;
+  std::vector<std::string> clips;
+  bool required = false;
+  std::string source;  // where it was described ("Fox.character.json", "builtin:humanoid")
+};
+
+// The idle of playback playing the first of `clips` the library has, cyclic, in place (root_mode
+// in_place: it sways where the character stands and faces, never moving it away).
+IdleDescription playback_idle(std::vector<std::string> clips, bool required, std::string source);
 
 struct CharacterDescription {
   std::string source;                     // the file, or empty for defaults
@@ -96,6 +121,8 @@ struct CharacterDescription {
   BonePropertiesOverride defaults;
   std::map<std::string, BonePropertiesOverride> bones;
   std::optional<float> bvh_scale;  // metres per BVH unit; guessed from the skeleton's size
+  bool idle_given = false;         // "idle" was there (null included)
+  std::optional<IdleDescription> idle;
 };
 
 Result<CharacterDescription> parse_character_description(std::string_view text,
@@ -123,7 +150,7 @@ inline constexpr const char* kFootGroups[2] = {"left_foot", "right_foot"};
 
 // A BVH End Site: where a chain ends, kept for the shape layer and for writing BVH again.
 struct EndSite {
-  uint32_t bone = 0;         // the joint it ends
+  uint32_t bone = 0;       // the joint it ends
   glm::vec3 offset{0.0f};  // metres, in that joint's frame
 };
 
@@ -166,6 +193,8 @@ class Character {
   std::vector<EndSite> end_sites;
   ClipLibrary library;
   std::vector<std::string> warnings;
+  // The task the host keeps under every other for the whole run, or none.
+  std::optional<IdleDescription> idle;
 
   // The bones' world matrices at rest (bone frame to model space), parent first.
   std::vector<glm::mat4> rest_world_matrices() const;

@@ -6,11 +6,13 @@
 //                  "fade_in": 0, "fade_out": 0, "kill_at": 12, "character": "humanoid",
 //                  "params": { "euler_deg": [30, 0, 0], "order": "XYZ" } } ],
 //     "record": [ { "clip": "wave", "bones": ["right_arm"], "start": 1, "end": 3,
-//                   "character": "humanoid", "save": "wave.glb" } ] }
+//                   "character": "humanoid", "save": "wave.glb" } ],
+//     "idle": false }
 //
 // A record entry keeps the final pose of its bones (default: all) between start and end as a
 // clip in the character's library; `save` (optional, .glb or .bvh, relative to the current
-// directory) also writes that clip to a file when the run ends.
+// directory) also writes that clip to a file when the run ends. `idle` (default true): whether
+// the host keeps each character's idle under the tasks (idle.hpp).
 //
 // Every error names the file, the JSON path (tasks[2].priority), what was expected and what was
 // found. Parameters are checked against the MCM's declarations here; the bones, the character and
@@ -43,6 +45,7 @@ struct TaskFile {
     std::string save;  // a file for the clip, or empty
   };
   std::vector<Record> records;
+  bool idle = true;  // the host keeps each character's idle (idle.hpp)
 };
 
 Result<TaskFile> parse_task_file(std::string_view text, const std::string& source,
