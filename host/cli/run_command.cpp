@@ -15,6 +15,7 @@
 #include "live/host/idle.hpp"
 #include "live/host/motion_report.hpp"
 #include "live/host/orders.hpp"
+#include "live/host/plugin_calls.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/session.hpp"
@@ -141,44 +142,51 @@ Status write_text(const fs::path& file, const std::string& text) {
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
+  report_plugin_crashes();
   RunOptions options;
-  po::options_description described("Usage: live run [options]\n\nOptions");
-  described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
-                                                 "scene file (JSON); default: the embedded scene "
-                                                 "(built-in humanoid, red box, chair)")(
-      "tasks", po::value(&options.tasks),
-      "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
-      "the orders \"walk to the red box\" then \"grasp the red box\" run")(
-      "order", po::value(&options.orders)->composing(),
-      "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
-      "the tasks of the one before have ended")(
-      "decision", po::value(&options.decision)->default_value("livescript"),
-      "the decision unit (script language) that runs the orders: livescript or lua")(
-      "script", po::value(&options.scripts)->composing(),
-      "an order library of the decision unit's language, loaded after its own; repeatable")(
-      "duration", po::value(&options.duration),
-      "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
-      "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
-      "blend-mode", po::value(&options.blend_mode),
-      "quaternion or euler; default: the task file's, else quaternion")(
-      "output,o", po::value(&options.output)->default_value("live-output"),
-      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt, "
-      "metrics.json")("dump-poses", po::value(&options.dump_poses),
-                      "write the per-frame poses (CSV) here instead")(
-      "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
-      "metrics", po::value(&options.metrics),
-      "write the motion report (JSON: foot slide, depth, joint limits, angular speed, task "
-      "figures) here instead")("plugin-path", po::value(&options.plugin_paths)->composing(),
-                               "a folder (or file) of plugins, searched first; repeatable")(
-      "out", po::value(&options.glb),
-      "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
-      "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
-      "character", po::value(&options.character),
-      "the character --out and --bvh write; default: the scene's first")(
-      "no-idle", po::bool_switch(&options.no_idle),
-      "keep no idle under the tasks: undriven bones show the rest pose (as a task file's "
-      "\"idle\": false)")("quiet,q", po::bool_switch(&options.quiet),
-                          "print only where the outputs are");
+  // --help names the loaded decision units, so the description is made again once they are.
+  const auto describe = [&options](const std::string& decision_text) {
+    po::options_description described("Usage: live run [options]\n\nOptions");
+    described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
+                                                   "scene file (JSON); default: the embedded scene "
+                                                   "(built-in humanoid, red box, chair)")(
+        "tasks", po::value(&options.tasks),
+        "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
+        "the orders \"walk to the red box\" then \"grasp the red box\" run")(
+        "order", po::value(&options.orders)->composing(),
+        "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
+        "the tasks of the one before have ended")(
+        "decision", po::value(&options.decision)->default_value("livescript"),
+        decision_text.c_str())(
+        "script", po::value(&options.scripts)->composing(),
+        "an order library of the decision unit's language, loaded after its own; repeatable")(
+        "duration", po::value(&options.duration),
+        "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
+        "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
+        "blend-mode", po::value(&options.blend_mode),
+        "quaternion or euler; default: the task file's, else quaternion")(
+        "output,o", po::value(&options.output)->default_value("live-output"),
+        "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt, "
+        "metrics.json")("dump-poses", po::value(&options.dump_poses),
+                        "write the per-frame poses (CSV) here instead")(
+        "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
+        "metrics", po::value(&options.metrics),
+        "write the motion report (JSON: foot slide, depth, joint limits, angular speed, task "
+        "figures) here instead")("plugin-path", po::value(&options.plugin_paths)->composing(),
+                                 "a folder (or file) of plugins, searched first; repeatable")(
+        "out", po::value(&options.glb),
+        "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
+        "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
+        "character", po::value(&options.character),
+        "the character --out and --bvh write; default: the scene's first")(
+        "no-idle", po::bool_switch(&options.no_idle),
+        "keep no idle under the tasks: undriven bones show the rest pose (as a task file's "
+        "\"idle\": false)")("quiet,q", po::bool_switch(&options.quiet),
+                            "print only where the outputs are");
+    return described;
+  };
+  const po::options_description described =
+      describe("the decision unit that runs the orders, by id (--help lists the loaded ones)");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
@@ -201,7 +209,9 @@ int run_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (values.count("help")) {
-    std::cout << described << "\n";
+    PluginRegistry plugins;
+    load_plugins(plugins, options.plugin_paths, false);
+    std::cout << describe(decision_help(plugins)) << "\n";
     return kExitOk;
   }
   if (!(options.fps > 0.0 && options.fps <= kMaxFps)) {
@@ -405,7 +415,7 @@ int run_command(const std::vector<std::string>& args) {
   if (orders) {
     order_summary = "Orders (" + options.decision + "):\n";
     for (const OrderOutcome& outcome : orders->history()) {
-      order_summary += "  \"" + outcome.order + "\":";
+      order_summary += "  " + order_for_message(outcome.text) + ":";
       for (const TaskSpec& task : outcome.tasks)
         order_summary += " " + task.id;
       if (outcome.tasks.empty()) order_summary += " no task";

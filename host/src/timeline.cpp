@@ -446,8 +446,7 @@ Result<TaskTimeline> read_task(const jsonio::Reader& reader, const json& value,
   if (!priority) return priority.error();
   const std::optional<live_priority> parsed_priority = parse_priority(priority.value());
   if (!parsed_priority)
-    return reader.expected(jsonio::key_path(path, "priority"), "low, medium or high",
-                           value["priority"]);
+    return reader.expected(jsonio::key_path(path, "priority"), kPriorityChoices, value["priority"]);
   task.priority = *parsed_priority;
   struct Time {
     const char* key;

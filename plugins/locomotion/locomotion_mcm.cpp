@@ -215,7 +215,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
     if (!name.empty() && !host_.find_object(name.c_str(), object)) {
       return error.invalid_parameter(
           "goal_object",
-          "expected an object of the scene (" + host_.object_names() + "), found " + quoted(name));
+          "expected an object of the scene (" + host_.quoted_object_names() + "), found " + quoted(name));
     }
     Request request;
     return resolve(params, request, error);
@@ -307,7 +307,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
           "stop_clips", "character " + quoted(character_.name) +
                             " has none of the default stop clips (walk_to_stand, ...) and no "
                             "\"idle\" or \"stand\" to stop into: name the clips that stop, of " +
-                            host_.clip_names(character_.index));
+                            host_.quoted_clip_names(character_.index));
     }
     return resolve_feet(params, request, error);
   }
@@ -455,7 +455,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
       live_scene_object object{};
       if (!host_.find_object(name.c_str(), object)) {
         error.invalid_parameter("goal_object", "expected an object of the scene (" +
-                                                   host_.object_names() + "), found " +
+                                                   host_.quoted_object_names() + "), found " +
                                                    quoted(name));
         return false;
       }
@@ -485,7 +485,7 @@ class LocomotionMcm final : public live::sdk::Mcm {
                           const std::string& where = "") const {
     return error.invalid_parameter(
         id, where + "expected a clip of character " + quoted(character_.name) + " (" +
-                host_.clip_names(character_.index) + "), found " + quoted(name));
+                host_.quoted_clip_names(character_.index) + "), found " + quoted(name));
   }
 
   bool find_clip(const std::string& name, live_clip_view& view) const {

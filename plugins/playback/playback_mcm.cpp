@@ -259,8 +259,8 @@ class PlaybackMcm final : public live::sdk::Mcm {
     live_scene_object found{};
     if (!object.empty() && !host_.find_object(object.c_str(), found)) {
       return error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                           host_.object_names() + "), found " +
-                                                           quoted(object));
+                                                           host_.quoted_object_names() +
+                                                           "), found " + quoted(object));
     }
     if (const live_status refused = validate_root(task, params, error); refused != LIVE_OK)
       return refused;
@@ -309,8 +309,8 @@ class PlaybackMcm final : public live::sdk::Mcm {
     live_scene_object found{};
     if (!goal_object.empty() && !host_.find_object(goal_object.c_str(), found)) {
       return error.invalid_parameter("root_goal_object", "expected an object of the scene (" +
-                                                             host_.object_names() + "), found " +
-                                                             quoted(goal_object));
+                                                             host_.quoted_object_names() +
+                                                             "), found " + quoted(goal_object));
     }
     return LIVE_OK;
   }
@@ -410,7 +410,7 @@ class PlaybackMcm final : public live::sdk::Mcm {
       if (!object.empty()) {
         if (!host_.find_object(object.c_str(), target)) {
           error.invalid_parameter("heading_object", "expected an object of the scene (" +
-                                                        host_.object_names() + "), found " +
+                                                        host_.quoted_object_names() + "), found " +
                                                         quoted(object));
           return nullptr;
         }
@@ -454,12 +454,12 @@ class PlaybackMcm final : public live::sdk::Mcm {
     if (name.empty()) {
       return error.invalid_parameter(
           "clip", "expected a clip of character " + quoted(character_.name) + " (" +
-                      host_.clip_names(character_.index) + "), found none");
+                      host_.quoted_clip_names(character_.index) + "), found none");
     }
     if (library_->find_clip(host_.c_host(), character_.index, name.c_str(), &clip) != LIVE_OK) {
       return error.invalid_parameter(
           "clip", "expected a clip of character " + quoted(character_.name) + " (" +
-                      host_.clip_names(character_.index) + "), found " + quoted(name));
+                      host_.quoted_clip_names(character_.index) + "), found " + quoted(name));
     }
     return LIVE_OK;
   }

@@ -26,8 +26,10 @@ TEST(NormalizeOrder, TrimsLowersAndDropsTheFinalStop) {
 TEST(SplitOrder, SplitsAtAndAndThen) {
   EXPECT_EQ(split_order("go to the chair and sit down"),
             (std::vector<std::string>{"go to the chair", "sit down"}));
-  EXPECT_EQ(split_order("Walk to the red box, then grasp the red box and wave."),
-            (std::vector<std::string>{"walk to the red box", "grasp the red box", "wave"}));
+  // Each part as written: the unit gets it so, with its normalised form beside it.
+  EXPECT_EQ(split_order("Walk to the  Red Box, then grasp the red box and wave."),
+            (std::vector<std::string>{"Walk to the  Red Box", "grasp the red box", "wave"}));
+  EXPECT_EQ(split_order("put ZYX and\n  Head"), (std::vector<std::string>{"put ZYX", "Head"}));
   EXPECT_TRUE(split_order("walk to the red box").empty());
   // An empty part is no order: nothing to split into.
   EXPECT_TRUE(split_order("wave and ").empty());
@@ -210,6 +212,37 @@ TEST(OrderKills, AKillOfAnUnknownTaskFailsTheOrderNamingIt) {
   auto outcome = created.value()->handle("stop nobody", 0.0);
   ASSERT_FALSE(outcome);
   EXPECT_NE(outcome.error().message.find("nobody"), std::string::npos) << outcome.error().message;
+}
+
+// The unit reads the order as written: the bone "Head" arrives as "Head" (normalised, "head"
+// would be no bone of the humanoid), and the outcome keeps both forms.
+TEST(OrderText, AUnitGetsTheOrderAsWrittenBesideItsNormalisedForm) {
+  PluginRegistry plugins;
+  ASSERT_TRUE(plugins.load_file(test::test_plugin_dir() / "mcm_and_unit.so"));
+  Session session(default_scene(), plugins, SessionSettings{});
+  auto created = DecisionUnit::create(session, plugins, "still_unit");
+  ASSERT_TRUE(created) << created.error().message;
+  auto outcome = created.value()->handle("  Hold Head  still.", 0.0);
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome.value().text, "  Hold Head  still.");
+  EXPECT_EQ(outcome.value().order, "hold head still");
+  ASSERT_EQ(outcome.value().tasks.size(), 1u);
+  EXPECT_EQ(outcome.value().tasks[0].id, "still");  // named after its MCM
+  EXPECT_EQ(outcome.value().tasks[0].bones, std::vector<std::string>{"Head"});
+}
+
+// A place in the order itself (no script) is shown as its line and column.
+TEST(OrderText, ADiagnosticAboutTheOrderShowsItsLineAndColumn) {
+  OrderDiagnostic d;
+  d.line = 3;
+  d.column = 7;
+  d.message = "malformed JSON";
+  EXPECT_EQ(d.text(), "line 3, column 7: malformed JSON");
+  d.file = "orders.live";
+  EXPECT_EQ(d.text(), "orders.live:3:7: malformed JSON");
+  d = OrderDiagnostic{};
+  d.message = "no place";
+  EXPECT_EQ(d.text(), "no place");
 }
 
 TEST(HumanoidClips, AreValidAndTheCyclesClose) {

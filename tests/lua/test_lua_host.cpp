@@ -114,7 +114,7 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       SCOPED_TRACE(order);
       const double now = 1.5;
       const OrderOutcome outcome = run(order, now);
-      ASSERT_EQ(outcome.tasks.size(), 2u);
+      ASSERT_EQ(outcome.tasks.size(), 3u);
       // docs/orders.md, step by step.
       const live_scene_character c = character();
       const glm::dvec3 o = object(object_name);
@@ -142,6 +142,10 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       ParamSet stand_params = defaults("playback");
       stand_params.find("clip")->text = "stand";
       expect_params(s, stand_params);
+
+      const TaskSpec& p = outcome.tasks[2];
+      expect_task(p, "plant", "plant", {"legs"}, now, kOpenEnd, LIVE_PRIORITY_HIGH, 0.0, 0.0);
+      expect_params(p, defaults("plant"));
     }
   }
 }
@@ -224,15 +228,13 @@ TEST_F(LuaHostTest, WaveIsACyclicWaveOfTheRightArm) {
   expect_params(outcome.tasks[0], wave);
 }
 
-TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheLibrarysPlace) {
-  auto outcome = unit_->handle("walk to the teapot", 0.0);
+// The same words as livescript's (the SDK's message), and no place in the order library.
+TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheScenesObjectsAndTheClosest) {
+  auto outcome = unit_->handle("walk to the Blue Box", 0.0);
   ASSERT_FALSE(outcome);
-  const std::string& message = outcome.error().message;
-  EXPECT_NE(message.find("orders.lua:"), std::string::npos) << message;
-  EXPECT_NE(message.find("expected an object of the scene (stand, red box, chair) for 'walk to "
-                         "<object>', found 'teapot'"),
-            std::string::npos)
-      << message;
+  EXPECT_EQ(outcome.error().message,
+            "order \"walk to the Blue Box\": expected an object of the scene (stand, red box, "
+            "chair), found \"blue box\": did you mean \"red box\"?");
 }
 
 TEST_F(LuaHostTest, ABadScriptFailsItsOrderAndTheHostRunsOn) {
@@ -274,7 +276,10 @@ TEST_F(LuaCliTest, LiveRunsOrdersThroughTheLuaUnit) {
   const ProcessResult bad = live({"run", "-q", "--decision", "lua", "--order", "walk to the teapot",
                                   "--duration", "1", "-o", "out2"});
   EXPECT_EQ(bad.exit_code, 1) << bad.describe();
-  EXPECT_NE(bad.stderr_text.find("found 'teapot'"), std::string::npos) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("error: order \"walk to the teapot\": expected an object of the "
+                                 "scene (stand, red box, chair), found \"teapot\"\n"),
+            std::string::npos)
+      << bad.stderr_text;
 }
 
 TEST_F(LuaCliTest, LuaPluginPassesTheValidator) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <span>
 
+#include "live/cpp/decision.hpp"
 #include "live/host/session.hpp"
 #include "live_test.hpp"
 
@@ -209,6 +210,15 @@ TEST_F(SchedulerTest, ABaseTaskDrivesOnlyTheBonesNoOtherTaskDrives) {
   EXPECT_EQ(std::string(priority_name(LIVE_PRIORITY_BASE)), "base");
   EXPECT_EQ(parse_priority("base"), LIVE_PRIORITY_BASE);
   EXPECT_LT(blend_level(LIVE_PRIORITY_BASE), blend_level(LIVE_PRIORITY_LOW));
+  // The SDK's C++ layer for decision units reads the same names.
+  for (live_priority priority :
+       {LIVE_PRIORITY_BASE, LIVE_PRIORITY_LOW, LIVE_PRIORITY_MEDIUM, LIVE_PRIORITY_HIGH}) {
+    live_priority read = priority == LIVE_PRIORITY_LOW ? LIVE_PRIORITY_HIGH : LIVE_PRIORITY_LOW;
+    EXPECT_TRUE(sdk::parse_priority(priority_name(priority), read)) << priority_name(priority);
+    EXPECT_EQ(read, priority);
+  }
+  live_priority unchanged = LIVE_PRIORITY_LOW;
+  EXPECT_FALSE(sdk::parse_priority("lowest", unchanged));
 }
 
 // A higher task fading in over a base moves the bone from the base result to its own by the
