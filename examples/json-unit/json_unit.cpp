@@ -60,7 +60,7 @@ live::sdk::TaskRequest task_request(json task) {
   request.after = take<std::string>(task, "after", "", "a task's name");
   if (!live::sdk::parse_priority(take<std::string>(task, "priority", "low", "a text"),
                                  request.priority))
-    throw std::invalid_argument("priority: expected low, medium or high");
+    throw std::invalid_argument("priority: expected base, low, medium or high");
   request.weight_value = take(task, "weight", 1.0, "a number");
   request.fade_in = take(task, "fade_in", 0.0, "seconds");
   request.fade_out = take(task, "fade_out", 0.0, "seconds");

@@ -168,7 +168,7 @@ TEST(TimelineJson, RefusesWhatItCannotReadWithItsPlace) {
       {R"({"tasks": [{"id": "a"}], "bones": []})", "t.json: tasks[0]: expected the key \"mcm\""},
       {R"({"tasks": [{"id": "a", "mcm": "pose", "character": "c", "priority": "urgent"}],
            "bones": []})",
-       "t.json: tasks[0].priority: expected low, medium or high, found \"urgent\""},
+       "t.json: tasks[0].priority: expected base, low, medium or high, found \"urgent\""},
       {R"({"tasks": [{"id": "a", "mcm": "pose", "character": "c", "priority": "low",
                       "start": -1, "end": null, "states": []}], "bones": []})",
        "t.json: tasks[0].start: expected a number in [0, 1e+09], found -1"},

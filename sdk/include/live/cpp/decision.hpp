@@ -153,10 +153,11 @@ struct TaskRequest {
   std::vector<TaskParam> params;  // any order, any subset
 };
 
-// "low", "medium", "high" as a live_priority; false for anything else.
+// "low", "medium", "high", "base" (ABI 1.1: the lowest, below low) as a live_priority, whose
+// values they are in that order; false for anything else.
 inline bool parse_priority(std::string_view text, live_priority& out) {
-  static constexpr const char* kNames[] = {"low", "medium", "high"};
-  for (uint32_t i = 0; i < 3; ++i) {
+  static constexpr const char* kNames[] = {"low", "medium", "high", "base"};
+  for (uint32_t i = 0; i < 4; ++i) {
     if (text == kNames[i]) {
       out = static_cast<live_priority>(i);
       return true;
