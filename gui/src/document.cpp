@@ -166,6 +166,70 @@ Status Document::save_task_file(const fs::path& file) {
   file_.source = file.string();
   task_file_path_ = file;
   set_modified(false);
+  // The recordings' files go with the task file, as `live run --tasks` would write them; their
+  // errors come through recording_saved, the task file itself is saved.
+  (void)bake_recordings();
+  return success();
+}
+
+fs::path Document::recording_file(const TaskFile::Record& record) {
+  std::error_code ignored;
+  const fs::path file(record.save);
+  return file.is_absolute() ? file : fs::absolute(file, ignored);
+}
+
+bool Document::write_recording_file(const TaskFile::Record& record, const Session& session,
+                                    size_t recording) {
+  const Clip* clip = session.recorded_clip(recording);
+  if (clip == nullptr) return false;
+  const fs::path file = recording_file(record);
+  const QString name = QString::fromStdString(file.string());
+  const Character& character =
+      *session.scene().characters[session.recording_character(recording)].character;
+  auto bytes = io::format_clip_file(file, character, *clip);
+  if (!bytes) {
+    emit recording_saved(name, QString::fromStdString(bytes.error().message));
+    return true;
+  }
+  const size_t hash = std::hash<std::string_view>{}(
+      std::string_view(reinterpret_cast<const char*>(bytes.value().data()), bytes.value().size()));
+  std::error_code ignored;
+  const auto known = written_hashes_.find(file.string());
+  if (known != written_hashes_.end() && known->second == hash && fs::exists(file, ignored))
+    return true;
+  if (Status saved = io::save_clip_file(file, character, *clip); !saved) {
+    emit recording_saved(name, QString::fromStdString(saved.error().message));
+    return true;
+  }
+  written_hashes_[file.string()] = hash;
+  emit recording_saved(name, QString());
+  return true;
+}
+
+void Document::save_finished_recordings() {
+  for (size_t r = 0; r < file_.records.size() && r < recordings_.size(); ++r) {
+    if (recording_written_[r] || file_.records[r].save.empty() || !recordings_[r]) continue;
+    recording_written_[r] = write_recording_file(file_.records[r], *session_, *recordings_[r]);
+  }
+}
+
+Status Document::bake_recordings() {
+  double last = -1.0;
+  for (const TaskFile::Record& record : file_.records)
+    if (!record.save.empty()) last = std::max(last, record.spec.end);
+  if (last < 0.0) return success();
+  Run run = build_run(file_.tasks, true);
+  Session& session = *run.session;
+  // An open recording ends with the run: the tasks' duration then.
+  const uint64_t frames = frame_at(std::isfinite(last) ? last : duration(), fps_) + 1;
+  for (uint64_t f = 0; f < frames; ++f)
+    session.step();
+  session.finish();
+  for (size_t r = 0; r < file_.records.size(); ++r) {
+    if (file_.records[r].save.empty() || !run.recordings[r]) continue;
+    if (!write_recording_file(file_.records[r], session, *run.recordings[r]))
+      return Error{recording_file(file_.records[r]).string() + ": the recording kept no frame"};
+  }
   return success();
 }
 
@@ -290,8 +354,10 @@ Document::Run Document::build_run(const std::vector<TaskSpec>& tasks, bool with_
     }
   }
   if (with_records) {
-    for (const TaskFile::Record& record : file_.records)
-      (void)run.session->add_recording(record.spec);
+    for (const TaskFile::Record& record : file_.records) {
+      auto added = run.session->add_recording(record.spec);
+      run.recordings.push_back(added ? std::optional<size_t>(added.value()) : std::nullopt);
+    }
   }
   return run;
 }
@@ -303,6 +369,8 @@ void Document::rebuild() {
   session_ = std::move(run.session);
   refs_ = std::move(run.refs);
   refusals_ = std::move(run.refusals);
+  recordings_ = std::move(run.recordings);
+  recording_written_.assign(recordings_.size(), false);
   timeline_ = std::make_unique<TimelineRecorder>(*session_);
   ++run_generation_;
   do {
@@ -317,12 +385,14 @@ void Document::rebuild() {
       if (rows[r].id == file_.tasks[i].id) timeline_rows_[i] = static_cast<int>(r);
     }
   }
+  save_finished_recordings();
   emit time_changed();
 }
 
 void Document::step() {
   session_->step();
   timeline_->record();
+  save_finished_recordings();
   emit time_changed();
 }
 
@@ -339,6 +409,7 @@ void Document::seek(double time) {
     session_->step();
     timeline_->record();
   }
+  save_finished_recordings();
   emit time_changed();
 }
 

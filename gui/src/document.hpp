@@ -9,6 +9,7 @@
 #include <QString>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -139,6 +140,12 @@ class Document : public QObject {
   }
   const std::vector<std::filesystem::path>& order_scripts() const { return order_scripts_; }
 
+  // --- recordings' files --------------------------------------------------------------------
+  // A record entry's `save` (relative to the current directory, as `live run` reads it) is
+  // written when the run passes the recording's end, again whenever an edit changes what it
+  // holds, and on save_task_file(). The file as it will be written.
+  static std::filesystem::path recording_file(const TaskFile::Record& record);
+
   // --- export -----------------------------------------------------------------------------
   // Bakes the run from 0 to duration() for `character` and writes binary glTF.
   Status export_glb(const std::filesystem::path& file, uint32_t character) const;
@@ -148,16 +155,27 @@ class Document : public QObject {
   void tasks_changed();  // the list or a task changed; the session was rebuilt
   void time_changed();   // a frame was computed
   void modified_changed(bool modified);
+  // A recording's file was written (error empty) or could not be (error says why).
+  void recording_saved(const QString& file, const QString& error);
 
  private:
   struct Run {
     std::unique_ptr<Session> session;
     std::vector<std::optional<TaskRef>> refs;
     std::vector<std::string> refusals;
+    std::vector<std::optional<size_t>> recordings;  // per record entry, the session's
   };
   // A session over a copy of the scene with the list's tasks (refused ones left out).
   Run build_run(const std::vector<TaskSpec>& tasks, bool with_records) const;
   void touch();
+  // Writes a record's file from the session's recording, unless the file already holds those
+  // bytes; false while the recording has no clip yet. Errors come through recording_saved.
+  bool write_recording_file(const TaskFile::Record& record, const Session& session,
+                            size_t recording);
+  // Writes the files of the live run's finished recordings not written in this run yet.
+  void save_finished_recordings();
+  // Runs a copy to the last recording's end and writes every record's file.
+  Status bake_recordings();
 
   const PluginRegistry& plugins_;
   Scene scene_;
@@ -172,6 +190,9 @@ class Document : public QObject {
   std::vector<std::optional<TaskRef>> refs_;
   std::vector<std::string> refusals_;
   std::vector<int> timeline_rows_;
+  std::vector<std::optional<size_t>> recordings_;  // per record entry, in session_
+  std::vector<bool> recording_written_;            // per record entry, in this run
+  std::map<std::string, size_t> written_hashes_;   // per file, the bytes last written
   uint64_t run_generation_ = 0;
   std::vector<std::filesystem::path> order_scripts_;
 };

@@ -5,6 +5,7 @@
 #include <QCloseEvent>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -80,6 +81,11 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
   connect(document_.get(), &Document::tasks_changed, this, [this] {
     if (selected_ >= static_cast<int>(document_->tasks().size())) select_task(-1);
   });
+  connect(document_.get(), &Document::recording_saved, this,
+          [this](const QString& file, const QString& error) {
+            if (!error.isEmpty()) return show_error(error);
+            statusBar()->showMessage("Recording written to " + file, 8000);
+          });
   refresh_title();
   statusBar()->showMessage(QString("%1 plugins loaded, %2 skipped")
                                .arg(plugins.loaded().size())
@@ -585,7 +591,11 @@ void MainWindow::record_dialog() {
   start->setValue(document_->time());
   end->setValue(document_->time() + 5.0);
   auto* save = new QLineEdit(&dialog);
-  save->setPlaceholderText("optional .glb or .bvh file, written by `live run`");
+  save->setPlaceholderText("optional .glb or .bvh file, in " +
+                           QDir::toNativeSeparators(QDir::currentPath()) + " unless absolute");
+  save->setToolTip(
+      "Written when the run passes the recording's end, after each edit that changes it, and "
+      "when the task file is saved (as `live run --tasks` writes it).");
   form->addRow("Clip", clip);
   form->addRow("Bones", bones);
   form->addRow("Start", start);

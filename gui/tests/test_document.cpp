@@ -337,6 +337,68 @@ class TestDocument : public QObject {
     QVERIFY(errors_.back().startsWith("bones[0]"));
   }
 
+  // A record entry's `save` is written by the GUI itself: when the run passes the recording's
+  // end, again when an edit changes what it holds, on saving the task file, and after reopening.
+  void a_recordings_file_is_written_saved_and_written_again_after_reopening() {
+    const std::filesystem::path clip_file = dir_.filePath("myrec.glb").toStdString();
+    const std::filesystem::path task_file = dir_.filePath("with_record.json").toStdString();
+    std::filesystem::remove(clip_file);
+    QStringList written;
+    QObject listener;  // the connection ends with this test
+    connect(&doc(), &Document::recording_saved, &listener,
+            [&](const QString& file, const QString& error) {
+              QVERIFY2(error.isEmpty(), qPrintable(error));
+              written << file;
+            });
+    TaskFile::Record record;
+    record.spec.clip = "myrec";
+    record.spec.bones = {"left_arm"};
+    record.spec.start = 4.0;
+    record.spec.end = 6.0;
+    record.save = clip_file.string();
+    QVERIFY(window().add_record(record));
+    QVERIFY(!std::filesystem::exists(clip_file));  // the run is at 0 s
+    doc().seek(5.0);
+    QVERIFY(!std::filesystem::exists(clip_file));  // not over yet
+    doc().seek(7.0);
+    QVERIFY(std::filesystem::exists(clip_file));
+    QCOMPARE(written, QStringList{QString::fromStdString(clip_file.string())});
+    auto clips = io::load_clips(clip_file);
+    QVERIFY2(clips.ok(), clips.ok() ? "" : clips.error().message.c_str());
+    QCOMPARE(clips.value().size(), size_t{1});
+    QCOMPARE(clips.value()[0].end_time(), 2.0f);
+    const std::string first = read_file(clip_file);
+
+    // An edit elsewhere (the right arm) leaves the file alone; one of the recorded arm
+    // (raise-left-arm turned further) writes it again, with other contents.
+    QVERIFY(window().add_task(pose_task(plugins_, "right", "RightArm", 1.0, 3.0)));
+    QCOMPARE(written.size(), 1);
+    TaskSpec raise = doc().tasks()[size_t(doc().index_of("raise-left-arm"))];
+    raise.params.find("euler_deg")->numbers = {0.0, 0.0, 45.0};
+    QVERIFY(window().apply_task(doc().index_of("raise-left-arm"), raise));
+    QCOMPARE(written.size(), 2);
+    QVERIFY(read_file(clip_file) != first);
+    const std::string second = read_file(clip_file);
+
+    // Saving the task file writes the recording's file too, even with the run before its end.
+    std::filesystem::remove(clip_file);
+    doc().seek(0.0);
+    QVERIFY(window().save_task_file(task_file));
+    QCOMPARE(read_file(clip_file), second);
+    auto saved = load_task_file(task_file, plugins_);
+    QVERIFY2(saved.ok(), saved.ok() ? "" : saved.error().message.c_str());
+    QCOMPARE(saved.value().records.size(), size_t{1});
+    QCOMPARE(saved.value().records[0].save, clip_file.string());
+
+    // Reopened, the record is there and its file is written again once the run passes 6 s.
+    std::filesystem::remove(clip_file);
+    QVERIFY(window().open_task_file(task_file));
+    QCOMPARE(doc().task_file().records.size(), size_t{1});
+    doc().seek(6.5);
+    QCOMPARE(read_file(clip_file), second);
+    QVERIFY(errors_.isEmpty());
+  }
+
   void bad_files_show_the_hosts_message_and_keep_the_work() {
     const std::filesystem::path broken = dir_.filePath("broken.json").toStdString();
     write_file(broken, "{ \"tasks\": [ { \"mcm\": \"pose\", ");

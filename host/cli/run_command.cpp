@@ -18,8 +18,6 @@
 #include "live/host/session.hpp"
 #include "live/host/task_file.hpp"
 #include "live/host/timeline.hpp"
-#include "live/io/bvh.hpp"
-#include "live/io/gltf_export.hpp"
 #include "live/io/load.hpp"
 
 namespace live::cli {
@@ -62,20 +60,6 @@ constexpr const char* kBuiltinDemo = "builtin:demo";
 bool has_extension(const std::string& name, std::string_view extension) {
   return name.size() > extension.size() &&
          name.compare(name.size() - extension.size(), extension.size(), extension) == 0;
-}
-
-// A clip as the bytes of a file: .glb with the character's mesh and skin, or .bvh.
-Result<std::vector<uint8_t>> clip_file(const fs::path& file, const Character& character,
-                                       const Clip& clip) {
-  if (has_extension(file.string(), ".bvh")) {
-    auto text = io::format_bvh(character, clip);
-    if (!text) return Error{file.string() + ": " + text.error().message};
-    return std::vector<uint8_t>(text.value().begin(), text.value().end());
-  }
-  const Clip* clips[] = {&clip};
-  auto bytes = io::format_glb(character, clips);
-  if (!bytes) return Error{file.string() + ": " + bytes.error().message};
-  return std::move(bytes.value());
 }
 
 Status write_bytes(const fs::path& file, const std::vector<uint8_t>& bytes) {
@@ -413,7 +397,7 @@ int run_command(const std::vector<std::string>& args) {
       return fail(output.final_path.string() + ": the recording for it kept no frame");
     const Character& model =
         *session.scene().characters[session.recording_character(output.recording)].character;
-    auto bytes = clip_file(output.final_path, model, *clip);
+    auto bytes = io::format_clip_file(output.final_path, model, *clip);
     if (!bytes) return fail(bytes.error().message);
     if (Status written = write_bytes(output.temporary, bytes.value()); !written)
       return fail(written.error().message);

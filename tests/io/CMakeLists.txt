@@ -2,3 +2,4 @@
 add_subdirectory(bvh)
 add_subdirectory(gltf_import)
 add_subdirectory(gltf_export)
+add_subdirectory(clip_files)

@@ -7,6 +7,7 @@
 #include "live/host/files.hpp"
 #include "live/host/humanoid.hpp"
 #include "live/io/bvh.hpp"
+#include "live/io/gltf_export.hpp"
 #include "live/io/gltf_import.hpp"
 
 namespace live::io {
@@ -82,6 +83,44 @@ Result<std::vector<Clip>> load_clips(const std::filesystem::path& file) {
   auto imported = import_model(file, nullptr);
   if (!imported) return imported.error();
   return std::move(imported.value().clips);
+}
+
+namespace {
+
+bool is_bvh(const std::filesystem::path& file) {
+  return format_of(file) == Format::bvh;
+}
+
+Status check_clip_file_name(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".glb" || extension == ".bvh") return success();
+  return Error{file.string() + ": expected a .glb or .bvh file name for a clip"};
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> format_clip_file(const std::filesystem::path& file,
+                                              const Character& character, const Clip& clip) {
+  if (Status named = check_clip_file_name(file); !named) return named.error();
+  if (is_bvh(file)) {
+    auto text = format_bvh(character, clip);
+    if (!text) return Error{file.string() + ": " + text.error().message, text.error().where};
+    return std::vector<uint8_t>(text.value().begin(), text.value().end());
+  }
+  const Clip* clips[] = {&clip};
+  auto bytes = format_glb(character, clips);
+  if (!bytes) return Error{file.string() + ": " + bytes.error().message, bytes.error().where};
+  return std::move(bytes.value());
+}
+
+Status save_clip_file(const std::filesystem::path& file, const Character& character,
+                      const Clip& clip) {
+  if (Status named = check_clip_file_name(file); !named) return named;
+  if (is_bvh(file)) return save_bvh(file, character, clip);
+  const Clip* clips[] = {&clip};
+  return save_glb(file, character, clips);
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "live/host/character.hpp"
 #include "live/host/plugins.hpp"
@@ -24,6 +25,14 @@ Result<std::shared_ptr<Character>> load_character(const std::string& model,
 
 // Loads the clips of a file (glTF or BVH) for a character that has them by bone name.
 Result<std::vector<Clip>> load_clips(const std::filesystem::path& file);
+
+// A clip as the bytes of a file, by the file's extension: .bvh (io::format_bvh), else binary glTF
+// with the character's mesh and skin (io::format_glb). Errors start with the file's name.
+Result<std::vector<uint8_t>> format_clip_file(const std::filesystem::path& file,
+                                              const Character& character, const Clip& clip);
+// The same, written under a temporary name and renamed into place.
+Status save_clip_file(const std::filesystem::path& file, const Character& character,
+                      const Clip& clip);
 
 // A task parameter that names a clip (declared with LIVE_PARAM_HINT_CLIP) may name a file
 // instead: "walk.bvh" (its first clip) or "Fox.glb#Run". For each such value, loads the file's
