@@ -26,6 +26,7 @@
 #include "plugins_panel.hpp"
 #include "scene_tree.hpp"
 #include "task_editor.hpp"
+#include "task_file_writer.hpp"
 #include "task_list_model.hpp"
 #include "timeline_widget.hpp"
 #include "transport.hpp"
@@ -335,6 +336,13 @@ bool MainWindow::apply_task(int index, const TaskSpec& spec) {
     show_error(QString::fromStdString(error.where.empty() ? error.message
                                                           : error.where + ": " + error.message));
     return false;
+  }
+  if (same_task(document_->tasks()[static_cast<size_t>(index)], spec, document_->plugins())) {
+    // Nothing to undo later: an edit that changes nothing is no step.
+    statusBar()->showMessage(
+        QString("Task %1 already is as the editor shows it").arg(QString::fromStdString(spec.id)),
+        5000);
+    return true;
   }
   undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
                                  QString("Edit task %1").arg(QString::fromStdString(spec.id))));

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "live/host/scheduler.hpp"
+#include "task_file_writer.hpp"
 
 namespace live::studio {
 
@@ -186,7 +187,18 @@ TaskEditor::TaskEditor(Document& document, QWidget* parent) : QWidget(parent), d
     if (index_ >= 0) emit remove_requested(index_);
   });
   connect(&document_, &Document::scene_changed, this, [this] { show_task(-1); });
+  connect(&document_, &Document::tasks_changed, this, &TaskEditor::follow_document);
   show_task(-1);
+}
+
+void TaskEditor::follow_document() {
+  if (index_ < 0) return;
+  if (static_cast<size_t>(index_) >= document_.tasks().size()) {
+    show_task(-1);
+    return;
+  }
+  if (!same_task(document_.tasks()[static_cast<size_t>(index_)], shown_, document_.plugins()))
+    show_task(index_);
 }
 
 void TaskEditor::set_message(const QString& text, bool error) {
@@ -266,7 +278,8 @@ void TaskEditor::show_task(int index) {
   remove_->setEnabled(index_ >= 0);
   set_message(QString(), false);
   if (index_ >= 0) {
-    set_spec(document_.tasks()[static_cast<size_t>(index_)]);
+    shown_ = document_.tasks()[static_cast<size_t>(index_)];
+    set_spec(shown_);
     const std::string& refusal = document_.task_refusal(static_cast<size_t>(index_));
     if (!refusal.empty()) set_message(QString::fromStdString(refusal), true);
     return;

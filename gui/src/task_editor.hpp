@@ -65,9 +65,14 @@ class TaskEditor : public QWidget {
   void mcm_changed();
   void refresh_plot();
   void refresh_context();
+  // After any change of the list (an undo, a redo, a drag, an order): the task shown again when
+  // the document's copy is no longer what the form was filled from, so Apply never re-applies
+  // an edit that was undone. A form whose task did not change keeps what the user typed.
+  void follow_document();
 
   Document& document_;
   int index_ = -1;
+  TaskSpec shown_;  // the task the form was filled from
   QLineEdit* id_ = nullptr;
   QComboBox* mcm_ = nullptr;
   QComboBox* character_ = nullptr;

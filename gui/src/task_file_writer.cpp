@@ -107,4 +107,11 @@ std::string format_task_file(const TaskFile& file, const PluginRegistry& plugins
   return root.dump(2) + "\n";
 }
 
+bool same_task(const TaskSpec& a, const TaskSpec& b, const PluginRegistry& plugins) {
+  TaskFile first, second;
+  first.tasks.push_back(a);
+  second.tasks.push_back(b);
+  return format_task_file(first, plugins) == format_task_file(second, plugins);
+}
+
 }  // namespace live::studio

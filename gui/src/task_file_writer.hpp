@@ -15,6 +15,10 @@ namespace live::studio {
 // parse_task_file(format_task_file(f)) gives f back.
 std::string format_task_file(const TaskFile& file, const PluginRegistry& plugins);
 
+// Whether two tasks would be written the same (TaskSpec has no operator==: its parameters are
+// compared as the file would hold them).
+bool same_task(const TaskSpec& a, const TaskSpec& b, const PluginRegistry& plugins);
+
 }  // namespace live::studio
 
 #endif  // LIVE_STUDIO_TASK_FILE_WRITER_HPP

@@ -218,6 +218,62 @@ class TestDocument : public QObject {
     QCOMPARE(doc().tasks()[added].start, 2.0);
   }
 
+  // Undo and redo with the editor open: the form shows the task as it is after each, so that
+  // Apply never re-applies an edit just undone.
+  void the_editor_follows_undo_and_redo() {
+    TaskEditor& editor = *window().editor();
+    const int raise = doc().index_of("raise-left-arm");  // 4-14 s
+    window().select_task(raise);
+    auto shown_end = [&] {
+      TaskSpec spec;
+      QString error;
+      if (!editor.read(spec, &error)) qWarning("%s", qPrintable(error));
+      return spec.end;
+    };
+    QCOMPARE(shown_end(), 14.0);
+    TaskSpec edited = doc().tasks()[size_t(raise)];
+    edited.end = 10.0;
+    editor.set_spec(edited);
+    window().action("apply_task")->trigger();
+    QCOMPARE(doc().tasks()[size_t(raise)].end, 10.0);
+    QCOMPARE(window().undo_stack().count(), 1);
+
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks()[size_t(raise)].end, 14.0);
+    QCOMPARE(editor.task_index(), raise);
+    QCOMPARE(shown_end(), 14.0);
+    window().action("redo")->trigger();
+    QCOMPARE(shown_end(), 10.0);
+    window().action("undo")->trigger();
+    QCOMPARE(shown_end(), 14.0);
+    // Apply now changes nothing and adds no step: the form is the task as it is.
+    window().action("apply_task")->trigger();
+    QCOMPARE(doc().tasks()[size_t(raise)].end, 14.0);
+    QCOMPARE(window().undo_stack().count(), 1);
+    QCOMPARE(window().undo_stack().index(), 0);
+
+    // What the user typed stays while other tasks change.
+    QVERIFY(window().add_task(pose_task(plugins_, "other", "RightArm", 1.0, 3.0)));
+    window().select_task(raise);
+    TaskSpec typing = doc().tasks()[size_t(raise)];
+    typing.start = 5.5;
+    editor.set_spec(typing);
+    window().undo_stack().undo();  // the other task goes
+    QCOMPARE(editor.task_index(), raise);
+    TaskSpec kept;
+    QVERIFY(editor.read(kept, nullptr));
+    QCOMPARE(kept.start, 5.5);
+
+    // Undoing the addition of the task shown leaves the editor on a new task.
+    window().select_task(-1);
+    editor.set_spec(pose_task(plugins_, "added", "RightArm", 1.0, 3.0));
+    window().action("add_task")->trigger();
+    QCOMPARE(editor.task_index(), int(doc().tasks().size()) - 1);
+    window().action("undo")->trigger();
+    QCOMPARE(editor.task_index(), -1);
+    QCOMPARE(doc().index_of("added"), -1);
+  }
+
   void a_task_the_host_refuses_changes_nothing() {
     window().select_task(-1);
     window().editor()->set_spec(pose_task(plugins_, "bad", "NoSuchBone", 1.0, 5.0));
