@@ -9,6 +9,7 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -40,6 +41,13 @@ namespace {
 
 constexpr int kMaxRecent = 8;
 constexpr const char* kTaskFilter = "Task files (*.json);;All files (*)";
+
+// What a save dialog gives, with `suffix` added when the name has none ("my-tasks" becomes
+// "my-tasks.json"), as QFileDialog::setDefaultSuffix does, so that File > Open's filter shows it.
+QString with_default_suffix(const QString& name, const QString& suffix) {
+  if (name.isEmpty() || suffix.isEmpty() || !QFileInfo(name).suffix().isEmpty()) return name;
+  return name + "." + suffix;
+}
 
 QString path_text(const fs::path& path) {
   return QString::fromStdString(path.string());
@@ -215,18 +223,18 @@ void MainWindow::build_actions() {
   make(file, "&Save task file", "save_tasks", QKeySequence::Save, [this] {
     fs::path path = document_->task_file_path();
     if (path.empty()) {
-      const QString name = ask_file("Save task file", kTaskFilter, true);
+      const QString name = ask_file("Save task file", kTaskFilter, true, "json");
       if (name.isEmpty()) return;
       path = to_path(name);
     }
     save_task_file(path);
   });
   make(file, "Save task file &as…", "save_tasks_as", QKeySequence::SaveAs, [this] {
-    const QString name = ask_file("Save task file", kTaskFilter, true);
+    const QString name = ask_file("Save task file", kTaskFilter, true, "json");
     if (!name.isEmpty()) save_task_file(to_path(name));
   });
   make(file, "&Export glTF…", "export_glb", QKeySequence("Ctrl+E"), [this] {
-    const QString name = ask_file("Export binary glTF", "Binary glTF (*.glb)", true);
+    const QString name = ask_file("Export binary glTF", "Binary glTF (*.glb)", true, "glb");
     if (!name.isEmpty()) export_glb(to_path(name));
   });
   file->addSeparator();
@@ -282,10 +290,17 @@ void MainWindow::build_actions() {
   make(play, "&Record bones…", "record", QKeySequence("Ctrl+R"), [this] { record_dialog(); });
 }
 
-QString MainWindow::ask_file(const QString& caption, const QString& filter, bool save) {
-  if (file_handler) return file_handler(caption, filter, save);
-  return save ? QFileDialog::getSaveFileName(this, caption, QString(), filter)
-              : QFileDialog::getOpenFileName(this, caption, QString(), filter);
+QString MainWindow::ask_file(const QString& caption, const QString& filter, bool save,
+                             const QString& default_suffix) {
+  if (file_handler) return with_default_suffix(file_handler(caption, filter, save), default_suffix);
+  QFileDialog dialog(this, caption, QString(), filter);
+  dialog.setAcceptMode(save ? QFileDialog::AcceptSave : QFileDialog::AcceptOpen);
+  dialog.setFileMode(save ? QFileDialog::AnyFile : QFileDialog::ExistingFile);
+  // The dialog adds it before it asks about overwriting, so the file it asks about is the one
+  // written.
+  dialog.setDefaultSuffix(default_suffix);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return {};
+  return with_default_suffix(dialog.selectedFiles().front(), default_suffix);
 }
 
 void MainWindow::show_error(const QString& message) {
@@ -395,7 +410,18 @@ bool MainWindow::remove_task(int index) {
   return true;
 }
 
-bool MainWindow::add_record(const TaskFile::Record& record) {
+bool MainWindow::add_record(const TaskFile::Record& given) {
+  TaskFile::Record record = given;
+  if (!record.save.empty()) {
+    // As task files name it: a .glb (the default, added to a bare name) or a .bvh file.
+    record.save = with_default_suffix(QString::fromStdString(record.save), "glb").toStdString();
+    const QString suffix = QFileInfo(QString::fromStdString(record.save)).suffix();
+    if (suffix != "glb" && suffix != "bvh") {
+      show_error(QString("save: expected a .glb or .bvh file name, found \"%1\"")
+                     .arg(QString::fromStdString(record.save)));
+      return false;
+    }
+  }
   if (record.spec.clip.empty()) {
     show_error("clip: expected a name for the recorded clip");
     return false;
@@ -502,6 +528,10 @@ bool MainWindow::open_scene(const fs::path& file) {
 }
 
 bool MainWindow::export_glb(const fs::path& file) {
+  if (QFileInfo(path_text(file)).suffix().compare("glb", Qt::CaseInsensitive) != 0) {
+    show_error(path_text(file) + ": expected a .glb file name (the export is binary glTF)");
+    return false;
+  }
   if (Status exported = document_->export_glb(file, static_cast<uint32_t>(selected_character_));
       !exported) {
     show_error(QString::fromStdString(exported.error().message));
@@ -523,7 +553,7 @@ bool MainWindow::maybe_save() {
   if (answer == QMessageBox::Discard) return true;
   fs::path path = document_->task_file_path();
   if (path.empty()) {
-    const QString name = ask_file("Save task file", kTaskFilter, true);
+    const QString name = ask_file("Save task file", kTaskFilter, true, "json");
     if (name.isEmpty()) return false;
     path = to_path(name);
   }

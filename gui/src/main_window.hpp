@@ -68,7 +68,7 @@ class MainWindow : public QMainWindow {
   bool set_task_times(int index, double start, double end);
   bool kill_task(int index);
   bool remove_task(int index);
-  bool add_record(const TaskFile::Record& record);
+  bool add_record(const TaskFile::Record& record);  // a bare `save` name gets .glb
   bool send_order(const QString& unit, const QString& order);
   void select_task(int index);
   int selected_task() const { return selected_; }
@@ -99,7 +99,10 @@ class MainWindow : public QMainWindow {
   void refresh_title();
   void record_dialog();
   void new_document();
-  QString ask_file(const QString& caption, const QString& filter, bool save);
+  // A file from the user (or file_handler); a name to save gets `default_suffix` when it has
+  // none.
+  QString ask_file(const QString& caption, const QString& filter, bool save,
+                   const QString& default_suffix = {});
 
   StudioOptions options_;
   std::unique_ptr<Document> document_;

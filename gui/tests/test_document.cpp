@@ -529,6 +529,56 @@ class TestDocument : public QObject {
     QVERIFY(std::abs(timeline.view_to() - 29.76) < 1e-9);
   }
 
+  // Names typed without an extension get the one of what is written, so that File > Open's
+  // *.json filter shows a saved task file and a viewer recognises an export.
+  void save_and_export_add_their_extensions() {
+    QString answer;
+    window().file_handler = [&](const QString&, const QString&, bool save) {
+      return save ? answer : QString();
+    };
+    const QDir dir(dir_.path());
+    answer = dir.filePath("my-tasks");
+    window().action("save_tasks_as")->trigger();
+    QVERIFY2(errors_.isEmpty(), qPrintable(errors_.join("\n")));
+    QVERIFY(QFileInfo::exists(dir.filePath("my-tasks.json")));
+    QVERIFY(!QFileInfo::exists(dir.filePath("my-tasks")));
+    QVERIFY(dir.entryList({"*.json"}).contains("my-tasks.json"));
+    QCOMPARE(QString::fromStdString(doc().task_file_path().filename().string()),
+             QString("my-tasks.json"));
+    // A name with its extension keeps it, once.
+    answer = dir.filePath("named.json");
+    window().action("save_tasks_as")->trigger();
+    QVERIFY(QFileInfo::exists(dir.filePath("named.json")));
+    QVERIFY(!QFileInfo::exists(dir.filePath("named.json.json")));
+
+    answer = dir.filePath("run");
+    window().action("export_glb")->trigger();
+    QVERIFY2(errors_.isEmpty(), qPrintable(errors_.join("\n")));
+    QVERIFY(QFileInfo::exists(dir.filePath("run.glb")));
+    QVERIFY(!QFileInfo::exists(dir.filePath("run")));
+    QCOMPARE(read_file(dir.filePath("run.glb").toStdString()).substr(0, 4), std::string("glTF"));
+    // Another extension would name another format: refused, nothing written.
+    answer = dir.filePath("run.gltf");
+    window().action("export_glb")->trigger();
+    QCOMPARE(errors_.size(), 1);
+    QVERIFY2(errors_.back().contains("expected a .glb file name"), qPrintable(errors_.back()));
+    QVERIFY(!QFileInfo::exists(dir.filePath("run.gltf")));
+
+    // A recording's bare file name becomes a .glb; a name of another format is refused.
+    TaskFile::Record record;
+    record.spec.clip = "take";
+    record.spec.start = 1.0;
+    record.spec.end = 2.0;
+    record.save = dir.filePath("take").toStdString();
+    QVERIFY(window().add_record(record));
+    QCOMPARE(doc().task_file().records.back().save, dir.filePath("take.glb").toStdString());
+    record.spec.clip = "take2";
+    record.save = dir.filePath("take2.txt").toStdString();
+    QVERIFY(!window().add_record(record));
+    QVERIFY2(errors_.back().startsWith("save: expected a .glb or .bvh"),
+             qPrintable(errors_.back()));
+  }
+
   void exports_the_run_as_binary_gltf() {
     const std::filesystem::path file = dir_.filePath("run.glb").toStdString();
     QVERIFY2(window().export_glb(file), qPrintable(window().last_error()));
