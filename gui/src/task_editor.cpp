@@ -8,10 +8,13 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPainter>
 #include <QPainterPath>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QStringListModel>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include <cmath>
@@ -33,6 +36,40 @@ QDoubleSpinBox* seconds_box(QWidget* parent) {
   box->setSuffix(" s");
   return box;
 }
+
+// Completes the last name of a comma-separated list ("LeftArm, Righ" offers "RightArm"), inline:
+// the rest of the name is written in, selected, and typing goes on over it. A popup would cover
+// the fields below and take the next click to close itself.
+class NameListCompleter : public QCompleter {
+ public:
+  NameListCompleter(QStringList names, QObject* parent) : QCompleter(parent) {
+    // Sorted, so that the first name completed is the alphabetical one, as the user reads it.
+    names.sort(Qt::CaseInsensitive);
+    setModel(new QStringListModel(names, this));
+    setModelSorting(QCompleter::CaseInsensitivelySortedModel);
+    setCaseSensitivity(Qt::CaseInsensitive);
+    setCompletionMode(QCompleter::InlineCompletion);
+  }
+
+  QStringList splitPath(const QString& path) const override {
+    return {path.mid(last_item_start(path))};
+  }
+
+  QString pathFromIndex(const QModelIndex& index) const override {
+    // The names before the last, as typed (the prefix is the line's whole text), and the
+    // completed last one.
+    const QString typed = completionPrefix();
+    return typed.left(last_item_start(typed)) + QCompleter::pathFromIndex(index);
+  }
+
+ private:
+  static int last_item_start(const QString& text) {
+    int start = static_cast<int>(text.lastIndexOf(',')) + 1;
+    while (start < text.size() && text[start].isSpace())
+      ++start;
+    return start;
+  }
+};
 
 }  // namespace
 
@@ -94,7 +131,21 @@ TaskEditor::TaskEditor(Document& document, QWidget* parent) : QWidget(parent), d
   bones_ = new QLineEdit(inner);
   bones_->setObjectName("task_bones");
   bones_->setPlaceholderText("bones or groups, comma separated");
-  form->addRow("Bones", bones_);
+  bones_picker_ = new QToolButton(inner);
+  bones_picker_->setObjectName("task_bones_picker");
+  bones_picker_->setText("Add");
+  bones_picker_->setToolTip("Add a bone or group of the character");
+  bones_picker_->setPopupMode(QToolButton::InstantPopup);
+  bones_picker_->setMenu(new QMenu(bones_picker_));
+  connect(bones_picker_->menu(), &QMenu::triggered, this, [this](QAction* action) {
+    const QString current = bones_->text().trimmed();
+    bones_->setText(current.isEmpty() || current.endsWith(',') ? current + action->text()
+                                                               : current + ", " + action->text());
+  });
+  auto* bones_row = new QHBoxLayout;
+  bones_row->addWidget(bones_, 1);
+  bones_row->addWidget(bones_picker_);
+  form->addRow("Bones", bones_row);
   start_ = seconds_box(inner);
   start_->setObjectName("task_start");
   form->addRow("Start", start_);
@@ -209,9 +260,22 @@ void TaskEditor::set_message(const QString& text, bool error) {
 void TaskEditor::refresh_context() {
   const ParamContext context =
       param_context(document_.scene(), std::max(0, character_->currentIndex()));
-  auto* completer = new QCompleter(context.bones, bones_);
-  completer->setCaseSensitivity(Qt::CaseInsensitive);
-  bones_->setCompleter(completer);
+  // The line edit deletes the completer it had, its child.
+  bones_->setCompleter(new NameListCompleter(context.bones, bones_));
+  // The same names in a menu, for a user who does not know them yet.
+  QMenu* menu = bones_picker_->menu();
+  menu->clear();
+  const Scene& scene = document_.scene();
+  const int character = std::max(0, character_->currentIndex());
+  if (static_cast<size_t>(character) < scene.characters.size()) {
+    const Skeleton& skeleton = *scene.characters[static_cast<size_t>(character)].skeleton;
+    QMenu* groups = menu->addMenu("Groups");
+    for (const BoneGroup& group : skeleton.groups())
+      groups->addAction(QString::fromStdString(group.name));
+    menu->addSeparator();
+    for (uint32_t b = 0; b < skeleton.bone_count(); ++b)
+      menu->addAction(QString::fromStdString(skeleton.bone_name(b)));
+  }
 }
 
 void TaskEditor::mcm_changed() {

@@ -15,6 +15,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
+class QToolButton;
 
 namespace live::studio {
 
@@ -77,6 +78,7 @@ class TaskEditor : public QWidget {
   QComboBox* mcm_ = nullptr;
   QComboBox* character_ = nullptr;
   QLineEdit* bones_ = nullptr;
+  QToolButton* bones_picker_ = nullptr;
   QDoubleSpinBox* start_ = nullptr;
   QDoubleSpinBox* end_ = nullptr;
   QCheckBox* open_end_ = nullptr;

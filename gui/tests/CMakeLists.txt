@@ -25,7 +25,9 @@ live_studio_test(gui_test_document test_document.cpp)
 add_test(NAME gui_test_document COMMAND gui_test_document)
 live_studio_test(gui_test_widgets test_widgets.cpp)
 add_test(NAME gui_test_widgets COMMAND gui_test_widgets)
-set_tests_properties(gui_test_document gui_test_widgets PROPERTIES
+live_studio_test(gui_test_editing test_editing.cpp)
+add_test(NAME gui_test_editing COMMAND gui_test_editing)
+set_tests_properties(gui_test_document gui_test_widgets gui_test_editing PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
 # The program itself, run without a display.
