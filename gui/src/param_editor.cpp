@@ -1,5 +1,6 @@
 #include "param_editor.hpp"
 
+#include <QAbstractSpinBox>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -42,6 +43,18 @@ bool short_array(const live_param_info& info) {
 }
 
 }  // namespace
+
+void make_compact(QWidget* editor) {
+  constexpr int kCharacters = 10;
+  if (auto* box = qobject_cast<QComboBox*>(editor)) {
+    box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    box->setMinimumContentsLength(kCharacters);
+  } else if (qobject_cast<QAbstractSpinBox*>(editor) != nullptr) {
+    // Room for the digits, the arrows and the frame; a longer value scrolls within the box.
+    editor->setMinimumWidth(editor->fontMetrics().horizontalAdvance(QString(kCharacters - 2, '0')) +
+                            32);
+  }
+}
 
 ParamContext param_context(const Scene& scene, int character) {
   ParamContext context;
@@ -147,6 +160,7 @@ ParamField::ParamField(const live_param_info& info, const ParamContext& context,
           auto* box = number_box(info, this);
           connect(box, &QDoubleSpinBox::valueChanged, this, &ParamField::edited);
           layout->addWidget(box);
+          make_compact(box);
           numbers_.push_back(box);
         }
         editor_ = numbers_.front();
@@ -168,6 +182,7 @@ ParamField::ParamField(const live_param_info& info, const ParamContext& context,
     }
   }
   layout->addWidget(editor_);
+  make_compact(editor_);
 }
 
 void ParamField::set_value(const ParamSet::Value& value) {
@@ -263,6 +278,8 @@ bool ParamField::read(ParamSet::Value& value, QString* error) const {
 ParamEditor::ParamEditor(QWidget* parent) : QWidget(parent) {
   form_ = new QFormLayout(this);
   form_->setContentsMargins(0, 0, 0, 0);
+  // A row too wide for the dock puts its field under its label rather than cutting either.
+  form_->setRowWrapPolicy(QFormLayout::WrapLongRows);
 }
 
 void ParamEditor::set_descriptor(const live_mcm_descriptor* descriptor,

@@ -15,6 +15,10 @@ class QFormLayout;
 
 namespace live::studio {
 
+// Lets a spin box or combo box narrow to about ten characters (it asks for room for the widest
+// value of its range or the longest item), so that forms fit a dock without scrolling sideways.
+void make_compact(QWidget* editor);
+
 // What the hints offer: names from the scene.
 struct ParamContext {
   QStringList clips;    // the character's library

@@ -1,6 +1,10 @@
 #include "plugins_panel.hpp"
 
 #include <QHeaderView>
+#include <QStyle>
+#include <QTreeWidgetItemIterator>
+
+#include <algorithm>
 
 namespace live::studio {
 
@@ -9,6 +13,21 @@ PluginsPanel::PluginsPanel(const PluginRegistry& plugins, QWidget* parent)
   setHeaderLabels({"Plugin", "Detail"});
   header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
   rebuild();
+}
+
+QSize PluginsPanel::sizeHint() const {
+  constexpr int kDetailCharacters = 28;
+  int names = 0;
+  for (QTreeWidgetItemIterator it(const_cast<PluginsPanel*>(this)); *it; ++it) {
+    int depth = 1;  // root items are indented by their decoration
+    for (QTreeWidgetItem* up = (*it)->parent(); up != nullptr; up = up->parent())
+      ++depth;
+    names =
+        std::max(names, depth * indentation() + fontMetrics().horizontalAdvance((*it)->text(0)));
+  }
+  const int details = fontMetrics().horizontalAdvance(QString(kDetailCharacters, 'n'));
+  const int scrollbar = style()->pixelMetric(QStyle::PM_ScrollBarExtent);
+  return {names + 16 + details + scrollbar + 2 * frameWidth(), QTreeWidget::sizeHint().height()};
 }
 
 void PluginsPanel::rebuild() {

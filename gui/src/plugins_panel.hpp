@@ -13,6 +13,9 @@ class PluginsPanel : public QTreeWidget {
  public:
   explicit PluginsPanel(const PluginRegistry& plugins, QWidget* parent = nullptr);
   void rebuild();
+  // Wide enough for every name whole and the start of the descriptions beside them, so the
+  // dock opens readable.
+  QSize sizeHint() const override;
 
  private:
   const PluginRegistry& plugins_;

@@ -14,6 +14,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QStringListModel>
+#include <QStyle>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -110,10 +111,15 @@ void WeightPlot::paintEvent(QPaintEvent*) {
 
 TaskEditor::TaskEditor(Document& document, QWidget* parent) : QWidget(parent), document_(document) {
   auto* outer = new QVBoxLayout(this);
-  auto* scroll = new QScrollArea(this);
+  scroll_ = new QScrollArea(this);
+  QScrollArea* scroll = scroll_;
   scroll->setWidgetResizable(true);
+  // Up and down only: the form narrows to the dock (compact fields, long rows wrapped), and the
+  // dock cannot get narrower than the form (fit_width), so no label is ever cut.
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   auto* inner = new QWidget(scroll);
   auto* form = new QFormLayout(inner);
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
   scroll->setWidget(inner);
   outer->addWidget(scroll);
 
@@ -202,6 +208,10 @@ TaskEditor::TaskEditor(Document& document, QWidget* parent) : QWidget(parent), d
     buttons->addWidget(button);
   outer->addLayout(buttons);
 
+  for (QWidget* field :
+       std::initializer_list<QWidget*>{mcm_, character_, priority_, shape_, start_, end_, weight_,
+                                       fade_in_, fade_out_, kill_at_})
+    make_compact(field);
   connect(mcm_, &QComboBox::currentIndexChanged, this, &TaskEditor::mcm_changed);
   connect(character_, &QComboBox::currentIndexChanged, this, &TaskEditor::refresh_context);
   for (QDoubleSpinBox* box : {start_, end_, weight_, fade_in_, fade_out_, kill_at_})
@@ -283,7 +293,16 @@ void TaskEditor::mcm_changed() {
       document_.plugins().find_mcm(mcm_->currentData().toString().toStdString());
   params_->set_descriptor(
       ref.descriptor, param_context(document_.scene(), std::max(0, character_->currentIndex())));
+  fit_width();
   refresh_plot();
+}
+
+void TaskEditor::fit_width() {
+  QWidget* inner = scroll_->widget();
+  inner->layout()->activate();
+  const int scrollbar = scroll_->style()->pixelMetric(QStyle::PM_ScrollBarExtent);
+  scroll_->setMinimumWidth(inner->minimumSizeHint().width() + scrollbar +
+                           2 * scroll_->frameWidth());
 }
 
 void TaskEditor::refresh_plot() {

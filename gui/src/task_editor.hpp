@@ -15,6 +15,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
+class QScrollArea;
 class QToolButton;
 
 namespace live::studio {
@@ -70,9 +71,12 @@ class TaskEditor : public QWidget {
   // the document's copy is no longer what the form was filled from, so Apply never re-applies
   // an edit that was undone. A form whose task did not change keeps what the user typed.
   void follow_document();
+  // The scroll area as wide as the form's narrowest layout, so the dock never cuts it.
+  void fit_width();
 
   Document& document_;
   int index_ = -1;
+  QScrollArea* scroll_ = nullptr;
   TaskSpec shown_;  // the task the form was filled from
   QLineEdit* id_ = nullptr;
   QComboBox* mcm_ = nullptr;

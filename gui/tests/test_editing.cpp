@@ -4,6 +4,7 @@
 // the transport's glyphs.
 #include <QAbstractScrollArea>
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -14,6 +15,7 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QToolButton>
+#include <QTreeWidgetItemIterator>
 #include <QtTest>
 
 #include <cmath>
@@ -116,6 +118,75 @@ class TestEditing : public QObject {
     hand->trigger();
     legs->trigger();
     QCOMPARE(bones->text(), QString("LeftArm, RightFoot, LeftHand, legs"));
+  }
+
+  // The task editor's form fits its dock: no sideways scrolling, every label whole (it read
+  // "enerator"), for each generator's parameters.
+  void the_editor_form_fits_its_dock_with_whole_labels() {
+    auto* scroll = editor().findChild<QScrollArea*>();
+    QVERIFY(scroll != nullptr);
+    QComboBox* mcm = editor().mcm_box();
+    auto* dock = window().findChild<QDockWidget*>("editor_dock");
+    // As the window opens, and with the dock dragged narrow.
+    for (int m = 0; m < 2 * mcm->count(); ++m) {
+      if (m == mcm->count()) {
+        window().resizeDocks({dock}, {dock->minimumSizeHint().width()}, Qt::Horizontal);
+        QApplication::processEvents();
+      }
+      mcm->setCurrentIndex(m % mcm->count());
+      QApplication::processEvents();
+      const QString which = QString("%1 at %2 px").arg(mcm->currentText()).arg(dock->width());
+      QVERIFY2(!scroll->horizontalScrollBar()->isVisible(), qPrintable(which));
+      QCOMPARE(scroll->horizontalScrollBar()->value(), 0);
+      QWidget* inner = scroll->widget();
+      QVERIFY2(inner->width() <= scroll->viewport()->width(),
+               qPrintable(QString("%1: form %2 px in %3 px")
+                              .arg(which)
+                              .arg(inner->width())
+                              .arg(scroll->viewport()->width())));
+      for (QLabel* label : inner->findChildren<QLabel*>()) {
+        if (!label->isVisibleTo(inner) || label->text().isEmpty()) continue;
+        const QRect shown(label->mapTo(scroll->viewport(), QPoint(0, 0)), label->size());
+        QVERIFY2(shown.left() >= 0 && shown.right() < scroll->viewport()->width(),
+                 qPrintable(which + ": " + label->text()));
+        if (label->wordWrap()) continue;
+        QVERIFY2(label->width() >= label->sizeHint().width(),
+                 qPrintable(QString("%1: label \"%2\" %3 px of %4")
+                                .arg(which, label->text())
+                                .arg(label->width())
+                                .arg(label->sizeHint().width())));
+      }
+    }
+  }
+
+  // The Plugins dock shows each plugin's name and the start of its description.
+  void the_plugins_dock_is_wide_enough_to_read() {
+    auto* dock = window().findChild<QDockWidget*>("plugins_dock");
+    dock->raise();
+    QApplication::processEvents();
+    PluginsPanel& panel = *window().plugins_panel();
+    QVERIFY(panel.isVisible());
+    panel.expandAll();
+    QApplication::processEvents();
+    const int name_column = panel.columnWidth(0);
+    // Every name whole: its indentation and its text within the first column.
+    for (QTreeWidgetItemIterator it(&panel); *it; ++it) {
+      int depth = 1;  // the root items are indented too (decorated)
+      for (QTreeWidgetItem* up = (*it)->parent(); up != nullptr; up = up->parent())
+        ++depth;
+      const int needed =
+          depth * panel.indentation() + panel.fontMetrics().horizontalAdvance((*it)->text(0));
+      QVERIFY2(
+          needed <= name_column,
+          qPrintable(QString("%1: %2 px of %3").arg((*it)->text(0)).arg(needed).arg(name_column)));
+    }
+    // At least 20 characters of the description beside the names.
+    const int room = panel.viewport()->width() - name_column;
+    const int wanted = panel.fontMetrics().horizontalAdvance(QString(20, 'n'));
+    QVERIFY2(room >= wanted, qPrintable(QString("%1 px left for the details, %2 wanted; dock %3 px")
+                                            .arg(room)
+                                            .arg(wanted)
+                                            .arg(dock->width())));
   }
 };
 
