@@ -8,6 +8,15 @@
 
 namespace live::studio {
 
+QString format_seconds(double seconds) {
+  QString text = QString::number(seconds, 'f', 3);
+  while (text.endsWith('0'))
+    text.chop(1);
+  if (text.endsWith('.')) text.chop(1);
+  if (text == "-0") text = "0";
+  return text + " s";
+}
+
 TaskListModel::TaskListModel(Document& document, QObject* parent)
     : QAbstractTableModel(parent), document_(document) {
   rows_ = static_cast<int>(document_.tasks().size());
@@ -46,6 +55,10 @@ QVariant TaskListModel::data(const QModelIndex& index, int role) const {
     return QString::fromStdString(document_.task_refusal(row));
   if (role == Qt::BackgroundRole && index.column() == kState && !refused)
     return QBrush(TimelineWidget::state_color(document_.task_state(row)));
+  if (role == Qt::UserRole && index.column() == kStart) return spec.start;
+  if (role == Qt::UserRole && index.column() == kEnd) return spec.end;
+  if (role == Qt::TextAlignmentRole && (index.column() == kStart || index.column() == kEnd))
+    return QVariant(Qt::AlignRight | Qt::AlignVCenter);
   if (role != Qt::DisplayRole) return {};
   switch (index.column()) {
     case kId:
@@ -59,9 +72,9 @@ QVariant TaskListModel::data(const QModelIndex& index, int role) const {
       return bones.join(", ");
     }
     case kStart:
-      return spec.start;
+      return format_seconds(spec.start);
     case kEnd:
-      return std::isfinite(spec.end) ? QVariant(spec.end) : QVariant(QString("open"));
+      return std::isfinite(spec.end) ? format_seconds(spec.end) : QString("open");
     case kPriority:
       return QString(priority_name(spec.priority));
     case kState:

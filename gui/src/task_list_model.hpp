@@ -11,6 +11,9 @@
 
 namespace live::studio {
 
+// Seconds as people read them: to the millisecond, without trailing zeros ("0.533 s", "2 s").
+QString format_seconds(double seconds);
+
 class TaskListModel : public QAbstractTableModel {
   Q_OBJECT
 
@@ -21,6 +24,7 @@ class TaskListModel : public QAbstractTableModel {
 
   int rowCount(const QModelIndex& parent = {}) const override;
   int columnCount(const QModelIndex& parent = {}) const override;
+  // The display role holds text ("0.533 s", "open"); Qt::UserRole the start's and end's seconds.
   QVariant data(const QModelIndex& index, int role = Qt::DisplayRole) const override;
   QVariant headerData(int section, Qt::Orientation orientation, int role) const override;
 

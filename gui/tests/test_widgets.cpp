@@ -161,6 +161,19 @@ class TestWidgets : public QObject {
     // fig5-task1 runs from 2 s to 30 s alone on its bone until 10 s.
     document.seek(5.0);
     QCOMPARE(model.data(model.index(0, TaskListModel::kState)).toString(), QString("RUN"));
+
+    // Times as people read them, to the millisecond; the seconds themselves in Qt::UserRole.
+    QCOMPARE(model.data(model.index(0, TaskListModel::kStart)).toString(), QString("2 s"));
+    TaskSpec odd = document.tasks()[0];
+    odd.start = 0.533333;
+    odd.end = 1.87836;
+    document.replace_task(0, odd);
+    QCOMPARE(model.data(model.index(0, TaskListModel::kStart)).toString(), QString("0.533 s"));
+    QCOMPARE(model.data(model.index(0, TaskListModel::kEnd)).toString(), QString("1.878 s"));
+    QCOMPARE(model.data(model.index(0, TaskListModel::kEnd), Qt::UserRole).toDouble(), 1.87836);
+    QCOMPARE(format_seconds(10.0), QString("10 s"));
+    QCOMPARE(format_seconds(0.1), QString("0.1 s"));
+    QCOMPARE(format_seconds(-0.0001), QString("0 s"));
   }
 };
 
