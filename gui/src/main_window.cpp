@@ -372,10 +372,16 @@ bool MainWindow::set_task_times(int index, double start, double end) {
     show_error("end: expected an end after the start");
     return false;
   }
+  // Both ends shifted alike: the task moved (its planned kill with it); else one end moved.
+  const bool moved =
+      start != spec.start && (std::abs((end - spec.end) - (start - spec.start)) < 1e-9 ||
+                              (!std::isfinite(end) && !std::isfinite(spec.end)));
+  if (moved && std::isfinite(spec.kill_at)) spec.kill_at += start - spec.start;
   spec.start = start;
   spec.end = end;
+  const QString what = moved ? "Move task %1" : "Resize task %1";
   undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Move task %1").arg(QString::fromStdString(spec.id))));
+                                 what.arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }

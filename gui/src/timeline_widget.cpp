@@ -1,5 +1,6 @@
 #include "timeline_widget.hpp"
 
+#include <QApplication>
 #include <QEvent>
 #include <QMouseEvent>
 #include <QPaintEvent>
@@ -259,6 +260,10 @@ void TimelineWidget::place_bars() {
     double start = spec.start, end = bar_end(spec);
     if (drag_task_ == static_cast<int>(bar.task) && drag_ == Drag::start) start = drag_value_;
     if (drag_task_ == static_cast<int>(bar.task) && drag_ == Drag::end) end = drag_value_;
+    if (drag_task_ == static_cast<int>(bar.task) && drag_ == Drag::move) {
+      end += drag_value_ - start;
+      start = drag_value_;
+    }
     const double x0 = time_to_x(start), x1 = time_to_x(end);
     bar.rect =
         QRectF(x0, kAxisHeight + bar.row * kRowHeight + 2, std::max(2.0, x1 - x0), kRowHeight - 4);
@@ -487,6 +492,11 @@ void TimelineWidget::paintEvent(QPaintEvent* event) {
   painted_cursor_x_ = x;
 }
 
+double TimelineWidget::snap_to_frame(double time) const {
+  const double fps = document_.fps();
+  return std::max(0.0, std::round(time * fps) / fps);
+}
+
 void TimelineWidget::mousePressEvent(QMouseEvent* event) {
   const QPointF point = event->position();
   if (event->button() == Qt::MiddleButton) {
@@ -499,17 +509,21 @@ void TimelineWidget::mousePressEvent(QMouseEvent* event) {
     if (const Bar* bar = bar_at(point)) {
       selected_ = static_cast<int>(bar->task);
       emit task_selected(selected_);
+      const TaskSpec& spec = document_.tasks()[bar->task];
+      drag_task_ = static_cast<int>(bar->task);
       if (std::abs(point.x() - bar->rect.left()) <= kEdgeGrab) {
         drag_ = Drag::start;
-      } else if (std::abs(point.x() - bar->rect.right()) <= kEdgeGrab &&
-                 std::isfinite(document_.tasks()[bar->task].end)) {
+        drag_value_ = snap_to_frame(x_to_time(point.x()));
+      } else if (std::abs(point.x() - bar->rect.right()) <= kEdgeGrab && std::isfinite(spec.end)) {
         drag_ = Drag::end;
+        drag_value_ = snap_to_frame(x_to_time(point.x()));
       } else {
-        invalidate_cache();
-        return;
+        // A move once the pointer has gone the drag distance; a click only selects.
+        drag_ = Drag::pressed;
+        press_point_ = point;
+        grab_offset_ = x_to_time(point.x()) - spec.start;
+        drag_value_ = spec.start;
       }
-      drag_task_ = static_cast<int>(bar->task);
-      drag_value_ = x_to_time(point.x());
       invalidate_cache();
       return;
     }
@@ -529,9 +543,19 @@ void TimelineWidget::mouseMoveEvent(QMouseEvent* event) {
       set_view(from_ + shift, to_ + shift);
       return;
     }
+    case Drag::pressed:
+      if (std::abs(point.x() - press_point_.x()) < QApplication::startDragDistance()) return;
+      drag_ = Drag::move;
+      [[fallthrough]];
+    case Drag::move:
+      drag_value_ = snap_to_frame(x_to_time(point.x()) - grab_offset_);
+      place_bars();
+      update();
+      return;
     case Drag::start:
     case Drag::end:
-      drag_value_ = std::max(0.0, x_to_time(point.x()));
+      // Whole frames, as the host steps: a bar's ends land where a frame is computed.
+      drag_value_ = snap_to_frame(x_to_time(point.x()));
       place_bars();
       update();
       return;
@@ -550,14 +574,18 @@ void TimelineWidget::mouseReleaseEvent(QMouseEvent*) {
   const int task = drag_task_;
   drag_ = Drag::none;
   drag_task_ = -1;
-  if ((drag == Drag::start || drag == Drag::end) && task >= 0 &&
+  if ((drag == Drag::start || drag == Drag::end || drag == Drag::move) && task >= 0 &&
       static_cast<size_t>(task) < document_.tasks().size()) {
     const TaskSpec& spec = document_.tasks()[static_cast<size_t>(task)];
     // A frame apart at least, so the bar keeps a length.
     const double frame = 1.0 / document_.fps();
     double start = spec.start, end = spec.end;
-    if (drag == Drag::start) start = std::clamp(drag_value_, 0.0, end - frame);
+    if (drag == Drag::start) start = std::clamp(drag_value_, 0.0, std::max(0.0, end - frame));
     if (drag == Drag::end) end = std::max(drag_value_, start + frame);
+    if (drag == Drag::move) {
+      start = drag_value_;
+      end = spec.end + (start - spec.start);  // an open end stays open
+    }
     place_bars();
     if (start != spec.start || end != spec.end) emit task_times_edited(task, start, end);
   }

@@ -1,7 +1,8 @@
 // The task timeline, after the paper's Figure 5: one bar per task on a time axis, in lanes by
 // priority, coloured by the states the host reported, the weight function drawn inside, the
 // current-time cursor. Drag on the axis to scrub, the wheel zooms, a middle drag (or shift+wheel)
-// pans, dragging a bar's end changes its start or end. With a bone chosen, only the tasks that
+// pans, dragging a bar's end changes its start or end and dragging its body moves it (to whole
+// frames). With a bone chosen, only the tasks that
 // touch it show, and a strip below says which task won the bone over time.
 #ifndef LIVE_STUDIO_TIMELINE_WIDGET_HPP
 #define LIVE_STUDIO_TIMELINE_WIDGET_HPP
@@ -101,7 +102,9 @@ class TimelineWidget : public QWidget {
   bool refresh_changed_bars();
   void on_time_changed();
 
-  enum class Drag { none, scrub, pan, start, end };
+  // pressed: on a bar's body, not yet moved the drag distance (a click selects only).
+  enum class Drag { none, scrub, pan, start, end, pressed, move };
+  double snap_to_frame(double time) const;
 
   Document& document_;
   double from_ = 0.0;
@@ -115,7 +118,9 @@ class TimelineWidget : public QWidget {
   int selected_ = -1;
   Drag drag_ = Drag::none;
   int drag_task_ = -1;
-  double drag_value_ = 0.0;
+  double drag_value_ = 0.0;  // the dragged end, or the moved start, snapped to a frame
+  QPointF press_point_;
+  double grab_offset_ = 0.0;  // seconds from the task's start to where its bar was grabbed
   double pan_anchor_time_ = 0.0;
   bool view_fitted_ = false;
   QVector<QPointF> curve_;  // scratch for the weight curves, reused every paint

@@ -188,6 +188,60 @@ class TestEditing : public QObject {
                                             .arg(wanted)
                                             .arg(dock->width())));
   }
+
+  // A bar's end dragged lands on a frame, and its undo step says it resized the task; the body
+  // dragged moves the task (by whole frames, its planned kill with it).
+  void dragged_bars_snap_to_frames_and_name_their_undo_step() {
+    TimelineWidget& timeline = *window().timeline();
+    timeline.set_view(0.0, 32.0);
+    const size_t task = size_t(doc().index_of("raise-left-arm"));  // 4-14 s
+    const double fps = doc().fps();
+    auto on_a_frame = [&](double t) { return std::abs(t * fps - std::round(t * fps)) < 1e-6; };
+    const QRectF bar = timeline.bar_of(task)->rect;
+    const int y = static_cast<int>(bar.center().y());
+    // 20.02 s is not a frame at 30 fps.
+    const int x = static_cast<int>(std::lround(timeline.time_to_x(20.02)));
+    QVERIFY(!on_a_frame(timeline.x_to_time(x)));
+    QTest::mousePress(&timeline, Qt::LeftButton, {}, QPoint(int(std::lround(bar.right())), y));
+    QTest::mouseMove(&timeline, QPoint(x, y));
+    QTest::mouseRelease(&timeline, Qt::LeftButton, {}, QPoint(x, y));
+    const double end = doc().tasks()[task].end;
+    QVERIFY2(on_a_frame(end), qPrintable(QString::number(end, 'g', 12)));
+    const double pixel = 32.0 / (timeline.width() - TimelineWidget::kLabelWidth - 8);
+    QVERIFY(std::abs(end - 20.02) <= pixel + 0.5 / fps);
+    QCOMPARE(doc().tasks()[task].start, 4.0);
+    QCOMPARE(window().undo_stack().undoText(), QString("Resize task raise-left-arm"));
+
+    // The body dragged 3 s to the right, from a point that is not on a frame either.
+    TaskSpec killed = doc().tasks()[task];
+    killed.kill_at = 12.0;
+    QVERIFY(window().apply_task(int(task), killed));
+    const QRectF moved_bar = timeline.bar_of(task)->rect;
+    const QPoint grab(static_cast<int>(std::lround(timeline.time_to_x(9.013))), y);
+    const QPoint drop(
+        grab.x() + static_cast<int>(std::lround(timeline.time_to_x(3.0) - timeline.time_to_x(0.0))),
+        y);
+    QVERIFY(moved_bar.contains(grab));
+    QTest::mousePress(&timeline, Qt::LeftButton, {}, grab);
+    QTest::mouseMove(&timeline, QPoint(grab.x() + 2, y));  // under the drag distance
+    QTest::mouseMove(&timeline, drop);
+    QTest::mouseRelease(&timeline, Qt::LeftButton, {}, drop);
+    const TaskSpec& after = doc().tasks()[task];
+    QVERIFY2(on_a_frame(after.start), qPrintable(QString::number(after.start, 'g', 12)));
+    QVERIFY(std::abs(after.start - 7.0) <= pixel + 0.5 / fps);
+    QVERIFY(std::abs((after.end - after.start) - (end - 4.0)) < 1e-9);  // the same length
+    QVERIFY(std::abs(after.kill_at - (12.0 + after.start - 4.0)) < 1e-9);
+    QCOMPARE(window().undo_stack().undoText(), QString("Move task raise-left-arm"));
+    window().action("undo")->trigger();
+    QCOMPARE(doc().tasks()[task].start, 4.0);
+    QCOMPARE(doc().tasks()[task].kill_at, 12.0);
+
+    // A click on the body selects and changes nothing.
+    const int steps = window().undo_stack().count();
+    QTest::mouseClick(&timeline, Qt::LeftButton, {}, grab);
+    QCOMPARE(window().undo_stack().count(), steps);
+    QCOMPARE(window().selected_task(), int(task));
+  }
 };
 
 QTEST_MAIN(TestEditing)
