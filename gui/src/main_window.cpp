@@ -502,6 +502,7 @@ bool MainWindow::open_task_file(const fs::path& file) {
     return false;
   }
   undo_.clear();
+  clear_bone_filter();
   select_task(-1);
   timeline_->set_view(0.0, std::max(1.0, document_->duration()));
   add_recent("tasks", file);
@@ -527,6 +528,7 @@ bool MainWindow::open_scene(const fs::path& file) {
     show_error(QString::fromStdString(opened.error().message));
     return false;
   }
+  clear_bone_filter();
   select_task(-1);
   add_recent("scene", file);
   if (view_ != nullptr) view_->frame_selection();
@@ -566,11 +568,26 @@ bool MainWindow::maybe_save() {
   return save_task_file(path);
 }
 
+void MainWindow::clear_bone_filter() {
+  // A filter kept over another list (or another skeleton's bone indices) would hide tasks with
+  // nothing on screen to say why.
+  {
+    const QSignalBlocker block(scene_tree_);
+    scene_tree_->clearSelection();
+  }
+  timeline_->set_bone_filter(-1, -1);
+  if (view_ != nullptr) {
+    view_->set_selected_bone(-1, -1);
+    view_->set_selected_object(-1);
+  }
+}
+
 void MainWindow::new_document() {
   if (!maybe_save()) return;
   player_->pause();
   document_->set_task_file(TaskFile{});
   undo_.clear();
+  clear_bone_filter();
   select_task(-1);
   refresh_title();
 }

@@ -99,6 +99,7 @@ class MainWindow : public QMainWindow {
   void refresh_title();
   void record_dialog();
   void new_document();
+  void clear_bone_filter();
   // A file from the user (or file_handler); a name to save gets `default_suffix` when it has
   // none.
   QString ask_file(const QString& caption, const QString& filter, bool save,

@@ -242,6 +242,39 @@ class TestEditing : public QObject {
     QCOMPARE(window().undo_stack().count(), steps);
     QCOMPARE(window().selected_task(), int(task));
   }
+
+  // A bone chosen in the scene tree filters the timeline; New, Open and Open scene start
+  // without the filter (it hid every task of the new list, with nothing to say why).
+  void the_bone_filter_is_reset_by_new_and_open() {
+    const Skeleton& skeleton = *doc().scene().characters[0].skeleton;
+    const int forearm = static_cast<int>(*skeleton.find_bone("RightForeArm"));
+    TimelineWidget& timeline = *window().timeline();
+    auto filter = [&] {
+      window().scene_tree()->select_bone(0, forearm);
+      QCOMPARE(timeline.filter_bone(), forearm);
+    };
+    const QString tasks = dir_.filePath("tasks.json");
+    QVERIFY(window().save_task_file(tasks.toStdString()));
+
+    filter();
+    window().action("new")->trigger();
+    QCOMPARE(timeline.filter_bone(), -1);
+    QVERIFY(window().scene_tree()->selectedItems().isEmpty());
+
+    filter();
+    QVERIFY(window().open_task_file(tasks.toStdString()));
+    QCOMPARE(timeline.filter_bone(), -1);
+    QCOMPARE(timeline.bars().size(), doc().tasks().size());
+
+    filter();
+    const QString scene = dir_.filePath("scene.json");
+    QFile file(scene);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write(R"({ "characters": [ { "name": "bob" } ] })");
+    file.close();
+    QVERIFY2(window().open_scene(scene.toStdString()), qPrintable(errors_.join("\n")));
+    QCOMPARE(timeline.filter_bone(), -1);
+  }
 };
 
 QTEST_MAIN(TestEditing)
