@@ -40,6 +40,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxRecent = 8;
+constexpr int kStatusMilliseconds = 6000;
 constexpr const char* kTaskFilter = "Task files (*.json);;All files (*)";
 
 // What a save dialog gives, with `suffix` added when the name has none ("my-tasks" becomes
@@ -93,7 +94,7 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
   connect(document_.get(), &Document::recording_saved, this,
           [this](const QString& file, const QString& error) {
             if (!error.isEmpty()) return show_error(error);
-            statusBar()->showMessage("Recording written to " + file, 8000);
+            show_status("Recording written to " + file);
           });
   refresh_title();
   statusBar()->showMessage(QString("%1 plugins loaded, %2 skipped")
@@ -303,9 +304,21 @@ QString MainWindow::ask_file(const QString& caption, const QString& filter, bool
   return with_default_suffix(dialog.selectedFiles().front(), default_suffix);
 }
 
+void MainWindow::push(QUndoCommand* command) {
+  const QString text = command->text();
+  undo_.push(command);
+  // A success replaces an earlier error in the status bar, which would otherwise still say
+  // that something failed.
+  show_status(text);
+}
+
+void MainWindow::show_status(const QString& message) {
+  statusBar()->showMessage(message, kStatusMilliseconds);
+}
+
 void MainWindow::show_error(const QString& message) {
   last_error_ = message;
-  statusBar()->showMessage(message, 10000);
+  statusBar()->showMessage(message, 2 * kStatusMilliseconds);
   if (error_handler) {
     error_handler(message);
     return;
@@ -332,8 +345,8 @@ bool MainWindow::add_task(const TaskSpec& spec) {
                                                           : error.where + ": " + error.message));
     return false;
   }
-  undo_.push(new AddTasksCommand(*document_, {spec},
-                                 QString("Add task %1").arg(QString::fromStdString(spec.id))));
+  push(new AddTasksCommand(*document_, {spec},
+                           QString("Add task %1").arg(QString::fromStdString(spec.id))));
   select_task(static_cast<int>(document_->tasks().size()) - 1);
   return true;
 }
@@ -354,13 +367,12 @@ bool MainWindow::apply_task(int index, const TaskSpec& spec) {
   }
   if (same_task(document_->tasks()[static_cast<size_t>(index)], spec, document_->plugins())) {
     // Nothing to undo later: an edit that changes nothing is no step.
-    statusBar()->showMessage(
-        QString("Task %1 already is as the editor shows it").arg(QString::fromStdString(spec.id)),
-        5000);
+    show_status(
+        QString("Task %1 already is as the editor shows it").arg(QString::fromStdString(spec.id)));
     return true;
   }
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Edit task %1").arg(QString::fromStdString(spec.id))));
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           QString("Edit task %1").arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -380,8 +392,8 @@ bool MainWindow::set_task_times(int index, double start, double end) {
   spec.start = start;
   spec.end = end;
   const QString what = moved ? "Move task %1" : "Resize task %1";
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 what.arg(QString::fromStdString(spec.id))));
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           what.arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -400,8 +412,8 @@ bool MainWindow::kill_task(int index) {
   }
   // Kept in the task as a kill command, so the kill replays with every rebuild and is saved.
   spec.kill_at = std::min(spec.kill_at, document_->time());
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Kill task %1").arg(QString::fromStdString(spec.id))));
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           QString("Kill task %1").arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -411,7 +423,7 @@ bool MainWindow::remove_task(int index) {
     show_error("Select a task to remove.");
     return false;
   }
-  undo_.push(new RemoveTaskCommand(*document_, static_cast<size_t>(index)));
+  push(new RemoveTaskCommand(*document_, static_cast<size_t>(index)));
   select_task(-1);
   return true;
 }
@@ -459,7 +471,7 @@ bool MainWindow::add_record(const TaskFile::Record& given) {
       return false;
     }
   }
-  undo_.push(new AddRecordCommand(*document_, record));
+  push(new AddRecordCommand(*document_, record));
   return true;
 }
 
@@ -478,10 +490,11 @@ bool MainWindow::send_order(const QString& unit, const QString& order) {
   }
   for (const OrderResult::Kill& kill : result.value().kills)
     ids << QString("kills %1").arg(QString::fromStdString(kill.task_id));
-  undo_.push(new AddTasksCommand(*document_, std::move(result.value().tasks),
-                                 QString("Order \"%1\"").arg(order),
-                                 std::move(result.value().kills)));
-  order_box_->set_result(QString("\"%1\": %2").arg(order, ids.join(", ")), false);
+  push(new AddTasksCommand(*document_, std::move(result.value().tasks),
+                           QString("Order \"%1\"").arg(order), std::move(result.value().kills)));
+  const QString done = QString("\"%1\": %2").arg(order, ids.join(", "));
+  order_box_->set_result(done, false);
+  show_status("Order " + done);
   return true;
 }
 
@@ -507,6 +520,7 @@ bool MainWindow::open_task_file(const fs::path& file) {
   timeline_->set_view(0.0, std::max(1.0, document_->duration()));
   add_recent("tasks", file);
   refresh_title();
+  show_status("Opened " + path_text(file));
   return true;
 }
 
@@ -519,6 +533,7 @@ bool MainWindow::save_task_file(const fs::path& file) {
   document_->set_modified(false);
   add_recent("tasks", file);
   refresh_title();
+  show_status("Saved " + path_text(file));
   return true;
 }
 
@@ -532,6 +547,7 @@ bool MainWindow::open_scene(const fs::path& file) {
   select_task(-1);
   add_recent("scene", file);
   if (view_ != nullptr) view_->frame_selection();
+  show_status("Opened the scene " + path_text(file));
   return true;
 }
 
@@ -545,7 +561,7 @@ bool MainWindow::export_glb(const fs::path& file) {
     show_error(QString::fromStdString(exported.error().message));
     return false;
   }
-  statusBar()->showMessage("Exported " + path_text(file), 5000);
+  show_status("Exported " + path_text(file));
   return true;
 }
 

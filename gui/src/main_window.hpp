@@ -94,6 +94,10 @@ class MainWindow : public QMainWindow {
   void build_actions();
   void build_docks();
   void show_error(const QString& message);
+  // A success in the status bar, in place of any earlier error.
+  void show_status(const QString& message);
+  // Every edit goes through here: pushed onto the undo stack, and said in the status bar.
+  void push(QUndoCommand* command);
   void add_recent(const QString& kind, const std::filesystem::path& file);
   void rebuild_recent_menu();
   void refresh_title();

@@ -275,6 +275,25 @@ class TestEditing : public QObject {
     QVERIFY2(window().open_scene(scene.toStdString()), qPrintable(errors_.join("\n")));
     QCOMPARE(timeline.filter_bone(), -1);
   }
+
+  // An error stays in the status bar only until something succeeds.
+  void a_later_success_clears_the_status_bar_error() {
+    QVERIFY(!window().send_order("livescript", "juggle three flaming torches"));
+    const QString failed = window().statusBar()->currentMessage();
+    QVERIFY(!failed.isEmpty());
+    QCOMPARE(failed, window().last_error());
+    QVERIFY2(window().send_order("livescript", "walk to the red box"),
+             qPrintable(window().last_error()));
+    QVERIFY2(!window().statusBar()->currentMessage().contains(failed),
+             qPrintable(window().statusBar()->currentMessage()));
+    QVERIFY2(window().statusBar()->currentMessage().contains("walk to the red box"),
+             qPrintable(window().statusBar()->currentMessage()));
+    // Every kind of edit says what it did: here a removal after another error.
+    QVERIFY(!window().remove_task(-1));
+    QVERIFY(window().remove_task(0));
+    QVERIFY2(window().statusBar()->currentMessage().startsWith("Remove task"),
+             qPrintable(window().statusBar()->currentMessage()));
+  }
 };
 
 QTEST_MAIN(TestEditing)
