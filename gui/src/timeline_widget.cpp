@@ -274,7 +274,9 @@ void TimelineWidget::paint_bar(QPainter& painter, const Bar& bar, bool past) {
   const QRectF rect = bar.rect;
   painter.fillRect(rect, lane_color(bar.lane));
   painter.save();
-  painter.setClipRect(rect);
+  // Within the clip already set (the plot area): a bar that starts left of the view must not
+  // paint over the lane labels.
+  painter.setClipRect(rect, Qt::IntersectClip);
   const int row = document_.timeline_row(bar.task);
   if (row >= 0) {
     const TaskTimeline& timeline = document_.timeline().tasks()[static_cast<size_t>(row)];
@@ -300,7 +302,9 @@ void TimelineWidget::paint_bar_marks(QPainter& painter, const Bar& bar, double m
   const TaskSpec& spec = document_.tasks()[bar.task];
   const QRectF rect = bar.rect;
   painter.save();
-  painter.setClipRect(rect);
+  // Within the clip already set (the plot area): a bar that starts left of the view must not
+  // paint over the lane labels.
+  painter.setClipRect(rect, Qt::IntersectClip);
   // The weight function times the fades, on the task's own time, scaled to the heaviest task.
   // A constant weight without fades is a straight line: two points do.
   const double end = std::isfinite(spec.end) ? spec.end : bar_end(spec);
@@ -322,8 +326,10 @@ void TimelineWidget::paint_bar_marks(QPainter& painter, const Bar& bar, double m
   painter.setPen(pen);
   painter.drawPolyline(curve_.constData(), static_cast<int>(curve_.size()));
   painter.setPen(Qt::black);
-  painter.drawText(rect.adjusted(4, 0, -2, 0), Qt::AlignVCenter | Qt::AlignLeft,
-                   QString::fromStdString(spec.id));
+  // The name where the bar comes into view, so a bar panned half out still says what it is.
+  QRectF name = rect.adjusted(4, 0, -2, 0);
+  name.setLeft(std::max(name.left(), kLabelWidth + 4.0));
+  painter.drawText(name, Qt::AlignVCenter | Qt::AlignLeft, QString::fromStdString(spec.id));
   painter.restore();
   const bool selected = selected_ == static_cast<int>(bar.task);
   painter.setPen(QPen(selected ? QColor(20, 90, 220) : QColor(60, 60, 60), selected ? 3 : 1));

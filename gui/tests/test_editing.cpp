@@ -294,6 +294,36 @@ class TestEditing : public QObject {
     QVERIFY2(window().statusBar()->currentMessage().startsWith("Remove task"),
              qPrintable(window().statusBar()->currentMessage()));
   }
+
+  // Bars, their curves and names stay in the plot area when the view is panned or zoomed: the
+  // lane labels' column is the same as with every bar in view.
+  void bars_stay_out_of_the_lane_labels_when_panned_or_zoomed() {
+    TimelineWidget& timeline = *window().timeline();
+    window().select_task(doc().index_of("raise-left-arm"));  // a thick outline too
+    auto labels = [&](double from, double to) {
+      timeline.set_view(from, to);
+      const QImage image = timeline.grab().toImage();
+      const qreal ratio = image.devicePixelRatio();
+      return image.copy(QRect(0, int(TimelineWidget::kAxisHeight * ratio),
+                              int((TimelineWidget::kLabelWidth - 1) * ratio),
+                              image.height() - int(TimelineWidget::kAxisHeight * ratio)));
+    };
+    const QImage fitted = labels(0.0, 32.0);
+    // Bars start at 0, 2, 4, 8, 10 and 20 s: panned to 6 s and zoomed to 9-11 s, several begin
+    // left of the view.
+    QCOMPARE(labels(6.0, 38.0), fitted);
+    QCOMPARE(labels(9.0, 11.0), fitted);
+    // The name of a bar that begins left of the view is drawn where it comes into view: some
+    // black text lies just right of the labels in the raise-left-arm bar's row.
+    timeline.set_view(6.0, 38.0);
+    const QImage image = timeline.grab().toImage();
+    const QRectF bar = timeline.bar_of(size_t(doc().index_of("raise-left-arm")))->rect;
+    int dark = 0;
+    for (int x = TimelineWidget::kLabelWidth + 2; x < TimelineWidget::kLabelWidth + 60; ++x)
+      for (int y = int(bar.top()) + 4; y < int(bar.bottom()) - 4; ++y)
+        dark += qGray(image.pixel(x, y)) < 60 ? 1 : 0;
+    QVERIFY2(dark > 10, qPrintable(QString::number(dark)));
+  }
 };
 
 QTEST_MAIN(TestEditing)
