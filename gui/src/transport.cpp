@@ -4,6 +4,7 @@
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QStyle>
 
 #include <cmath>
 
@@ -73,16 +74,28 @@ void Player::tick() {
 TransportBar::TransportBar(Document& document, Player& player, QWidget* parent)
     : QToolBar("Transport", parent), document_(document) {
   setObjectName("transport");
-  rewind_ = addAction("⏮ Start", &player, &Player::rewind);
+  // The style's icons, not symbol characters: fonts such as DejaVu Sans have no ⏮ or ⏸, and a
+  // missing glyph draws as a box.
+  setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  const QStyle& look = *style();
+  rewind_ =
+      addAction(look.standardIcon(QStyle::SP_MediaSkipBackward), "Start", &player, &Player::rewind);
+  rewind_->setObjectName("rewind");
   rewind_->setShortcut(Qt::Key_Home);
-  play_ = addAction("▶ Play", &player, &Player::toggle);
+  play_ = addAction(look.standardIcon(QStyle::SP_MediaPlay), "Play", &player, &Player::toggle);
+  play_->setObjectName("play");
   play_->setShortcut(Qt::Key_Space);
   play_->setCheckable(true);
-  step_ = addAction("Step ▷", &player, &Player::step);
+  step_ = addAction(look.standardIcon(QStyle::SP_MediaSeekForward), "Step", &player, &Player::step);
+  step_->setObjectName("step");
   step_->setShortcut(Qt::Key_Period);
+  for (QAction* action : {rewind_, play_, step_})
+    action->setToolTip(QString("%1 (%2)").arg(
+        action->text(), action->shortcut().toString(QKeySequence::NativeText)));
   connect(&player, &Player::playing_changed, this, [this](bool playing) {
     play_->setChecked(playing);
-    play_->setText(playing ? "⏸ Pause" : "▶ Play");
+    play_->setText(playing ? "Pause" : "Play");
+    play_->setIcon(style()->standardIcon(playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
   });
   addSeparator();
   loop_ = new QCheckBox("Loop", this);

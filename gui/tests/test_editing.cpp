@@ -2,7 +2,9 @@
 // completion and form, the docks' widths, the task table's numbers, bar drags snapped to frames,
 // the bone filter on New and Open, the status bar after a success, the timeline's clipping and
 // the transport's glyphs.
+#include <QAbstractButton>
 #include <QAbstractScrollArea>
+#include <QAbstractSpinBox>
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
@@ -323,6 +325,39 @@ class TestEditing : public QObject {
       for (int y = int(bar.top()) + 4; y < int(bar.bottom()) - 4; ++y)
         dark += qGray(image.pixel(x, y)) < 60 ? 1 : 0;
     QVERIFY2(dark > 10, qPrintable(QString::number(dark)));
+  }
+
+  // Every character of the window's menus, buttons and labels exists in the font it is drawn
+  // with (the Start and Pause buttons showed a missing-glyph box), and the transport has icons.
+  void every_text_has_its_glyphs() {
+    QStringList missing;
+    auto check = [&](const QString& text, const QFont& font, const QString& where) {
+      const QFontMetrics metrics(font);
+      for (const char32_t c : text.toUcs4()) {
+        if (c == '&' || c == '\t' || c == '\n') continue;
+        if (!metrics.inFontUcs4(c))
+          missing
+              << QString("%1: U+%2 in \"%3\"").arg(where).arg(uint(c), 4, 16, QChar('0')).arg(text);
+      }
+    };
+    // Paused and playing: the play button changes its text.
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) window().player().play();
+      for (QAction* action : window().findChildren<QAction*>())
+        check(action->text(), action->font(), "action " + action->objectName());
+      for (QAbstractButton* button : window().findChildren<QAbstractButton*>())
+        check(button->text(), button->font(), "button " + button->objectName());
+      for (QLabel* label : window().findChildren<QLabel*>())
+        if (label->textFormat() != Qt::RichText) check(label->text(), label->font(), "label");
+      for (QAbstractSpinBox* box : window().findChildren<QAbstractSpinBox*>())
+        check(box->text(), box->font(), "spin box " + box->objectName());
+      window().player().pause();
+    }
+    QVERIFY2(missing.isEmpty(), qPrintable(missing.join("\n")));
+    for (const char* name : {"rewind", "play", "step"}) {
+      QAction* action = window().findChild<QAction*>(name);
+      QVERIFY2(action != nullptr && !action->icon().isNull(), name);
+    }
   }
 };
 
