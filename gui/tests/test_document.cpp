@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "commands.hpp"
 #include "document.hpp"
@@ -94,16 +95,16 @@ class TestDocument : public QObject {
   void the_timeline_follows_the_host_while_playing() {
     window().show();
     const TimelineWidget& timeline = *window().timeline();
-    const int task1 = doc().index_of("fig5-task1");
-    const int task2 = doc().index_of("fig5-task2");
+    const int task1 = doc().index_of("bend-elbow-40");
+    const int task2 = doc().index_of("bend-elbow-80");
     const int bow = doc().index_of("bow");
     const int lean = doc().index_of("lean");
-    // Lanes by priority: bow is high, fig5-task2 medium, fig5-task1 and lean low.
+    // Lanes by priority: bow is high, bend-elbow-80 medium, bend-elbow-40 and lean low.
     QCOMPARE(timeline.bar_of(size_t(bow))->lane, 0);
     QCOMPARE(timeline.bar_of(size_t(task2))->lane, 1);
     QCOMPARE(timeline.bar_of(size_t(task1))->lane, 2);
     QCOMPARE(timeline.bar_of(size_t(lean))->lane, 2);
-    // fig5-task1 and look-around overlap in the low lane, so they get rows of their own.
+    // bend-elbow-40 and look-around overlap in the low lane, so they get rows of their own.
     QVERIFY(timeline.bar_of(size_t(task1))->row !=
             timeline.bar_of(size_t(doc().index_of("look-around")))->row);
 
@@ -114,22 +115,22 @@ class TestDocument : public QObject {
     window().player().pause();
     window().player().set_speed(1.0);
     const double now = doc().time();
-    // At 12 s: fig5-task2 (medium, 10-30 s) holds the forearm, so fig5-task1 (low) waits in
+    // At 12 s: bend-elbow-80 (medium, 10-30 s) holds the forearm, so bend-elbow-40 (low) waits in
     // STANDBY; bow (high, 8-16 s) holds the spine over lean (low, open).
     QCOMPARE(doc().task_state(size_t(task1)), LIVE_TASK_STANDBY);
     QCOMPARE(doc().task_state(size_t(task2)), LIVE_TASK_RUN);
     QCOMPARE(doc().task_state(size_t(bow)), LIVE_TASK_RUN);
     QCOMPARE(doc().task_state(size_t(lean)), LIVE_TASK_STANDBY);
-    QCOMPARE(doc().task_state(size_t(doc().index_of("fig5-task3"))), LIVE_TASK_WAIT);
+    QCOMPARE(doc().task_state(size_t(doc().index_of("twist-forearm"))), LIVE_TASK_WAIT);
 
-    // The host's intervals for fig5-task1: WAIT to 2 s, START, RUN, STANDBY from 10 s.
+    // The host's intervals for bend-elbow-40: WAIT to 2 s, START, RUN, STANDBY from 10 s.
     const TaskTimeline& row = doc().timeline().tasks()[size_t(doc().timeline_row(size_t(task1)))];
     std::vector<live_task_state> states;
     for (const StateInterval& interval : row.states)
       states.push_back(interval.state);
     QCOMPARE(states, (std::vector<live_task_state>{LIVE_TASK_WAIT, LIVE_TASK_START, LIVE_TASK_RUN,
                                                    LIVE_TASK_STANDBY}));
-    // START on the first frame at or after 2 s; STANDBY once fig5-task2 drives the bone, on
+    // START on the first frame at or after 2 s; STANDBY once bend-elbow-80 drives the bone, on
     // its start frame (10 s) or the one after.
     const double frame = 1.0 / doc().fps();
     QCOMPARE(row.states[1].from, 2.0);
@@ -326,19 +327,21 @@ class TestDocument : public QObject {
     QCOMPARE(timeline.filter_bone(), forearm);
     // The three Figure 5 tasks, and nothing else, drive the right forearm.
     QCOMPARE(timeline.bars().size(), size_t{3});
+    std::set<std::string> ids;
     for (const TimelineWidget::Bar& bar : timeline.bars())
-      QVERIFY(doc().tasks()[bar.task].id.rfind("fig5-", 0) == 0);
+      ids.insert(doc().tasks()[bar.task].id);
+    QCOMPARE(ids, (std::set<std::string>{"bend-elbow-40", "bend-elbow-80", "twist-forearm"}));
     doc().seek(25.0);
-    // Who won it: fig5-task1 from 2 s, fig5-task2 from 10 s, then 2 and 3 blended from 20 s.
+    // Who won it: bend-elbow-40 from 2 s, bend-elbow-80 from 10 s, then 2 and 3 blended from 20 s.
     const BoneTimeline* bone = nullptr;
     for (const BoneTimeline* b : doc().timeline().driven_bones())
       if (b->bone == "RightForeArm") bone = b;
     QVERIFY(bone != nullptr);
     QVERIFY(bone->winners.size() >= 2);
-    QCOMPARE(bone->winners[0].tasks, (std::vector<std::string>{"fig5-task1"}));
+    QCOMPARE(bone->winners[0].tasks, (std::vector<std::string>{"bend-elbow-40"}));
     const double frame = 1.0 / doc().fps();
     QVERIFY(bone->winners[0].from >= 2.0 && bone->winners[0].from <= 2.0 + frame + 1e-9);
-    QCOMPARE(bone->winners[1].tasks, (std::vector<std::string>{"fig5-task2"}));
+    QCOMPARE(bone->winners[1].tasks, (std::vector<std::string>{"bend-elbow-80"}));
     QVERIFY(bone->winners[1].from >= 10.0 && bone->winners[1].from <= 10.0 + frame + 1e-9);
     std::vector<uint32_t> now;
     doc().session().scheduler(0).bone_winners(static_cast<uint32_t>(forearm), now);

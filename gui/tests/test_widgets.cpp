@@ -154,11 +154,11 @@ class TestWidgets : public QObject {
     TaskListModel model(document);
     // The embedded demo has 8 tasks (assets/demo/tasks.json).
     QCOMPARE(model.rowCount(), 8);
-    QCOMPARE(model.data(model.index(0, TaskListModel::kId)).toString(), QString("fig5-task1"));
+    QCOMPARE(model.data(model.index(0, TaskListModel::kId)).toString(), QString("bend-elbow-40"));
     QCOMPARE(model.data(model.index(0, TaskListModel::kPriority)).toString(), QString("low"));
     QCOMPARE(model.data(model.index(6, TaskListModel::kEnd)).toString(), QString("open"));
     QCOMPARE(model.data(model.index(0, TaskListModel::kState)).toString(), QString("WAIT"));
-    // fig5-task1 runs from 2 s to 30 s alone on its bone until 10 s.
+    // bend-elbow-40 runs from 2 s to 30 s alone on its bone until 10 s.
     document.seek(5.0);
     QCOMPARE(model.data(model.index(0, TaskListModel::kState)).toString(), QString("RUN"));
 

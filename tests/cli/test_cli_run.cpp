@@ -59,7 +59,7 @@ TEST_F(CliTest, BuiltinDemoWritesItsOutputsUnderOneFolderAndSaysWhere) {
   const std::string svg = read_file(work() / "live-output/timeline.svg");
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u) << svg.substr(0, 80);
   EXPECT_TRUE(svg.ends_with("</svg>\n"));
-  for (const char* id : {"fig5-task1", "fig5-task2", "fig5-task3", "bow", "lean"}) {
+  for (const char* id : {"bend-elbow-40", "bend-elbow-80", "twist-forearm", "bow", "lean"}) {
     EXPECT_TRUE(contains(svg, id)) << id;
   }
   // What the terminal shows is the summary the folder keeps, then where the outputs are.
@@ -73,22 +73,23 @@ TEST_F(CliTest, BuiltinDemoShowsFigure5OnTheRightForearm) {
   const std::string summary = read_file(work() / "live-output/summary.txt");
   EXPECT_TRUE(contains(summary, "961 frames at 30 fps (32 s), euler blending")) << summary;
 
-  // Task 1 runs from 2 s, waits in STANDBY while task 2 (higher priority) holds the bone, and is
-  // killed at its end; tasks 2 and 3 never wait.
-  const std::string task1 = summary_task(summary, "fig5-task1");
+  // The paper's task 1 (bend-elbow-40) runs from 2 s, waits in STANDBY while task 2
+  // (bend-elbow-80, higher priority) holds the bone, and is killed at its end; tasks 2 and 3
+  // (twist-forearm) never wait.
+  const std::string task1 = summary_task(summary, "bend-elbow-40");
   EXPECT_TRUE(contains(task1, "START 2.00-2.03 RUN 2.03-10.00 STANDBY 10.00-30.00 KILL at 30.00"))
       << task1;
-  EXPECT_TRUE(contains(summary_task(summary, "fig5-task2"), "RUN 10.03-30.00 KILL at 30.00"));
-  EXPECT_TRUE(contains(summary_task(summary, "fig5-task3"), "RUN 20.03-30.00 KILL at 30.00"));
-  EXPECT_FALSE(contains(summary_task(summary, "fig5-task2"), "STANDBY"));
-  EXPECT_FALSE(contains(summary_task(summary, "fig5-task3"), "STANDBY"));
+  EXPECT_TRUE(contains(summary_task(summary, "bend-elbow-80"), "RUN 10.03-30.00 KILL at 30.00"));
+  EXPECT_TRUE(contains(summary_task(summary, "twist-forearm"), "RUN 20.03-30.00 KILL at 30.00"));
+  EXPECT_FALSE(contains(summary_task(summary, "bend-elbow-80"), "STANDBY"));
+  EXPECT_FALSE(contains(summary_task(summary, "twist-forearm"), "STANDBY"));
 
   // ori2 = (0, 80, 0), ori3 = (30, 20, 0): (2 ori2 + 3 ori3) / 5 = (18, 44, 0).
   const std::vector<std::string> bone = summary_bone(summary, "humanoid.RightForeArm");
   ASSERT_EQ(bone.size(), 3u) << summary;
-  EXPECT_EQ(squeeze_spaces(bone[0]), "2.00- 10.00 s fig5-task1: (0.0, 40.0, 0.0)");
-  EXPECT_EQ(squeeze_spaces(bone[1]), "10.00- 20.00 s fig5-task2: (0.0, 80.0, 0.0)");
-  EXPECT_EQ(squeeze_spaces(bone[2]), "20.00- 30.00 s fig5-task2 + fig5-task3: (18.0, 44.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[0]), "2.00- 10.00 s bend-elbow-40: (0.0, 40.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[1]), "10.00- 20.00 s bend-elbow-80: (0.0, 80.0, 0.0)");
+  EXPECT_EQ(squeeze_spaces(bone[2]), "20.00- 30.00 s bend-elbow-80 + twist-forearm: (18.0, 44.0, 0.0)");
 
   // The same in the poses, frame by frame, to float precision.
   const PoseTable poses = read_poses(work() / "live-output/poses.csv");
