@@ -17,6 +17,7 @@ add_library(live_studio_core STATIC
   src/order_box.cpp
   src/plugins_panel.cpp
   src/transport.cpp
+  src/help.cpp
   src/main_window.cpp)
 target_include_directories(live_studio_core PUBLIC src)
 target_link_libraries(live_studio_core

@@ -19,10 +19,12 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
+#include <QTextBrowser>
 
 #include <cmath>
 
 #include "commands.hpp"
+#include "help.hpp"
 #include "order_box.hpp"
 #include "plugins_panel.hpp"
 #include "scene_tree.hpp"
@@ -40,6 +42,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxRecent = 8;
+// saveState's version: a layout saved by an older window of other docks is not restored.
+constexpr int kLayoutVersion = 1;
 constexpr int kStatusMilliseconds = 6000;
 constexpr const char* kTaskFilter = "Task files (*.json);;All files (*)";
 
@@ -81,10 +85,15 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
     placeholder->setAlignment(Qt::AlignCenter);
     setCentralWidget(placeholder);
   }
-  build_docks();
-  build_actions();
+  if (options_.remember) {
+    settings_ = options_.settings_file.isEmpty()
+                    ? std::make_unique<QSettings>("LIVE", "live-studio")
+                    : std::make_unique<QSettings>(options_.settings_file, QSettings::IniFormat);
+  }
   transport_ = new TransportBar(*document_, *player_, this);
   addToolBar(Qt::TopToolBarArea, transport_);
+  build_docks();
+  build_actions();
   connect(&undo_, &QUndoStack::cleanChanged, this,
           [this](bool clean) { document_->set_modified(!clean); });
   connect(document_.get(), &Document::modified_changed, this, &MainWindow::refresh_title);
@@ -101,6 +110,48 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
                                .arg(plugins.loaded().size())
                                .arg(plugins.skipped().size()));
   resize(1500, 950);
+  default_layout_ = saveState(kLayoutVersion);
+  restore_layout();
+}
+
+void MainWindow::save_layout() {
+  if (!settings_) return;
+  settings_->setValue("window/geometry", saveGeometry());
+  settings_->setValue("window/state", saveState(kLayoutVersion));
+  settings_->sync();
+}
+
+void MainWindow::restore_layout() {
+  if (!settings_) return;
+  const QByteArray geometry = settings_->value("window/geometry").toByteArray();
+  if (!geometry.isEmpty()) restoreGeometry(geometry);
+  const QByteArray state = settings_->value("window/state").toByteArray();
+  if (!state.isEmpty()) restoreState(state, kLayoutVersion);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (shown_once_) return;
+  shown_once_ = true;
+  // The first run explains itself: the Getting started page, once per user. A window that
+  // remembers nothing (tests, benchmarks) shows it only when asked.
+  if (!settings_) return;
+  if (!settings_->value("help/getting_started_seen", false).toBool()) show_getting_started();
+  settings_->setValue("help/getting_started_seen", true);
+}
+
+void MainWindow::show_getting_started() {
+  help_dock_->show();
+  help_dock_->raise();
+}
+
+void MainWindow::show_about() {
+  auto* box = new QMessageBox(QMessageBox::Information, "About live-studio", about_html(),
+                              QMessageBox::Close, this);
+  box->setObjectName("about_box");
+  box->setTextFormat(Qt::RichText);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
 }
 
 MainWindow::~MainWindow() {
@@ -159,7 +210,15 @@ void MainWindow::build_docks() {
   plugins_panel_ = new PluginsPanel(document_->plugins(), this);
   QDockWidget* plugins_dock =
       dock("Plugins", "plugins_dock", plugins_panel_, Qt::LeftDockWidgetArea);
+  auto* help = new QTextBrowser(this);
+  help->setObjectName("getting_started");
+  help->setHtml(getting_started_html());
+  help->setOpenExternalLinks(true);
+  help_dock_ = dock("Getting started", "help_dock", help, Qt::RightDockWidgetArea);
   tabifyDockWidget(editor_dock, tasks_dock);
+  tabifyDockWidget(editor_dock, help_dock_);
+  // Hidden until asked for, or the first run.
+  help_dock_->hide();
   editor_dock->raise();
   splitDockWidget(editor_dock, orders_dock, Qt::Vertical);
   tabifyDockWidget(findChild<QDockWidget*>("scene_dock"), plugins_dock);
@@ -220,6 +279,7 @@ void MainWindow::build_actions() {
     if (!name.isEmpty()) open_task_file(to_path(name));
   });
   recent_menu_ = file->addMenu("Open &recent");
+  recent_menu_->setObjectName("recent_menu");
   rebuild_recent_menu();
   make(file, "&Save task file", "save_tasks", QKeySequence::Save, [this] {
     fs::path path = document_->task_file_path();
@@ -287,8 +347,34 @@ void MainWindow::build_actions() {
   for (QDockWidget* dock : findChildren<QDockWidget*>())
     view->addAction(dock->toggleViewAction());
 
+  view->addAction(transport_->toggleViewAction());
+  view->addSeparator();
+  make(view, "Reset the &layout", "reset_layout", QKeySequence(),
+       [this] { restoreState(default_layout_, kLayoutVersion); });
+
+  // The transport's actions here too, so that the menu lists their shortcuts.
   QMenu* play = menuBar()->addMenu("&Playback");
+  play->addAction(transport_->play_action());
+  play->addAction(transport_->step_action());
+  play->addAction(transport_->rewind_action());
+  play->addSeparator();
   make(play, "&Record bones…", "record", QKeySequence("Ctrl+R"), [this] { record_dialog(); });
+
+  build_help_menu();
+}
+
+void MainWindow::build_help_menu() {
+  QMenu* help = menuBar()->addMenu("&Help");
+  QAction* start = help->addAction("&Getting started", this, &MainWindow::show_getting_started);
+  start->setObjectName("getting_started");
+  start->setShortcut(QKeySequence::HelpContents);
+  help->addSeparator();
+  QAction* about = help->addAction("&About live-studio", this, &MainWindow::show_about);
+  about->setObjectName("about");
+  about->setMenuRole(QAction::AboutRole);
+  QAction* about_qt = help->addAction("About &Qt", qApp, &QApplication::aboutQt);
+  about_qt->setObjectName("about_qt");
+  about_qt->setMenuRole(QAction::AboutQtRole);
 }
 
 QString MainWindow::ask_file(const QString& caption, const QString& filter, bool save,
@@ -611,6 +697,7 @@ void MainWindow::new_document() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (maybe_save()) {
     player_->pause();
+    save_layout();
     event->accept();
   } else {
     event->ignore();
@@ -618,12 +705,12 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 QStringList MainWindow::recent_files() const {
-  if (!options_.remember_recent) return {};
-  return QSettings("LIVE", "live-studio").value("recent").toStringList();
+  if (!settings_) return {};
+  return settings_->value("recent").toStringList();
 }
 
 void MainWindow::add_recent(const QString& kind, const fs::path& file) {
-  if (!options_.remember_recent) return;
+  if (!settings_) return;
   std::error_code ignored;
   const QString entry = kind + ":" + path_text(fs::absolute(file, ignored));
   QStringList recent = recent_files();
@@ -631,7 +718,7 @@ void MainWindow::add_recent(const QString& kind, const fs::path& file) {
   recent.prepend(entry);
   while (recent.size() > kMaxRecent)
     recent.removeLast();
-  QSettings("LIVE", "live-studio").setValue("recent", recent);
+  settings_->setValue("recent", recent);
   rebuild_recent_menu();
 }
 
@@ -639,17 +726,30 @@ void MainWindow::rebuild_recent_menu() {
   recent_menu_->clear();
   const QStringList recent = recent_files();
   recent_menu_->setEnabled(!recent.isEmpty());
+  int number = 0;
   for (const QString& entry : recent) {
     const QString kind = entry.section(':', 0, 0);
     const QString file = entry.section(':', 1);
-    recent_menu_->addAction(QString("%1 (%2)").arg(file, kind), this, [this, kind, file] {
-      if (kind == "scene") {
-        open_scene(to_path(file));
-      } else if (maybe_save()) {
-        open_task_file(to_path(file));
-      }
-    });
+    // Numbered for the keyboard, the name first, the folder in the tooltip.
+    QAction* action = recent_menu_->addAction(
+        QString("&%1 %2 (%3)").arg(++number).arg(QFileInfo(file).fileName(), kind), this,
+        [this, kind, file] {
+          if (kind == "scene") {
+            open_scene(to_path(file));
+          } else if (maybe_save()) {
+            open_task_file(to_path(file));
+          }
+        });
+    action->setToolTip(file);
+    action->setStatusTip(file);
   }
+  if (recent.isEmpty()) return;
+  recent_menu_->addSeparator();
+  QAction* clear = recent_menu_->addAction("&Clear the list", this, [this] {
+    if (settings_) settings_->remove("recent");
+    rebuild_recent_menu();
+  });
+  clear->setObjectName("clear_recent");
 }
 
 void MainWindow::record_dialog() {

@@ -13,6 +13,8 @@
 
 #include "document.hpp"
 
+class QDockWidget;
+class QSettings;
 class QTableView;
 
 namespace live::studio {
@@ -31,8 +33,11 @@ struct StudioOptions {
   // The 3D view needs OpenGL; without it (QT_QPA_PLATFORM=offscreen cannot run one) the centre
   // shows a placeholder.
   bool gl_view = true;
-  // Remember recent files in the user's settings.
-  bool remember_recent = true;
+  // Keep recent files, the window's layout and whether Getting started was shown between
+  // starts: in `settings_file` (an INI file; tests point it at a temporary folder) when set,
+  // else in the user's settings (QSettings "LIVE" / "live-studio"). False: read and write none.
+  bool remember = true;
+  QString settings_file;
 };
 
 class MainWindow : public QMainWindow {
@@ -86,9 +91,15 @@ class MainWindow : public QMainWindow {
   std::function<QString(const QString& caption, const QString& filter, bool save)> file_handler;
   const QString& last_error() const { return last_error_; }
   QStringList recent_files() const;
+  // Help > Getting started: shows and raises its dock.
+  void show_getting_started();
+  QDockWidget* getting_started_dock() const { return help_dock_; }
+  // Help > About: a box that does not block (tests find it among the window's children).
+  void show_about();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   void build_actions();
@@ -102,6 +113,10 @@ class MainWindow : public QMainWindow {
   void rebuild_recent_menu();
   void refresh_title();
   void record_dialog();
+  void build_help_menu();
+  // The window's geometry and the docks' and toolbars' places, in the settings.
+  void save_layout();
+  void restore_layout();
   void new_document();
   void clear_bone_filter();
   // A file from the user (or file_handler); a name to save gets `default_suffix` when it has
@@ -127,6 +142,10 @@ class MainWindow : public QMainWindow {
   int selected_ = -1;
   int selected_character_ = 0;
   QString last_error_;
+  std::unique_ptr<QSettings> settings_;  // null when options_.remember is false
+  QDockWidget* help_dock_ = nullptr;
+  QByteArray default_layout_;  // as built, for View > Reset layout
+  bool shown_once_ = false;
 };
 
 }  // namespace live::studio

@@ -27,7 +27,9 @@ live_studio_test(gui_test_widgets test_widgets.cpp)
 add_test(NAME gui_test_widgets COMMAND gui_test_widgets)
 live_studio_test(gui_test_editing test_editing.cpp)
 add_test(NAME gui_test_editing COMMAND gui_test_editing)
-set_tests_properties(gui_test_document gui_test_widgets gui_test_editing PROPERTIES
+live_studio_test(gui_test_desktop test_desktop.cpp)
+add_test(NAME gui_test_desktop COMMAND gui_test_desktop)
+set_tests_properties(gui_test_document gui_test_widgets gui_test_editing gui_test_desktop PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
 # The program itself, run without a display.

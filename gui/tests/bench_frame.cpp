@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   PluginRegistry plugins;
   load_plugins(plugins, {LIVE_PLUGIN_DIR});
   StudioOptions options;
-  options.remember_recent = false;
+  options.remember = false;
   MainWindow window(plugins, options);
   constexpr size_t kCharacters = 10;
   window.document().set_scene(crowd_scene(window.document().scene(), kCharacters));

@@ -72,7 +72,7 @@ class TestDocument : public QObject {
   void init() {
     StudioOptions options;
     options.gl_view = false;
-    options.remember_recent = false;
+    options.remember = false;
     window_ = std::make_unique<MainWindow>(plugins_, options);
     window_->error_handler = [this](const QString& message) { errors_ << message; };
     window_->unsaved_handler = [](const QString&) { return QMessageBox::Cancel; };

@@ -40,7 +40,7 @@ class TestWindowGl : public QObject {
     PluginRegistry plugins;
     load_plugins(plugins, {LIVE_PLUGIN_DIR});
     StudioOptions options;
-    options.remember_recent = false;
+    options.remember = false;
     MainWindow window(plugins, options);
     window.resize(1500, 950);
     window.show();
