@@ -3,8 +3,13 @@
 namespace live::studio {
 
 AddTasksCommand::AddTasksCommand(Document& document, std::vector<TaskSpec> tasks,
-                                 const QString& text, std::vector<OrderResult::Kill> kills)
-    : QUndoCommand(text), document_(document), tasks_(std::move(tasks)), kills_(std::move(kills)) {}
+                                 const QString& text, std::vector<OrderResult::Kill> kills,
+                                 std::string order)
+    : QUndoCommand(text),
+      document_(document),
+      tasks_(std::move(tasks)),
+      kills_(std::move(kills)),
+      order_(std::move(order)) {}
 
 void AddTasksCommand::redo() {
   killed_before_.clear();
@@ -18,13 +23,18 @@ void AddTasksCommand::redo() {
     document_.replace_task(static_cast<size_t>(index), std::move(spec));
   }
   first_ = document_.tasks().size();
-  for (size_t i = 0; i < tasks_.size(); ++i)
+  for (size_t i = 0; i < tasks_.size(); ++i) {
+    // Marked first: the views the insertion refreshes then know the task is an order's.
+    if (!order_.empty()) document_.set_order_of(tasks_[i].id, order_);
     document_.insert_task(first_ + i, tasks_[i]);
+  }
 }
 
 void AddTasksCommand::undo() {
-  for (size_t i = tasks_.size(); i > 0; --i)
+  for (size_t i = tasks_.size(); i > 0; --i) {
     document_.remove_task(first_ + i - 1);
+    if (!order_.empty()) document_.forget_order_of(tasks_[i - 1].id);
+  }
   for (auto it = killed_before_.rbegin(); it != killed_before_.rend(); ++it)
     document_.replace_task(it->first, it->second);
 }

@@ -11,11 +11,12 @@
 namespace live::studio {
 
 // Adds tasks at the end of the list (one from the editor, several from an order), and applies
-// the kills an order sent to tasks already there (as their kill_at, so that they replay).
+// the kills an order sent to tasks already there (as their kill_at, so that they replay). The
+// tasks of an order (`order` not empty) are marked as the order's (Document::order_of).
 class AddTasksCommand : public QUndoCommand {
  public:
   AddTasksCommand(Document& document, std::vector<TaskSpec> tasks, const QString& text,
-                  std::vector<OrderResult::Kill> kills = {});
+                  std::vector<OrderResult::Kill> kills = {}, std::string order = {});
   void redo() override;
   void undo() override;
 
@@ -23,6 +24,7 @@ class AddTasksCommand : public QUndoCommand {
   Document& document_;
   std::vector<TaskSpec> tasks_;
   std::vector<OrderResult::Kill> kills_;
+  std::string order_;
   std::vector<std::pair<size_t, TaskSpec>> killed_before_;  // index, spec before the kill
   size_t first_ = 0;
 };

@@ -131,6 +131,7 @@ Status Document::open_task_file(const fs::path& file) {
 
 void Document::set_task_file(TaskFile file, fs::path path) {
   file_ = std::move(file);
+  order_of_.clear();
   task_file_path_ = std::move(path);
   timeline_.reset();
   session_.reset();
@@ -446,9 +447,53 @@ std::vector<std::string> Document::decision_units() const {
   return units;
 }
 
-Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order) const {
+const std::string* Document::order_of(const std::string& task_id) const {
+  const auto found = order_of_.find(task_id);
+  return found == order_of_.end() ? nullptr : &found->second;
+}
+
+void Document::set_order_of(const std::string& task_id, const std::string& order) {
+  order_of_[task_id] = order;
+}
+
+void Document::forget_order_of(const std::string& task_id) {
+  order_of_.erase(task_id);
+}
+
+std::vector<size_t> Document::unfinished_order_tasks() const {
+  std::vector<size_t> unfinished;
+  for (size_t i = 0; i < file_.tasks.size(); ++i)
+    if (order_of(file_.tasks[i].id) != nullptr && refs_[i] && task_state(i) != LIVE_TASK_KILL)
+      unfinished.push_back(i);
+  return unfinished;
+}
+
+Result<std::vector<std::string>> Document::order_patterns(const std::string& unit) const {
+  Session probe(clone_scene(scene_), plugins_, SessionSettings{fps_, BlendMode::quaternion, {}},
+                [](live_log_level, const std::string&) {});
+  auto created = DecisionUnit::create(probe, plugins_, unit);
+  if (!created) return created.error();
+  for (const fs::path& script : order_scripts_) {
+    if (Status loaded = created.value()->load_script_file(script); !loaded) return loaded.error();
+  }
+  return created.value()->orders();
+}
+
+Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order,
+                                        OrderPlacement placement) const {
   if (normalize_order(order).empty()) return Error{"the order is empty"};
-  Run run = build_run(file_.tasks, false);
+  const std::vector<size_t> earlier = unfinished_order_tasks();
+  const double now = time();
+  std::vector<TaskSpec> tasks = file_.tasks;
+  OrderResult result;
+  if (placement == OrderPlacement::replace_earlier) {
+    // Killed now in the copy too, so that the order sees the character as they leave it.
+    for (size_t index : earlier) {
+      tasks[index].kill_at = std::min(tasks[index].kill_at, now);
+      result.kills.push_back({tasks[index].id, now});
+    }
+  }
+  Run run = build_run(tasks, false);
   Session& session = *run.session;
   const uint64_t now_frame = session_->frame();
   do {
@@ -460,10 +505,29 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
   for (const fs::path& script : order_scripts_) {
     if (Status loaded = decision.load_script_file(script); !loaded) return loaded.error();
   }
-  OrderQueue queue(decision);
-  queue.push(order);
   auto next_time = [&] { return static_cast<double>(session.frame() + 1) / fps_; };
   const double give_up = next_time() + kMaxOrderRun;
+  if (placement == OrderPlacement::after_earlier) {
+    // As OrderQueue chains orders: the earlier ones' tasks with an end are over first.
+    auto earlier_running = [&] {
+      for (size_t index : earlier) {
+        if (!std::isfinite(tasks[index].end) && !std::isfinite(tasks[index].kill_at)) continue;
+        if (!run.refs[index]) continue;
+        const TaskRef ref = *run.refs[index];
+        if (session.scheduler(ref.character).task_state(ref.task) != LIVE_TASK_KILL) return true;
+      }
+      return false;
+    };
+    while (earlier_running()) {
+      if (next_time() > give_up)
+        return Error{"the earlier orders' tasks were still running " +
+                     std::to_string(static_cast<int>(kMaxOrderRun)) +
+                     " s from now; replace them instead"};
+      session.step();
+    }
+  }
+  OrderQueue queue(decision);
+  queue.push(order);
   // The orders after the first start when the one before is over: run the copy until then.
   while (true) {
     auto started = queue.update(next_time());
@@ -471,7 +535,6 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
     if (queue.done() || next_time() > give_up) break;
     session.step();
   }
-  OrderResult result;
   for (const OrderOutcome& outcome : queue.history())
     for (const TaskSpec& task : outcome.tasks)
       result.tasks.push_back(task);

@@ -52,6 +52,15 @@ struct OrderResult {
   std::vector<Kill> kills;
 };
 
+// Where an order goes when tasks of earlier orders have not ended yet.
+enum class OrderPlacement {
+  // It starts once every earlier order task with an end is over (as `live run` chains orders;
+  // open-ended ones, such as standing, go on).
+  after_earlier,
+  // The earlier order tasks still to run are killed now (fading out), and it starts now.
+  replace_earlier,
+};
+
 class Document : public QObject {
   Q_OBJECT
 
@@ -129,14 +138,28 @@ class Document : public QObject {
   // --- orders -----------------------------------------------------------------------------
   // The decision units of the loaded plugins.
   std::vector<std::string> decision_units() const;
-  // Runs `order` (split at " and " / ", then " as `live run` does) with the unit at the current
-  // time on a copy of the run, and returns the tasks it made, ready to add. Nothing is changed.
-  // The kills the scripts sent are those the host reports in each OrderOutcome, at their exact
-  // times; see OrderResult.
-  Result<OrderResult> run_order(const std::string& unit, const std::string& order) const;
+  // Runs `order` (split at " and " / ", then " as `live run` does) with the unit on a copy of
+  // the run, from the current time or, with tasks of earlier orders still to run, as
+  // `placement` says, and returns the tasks it made, ready to add. Nothing is changed. The
+  // kills the scripts sent are those the host reports in each OrderOutcome, at their exact
+  // times; replacing adds the kills of the earlier order tasks (see OrderResult).
+  Result<OrderResult> run_order(const std::string& unit, const std::string& order,
+                                OrderPlacement placement = OrderPlacement::after_earlier) const;
+  // The patterns the unit understands ("walk to <object>"), as `live orders` lists them, with
+  // the order scripts loaded.
+  Result<std::vector<std::string>> order_patterns(const std::string& unit) const;
+  // Which tasks an order made (kept while the list is edited, not in task files): the order's
+  // text, or null for a task made otherwise.
+  const std::string* order_of(const std::string& task_id) const;
+  void set_order_of(const std::string& task_id, const std::string& order);
+  void forget_order_of(const std::string& task_id);
+  // The tasks of orders that are not over at the current time (waiting, running, or fading
+  // out), by index in the list.
+  std::vector<size_t> unfinished_order_tasks() const;
   // Order scripts loaded into every decision unit after its own (as `live run --script`).
   void set_order_scripts(std::vector<std::filesystem::path> scripts) {
     order_scripts_ = std::move(scripts);
+    emit order_scripts_changed();
   }
   const std::vector<std::filesystem::path>& order_scripts() const { return order_scripts_; }
 
@@ -155,6 +178,7 @@ class Document : public QObject {
   void tasks_changed();  // the list or a task changed; the session was rebuilt
   void time_changed();   // a frame was computed
   void modified_changed(bool modified);
+  void order_scripts_changed();
   // A recording's file was written (error empty) or could not be (error says why).
   void recording_saved(const QString& file, const QString& error);
 
@@ -195,6 +219,7 @@ class Document : public QObject {
   std::map<std::string, size_t> written_hashes_;   // per file, the bytes last written
   uint64_t run_generation_ = 0;
   std::vector<std::filesystem::path> order_scripts_;
+  std::map<std::string, std::string> order_of_;  // task id: the order that made it
 };
 
 }  // namespace live::studio

@@ -562,7 +562,8 @@ bool MainWindow::add_record(const TaskFile::Record& given) {
 }
 
 bool MainWindow::send_order(const QString& unit, const QString& order) {
-  auto result = document_->run_order(unit.toStdString(), order.toStdString());
+  auto result =
+      document_->run_order(unit.toStdString(), order.toStdString(), order_box_->placement());
   if (!result) {
     const QString message = QString::fromStdString(result.error().message);
     order_box_->set_result(message, true);
@@ -577,7 +578,8 @@ bool MainWindow::send_order(const QString& unit, const QString& order) {
   for (const OrderResult::Kill& kill : result.value().kills)
     ids << QString("kills %1").arg(QString::fromStdString(kill.task_id));
   push(new AddTasksCommand(*document_, std::move(result.value().tasks),
-                           QString("Order \"%1\"").arg(order), std::move(result.value().kills)));
+                           QString("Order \"%1\"").arg(order), std::move(result.value().kills),
+                           normalize_order(order.toStdString())));
   const QString done = QString("\"%1\": %2").arg(order, ids.join(", "));
   order_box_->set_result(done, false);
   show_status("Order " + done);

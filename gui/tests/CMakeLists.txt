@@ -29,7 +29,10 @@ live_studio_test(gui_test_editing test_editing.cpp)
 add_test(NAME gui_test_editing COMMAND gui_test_editing)
 live_studio_test(gui_test_desktop test_desktop.cpp)
 add_test(NAME gui_test_desktop COMMAND gui_test_desktop)
-set_tests_properties(gui_test_document gui_test_widgets gui_test_editing gui_test_desktop PROPERTIES
+live_studio_test(gui_test_orders test_orders.cpp)
+add_test(NAME gui_test_orders COMMAND gui_test_orders)
+set_tests_properties(gui_test_document gui_test_widgets gui_test_editing gui_test_desktop
+                     gui_test_orders PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 
 # The program itself, run without a display.

@@ -16,6 +16,7 @@
 #include "main_window.hpp"
 #include "order_box.hpp"
 #include "scene_tree.hpp"
+#include "studio_test.hpp"
 #include "task_editor.hpp"
 #include "task_file_writer.hpp"
 #include "timeline_widget.hpp"
@@ -64,20 +65,10 @@ class TestDocument : public QObject {
 
  private slots:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    load_plugins(plugins_, {LIVE_PLUGIN_DIR});
-    QVERIFY2(plugins_.find_mcm("pose").descriptor != nullptr, "the pose plugin was not found");
+    QVERIFY2(test::load_test_plugins(plugins_), "the pose plugin was not found");
   }
 
-  void init() {
-    StudioOptions options;
-    options.gl_view = false;
-    options.remember = false;
-    window_ = std::make_unique<MainWindow>(plugins_, options);
-    window_->error_handler = [this](const QString& message) { errors_ << message; };
-    window_->unsaved_handler = [](const QString&) { return QMessageBox::Cancel; };
-    errors_.clear();
-  }
+  void init() { window_ = test::make_window(plugins_, errors_, QMessageBox::Cancel); }
 
   void cleanup() {
     window_->document().set_modified(false);
