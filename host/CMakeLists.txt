@@ -15,6 +15,7 @@ add_custom_command(
 
 add_library(live_host STATIC
   src/blend.cpp
+  src/body_mesh.cpp
   src/character.cpp
   src/character_description.cpp
   src/clip.cpp
@@ -22,6 +23,7 @@ add_library(live_host STATIC
   src/files.cpp
   src/forward_kinematics.cpp
   src/humanoid.cpp
+  src/humanoid_body.cpp
   src/humanoid_clips.cpp
   src/math.cpp
   src/params.cpp

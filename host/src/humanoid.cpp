@@ -210,6 +210,7 @@ std::shared_ptr<Character> make_humanoid_character(const std::string& name) {
   character->source = "builtin:humanoid";
   character->skeleton = builtin_humanoid();
   character->rest_root_translation = kHumanoidRootHeight;
+  character->body = humanoid_body();
   const Skeleton& skeleton = *character->skeleton;
   const auto parents = skeleton.parents();
   const auto offsets = skeleton.rest_offsets();

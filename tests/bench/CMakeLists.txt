@@ -30,3 +30,10 @@ target_link_libraries(bench_dynamics PRIVATE live_test_paths live_dynamics_core 
 add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=0.01)
 set_tests_properties(bench_dynamics_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
+
+# The built-in humanoid's body mesh, made once per process.
+add_executable(bench_body bench_body.cpp)
+target_link_libraries(bench_body PRIVATE live_host benchmark::benchmark_main)
+add_test(NAME bench_body_guards COMMAND bench_body --benchmark_min_time=0.01)
+set_tests_properties(bench_body_guards PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+                                                  TIMEOUT 300)

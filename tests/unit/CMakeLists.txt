@@ -1,6 +1,7 @@
 # Host unit tests: one file per job or module.
 live_add_test(live_unit_tests
   test_blend.cpp
+  test_body_mesh.cpp
   test_character.cpp
   test_character_extension.cpp
   test_clip.cpp

@@ -133,6 +133,20 @@ VertexInfluence normalized_influence(const glm::u16vec4& joints, const glm::vec4
   return influence;
 }
 
+// What a viewer is shown: the character's body when it has one (one continuous skinned mesh), else
+// its shape layer. The shape layer's solids stay in LIVE (dynamics reads them from the bones'
+// properties); exported beside the body they would only hide inside it.
+std::vector<const Mesh*> exported_meshes(const Character& character) {
+  std::vector<const Mesh*> meshes;
+  if (character.body) {
+    meshes.push_back(character.body.get());
+    return meshes;
+  }
+  for (const Mesh& mesh : character.shape.meshes)
+    meshes.push_back(&mesh);
+  return meshes;
+}
+
 // The checks on the input that glTF (or the validator) would otherwise refuse, as one error.
 class InputChecker {
  public:
@@ -171,8 +185,13 @@ class InputChecker {
       if (!affine(ibm[bone])) return fail(where, "is not affine (last row not 0, 0, 0, 1)");
       if (std::fabs(glm::determinant(ibm[bone])) < 1e-12f) return fail(where, "cannot be inverted");
     }
+    if (c.body) {
+      if (Status checked = check_mesh(*c.body, "body"); !checked) return checked;
+      return success();
+    }
     for (size_t m = 0; m < c.shape.meshes.size(); ++m)
-      if (Status checked = check_mesh(m); !checked) return checked;
+      if (Status checked = check_mesh(c.shape.meshes[m], index_path("shape.meshes", m)); !checked)
+        return checked;
     return success();
   }
 
@@ -201,9 +220,7 @@ class InputChecker {
   }
 
  private:
-  Status check_mesh(size_t index) const {
-    const Mesh& mesh = character_.shape.meshes[index];
-    const std::string where = index_path("shape.meshes", index);
+  Status check_mesh(const Mesh& mesh, const std::string& where) const {
     const std::string named = mesh.name.empty() ? where : where + " (" + mesh.name + ")";
     auto mesh_fail = [&](const std::string& field, const std::string& what) {
       return Error{character_prefix() + named + field + ": " + what, where + field};
@@ -284,9 +301,9 @@ class InputChecker {
 
 uint64_t estimated_bin_bytes(const Character& character, std::span<const Clip* const> clips) {
   uint64_t bytes = uint64_t{64} * character.skeleton->bone_count();
-  for (const Mesh& mesh : character.shape.meshes) {
-    const uint64_t vertices = mesh.positions.size();
-    bytes += vertices * (12 + 12 + 8 + 16) + uint64_t{4} * mesh.indices.size() + 16;
+  for (const Mesh* mesh : exported_meshes(character)) {
+    const uint64_t vertices = mesh->positions.size();
+    bytes += vertices * (12 + 12 + 8 + 16) + uint64_t{4} * mesh->indices.size() + 16;
   }
   for (const Clip* clip : clips)
     for (const Track& track : clip->tracks)
@@ -465,7 +482,8 @@ void add_shape(ModelBuilder& builder, const Character& character,
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::u16vec4> joints;
   std::vector<glm::vec4> weights;
-  for (const Mesh& mesh : character.shape.meshes) {
+  for (const Mesh* exported : exported_meshes(character)) {
+    const Mesh& mesh = *exported;
     const size_t vertices = mesh.positions.size();
     if (vertices == 0) continue;  // nothing to draw, and glTF accessors need an element
     positions.resize(vertices);

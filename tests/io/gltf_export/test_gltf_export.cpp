@@ -590,8 +590,14 @@ TEST_F(GltfExport, HumanoidWithABakedClip) {
   expect_floats_near({model.nodes[0].translation.begin(), model.nodes[0].translation.end()},
                      {0.0f, 0.95f, 0.0f}, 0.0f, "hips at kHumanoidRootHeight");
   EXPECT_EQ(model.skins.at(0).joints.size(), 21u);
-  // One rigid capsule or box per bone, each a primitive.
-  EXPECT_EQ(model.meshes.at(0).primitives.size(), humanoid->shape.meshes.size());
+  // Its body, one continuous skinned mesh, in one primitive: the shape layer's capsules and
+  // boxes (one primitive each before the humanoid had a body) would only hide inside it.
+  ASSERT_EQ(model.meshes.at(0).primitives.size(), 1u);
+  const tinygltf::Primitive& body = model.meshes[0].primitives[0];
+  EXPECT_EQ(model.accessors.at(body.attributes.at("POSITION")).count,
+            humanoid->body->positions.size());
+  EXPECT_EQ(model.accessors.at(body.indices).count, humanoid->body->indices.size());
+  EXPECT_GT(model.accessors.at(body.attributes.at("POSITION")).maxValues.at(1), 1.7);  // a head
   ASSERT_EQ(model.animations.size(), 1u);
   const tinygltf::Animation& animation = model.animations[0];
   EXPECT_EQ(animation.name, "baked");
@@ -746,6 +752,32 @@ TEST_F(GltfExport, RoundTripOfTheHumanoid) {
   auto humanoid = make_humanoid_character();
   const Clip baked = baked_humanoid_clip(*humanoid->skeleton);
   expect_round_trip(*humanoid, {&baked});
+}
+
+// The humanoid's body read back by LIVE's importer: the same vertices, normals, triangles and
+// skin, so a viewer shows the figure LIVE draws.
+TEST_F(GltfExport, RoundTripKeepsTheHumanoidsBody) {
+  auto humanoid = make_humanoid_character();
+  auto imported =
+      io::read_gltf(format_or_fail(*humanoid, {}), "humanoid.glb", fs::temp_directory_path());
+  ASSERT_TRUE(imported.ok()) << imported.error().message;
+  const ShapeLayer& shape = imported.value().shape;
+  ASSERT_EQ(shape.meshes.size(), 1u);
+  const Mesh& read = shape.meshes[0];
+  const Mesh& body = *humanoid->body;
+  EXPECT_TRUE(read.skinned());
+  ASSERT_EQ(read.positions.size(), body.positions.size());
+  EXPECT_EQ(read.indices, body.indices);
+  for (size_t v = 0; v < body.positions.size(); ++v) {
+    ASSERT_LT(glm::length(read.positions[v] - body.positions[v]), 1e-6f) << v;
+    ASSERT_LT(glm::length(read.normals[v] - body.normals[v]), 1e-5f) << v;
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_NEAR(read.weights[v][k], body.weights[v][k], 1e-6f) << v;
+      if (body.weights[v][k] > 0.0f) {
+        ASSERT_EQ(read.joints[v][k], body.joints[v][k]) << v;
+      }
+    }
+  }
 }
 
 TEST_F(GltfExport, RoundTripKeepsTheShapeLayer) {

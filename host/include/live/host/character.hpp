@@ -148,6 +148,11 @@ class Character {
   std::shared_ptr<const Skeleton> skeleton;
   glm::vec3 rest_root_translation{0.0f};
   ShapeLayer shape;
+  // One continuous skinned mesh of the whole figure, for viewers and exports, or null. Its
+  // positions are in the bind space of the shape layer's inverse bind matrices (the rest pose,
+  // rest_world_matrices(), when it has none). The shape layer stays the solids dynamics sees.
+  // Shared: every character of a model uses the same.
+  std::shared_ptr<const Mesh> body;
   std::vector<BoneProperties> bone_properties;  // per bone
   std::vector<EndSite> end_sites;
   ClipLibrary library;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "live/host/body_mesh.hpp"
 #include "live/host/character.hpp"
 #include "live/host/clip.hpp"
 #include "live/host/skeleton.hpp"
@@ -19,8 +20,16 @@ SkeletonSettings humanoid_settings();
 std::shared_ptr<const Skeleton> builtin_humanoid();
 
 // A new character on the built-in humanoid: its skeleton, a shape layer of one rigid capsule or
-// box per bone, muscle defaults and joint limits; its library is empty.
+// box per bone, its body (humanoid_body()), muscle defaults and joint limits; its library is
+// empty.
 std::shared_ptr<Character> make_humanoid_character(const std::string& name = "humanoid");
+
+// The humanoid's body: one continuous skinned mesh (BodyMeshSettings) in its rest pose, made
+// from its bones' rest positions and a table of girths (humanoid_body.cpp). Made on the first
+// call (a few milliseconds) and shared by every humanoid after: the same mesh, bit for bit.
+std::shared_ptr<const Mesh> humanoid_body();
+// The parts it is made of, for tests and for anyone who wants another resolution.
+BodyMeshSettings humanoid_body_settings();
 
 // The clips the built-in humanoid ships with, keyed by hand (humanoid_clips.cpp) so that the
 // default scene's orders (docs/orders.md) need no file: "walk" (a closed cycle of two steps that
