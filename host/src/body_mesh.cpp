@@ -51,7 +51,8 @@ struct Part {
   // rounded box
   glm::vec3 center{0.0f}, inner_half{0.0f};
   float rounding = 0.0f;
-  Box box;  // the part's extent grown by the reach of the smooth minimum
+  float blend = 0.0f;  // of the smooth minimum with the parts before it
+  Box box;             // the part's extent grown by the reach of the smooth minimum
 
   float distance(glm::vec3 p) const {
     if (shape == BodyPartSettings::Shape::rounded_box) {
@@ -93,8 +94,13 @@ bool finite(glm::vec3 v) {
 }
 
 Result<Part> prepare(const BodyPartSettings& settings, const std::string& where,
-                     const Skeleton& skeleton, float reach) {
+                     const Skeleton& skeleton, float blend, float cell) {
   Part part;
+  if (!(settings.blend <= 1.0f)) return fail(where + ".blend", "expected at most 1 m");
+  part.blend = settings.blend < 0.0f ? blend : settings.blend;
+  // Beyond the part's surface the field still changes for its blend, and the grid needs a cell
+  // of margin on each side for the surface to close.
+  const float reach = part.blend + 2.0f * cell;
   const auto bone = skeleton.find_bone(settings.bone);
   if (!bone)
     return fail(where + ".bone",
@@ -163,12 +169,11 @@ Result<Part> prepare(const BodyPartSettings& settings, const std::string& where,
 // the grid is filled the same way, so that the field between nodes agrees with it.
 struct Field {
   std::vector<Part> parts;
-  float blend = 0.0f;
 
   float operator()(glm::vec3 p) const {
     float value = kFar;
     for (const Part& part : parts)
-      if (part.box.contains(p)) value = smooth_min(value, part.distance(p), blend);
+      if (part.box.contains(p)) value = smooth_min(value, part.distance(p), part.blend);
     return value;
   }
 
@@ -189,7 +194,7 @@ struct Field {
   float at(glm::vec3 p, const std::vector<const Part*>& near) const {
     float value = kFar;
     for (const Part* part : near)
-      if (part->box.contains(p)) value = smooth_min(value, part->distance(p), blend);
+      if (part->box.contains(p)) value = smooth_min(value, part->distance(p), part->blend);
     return value;
   }
 
@@ -260,7 +265,7 @@ class SurfaceNets {
           const glm::vec3 p = position(i, j, k);
           if (!part.box.contains(p)) continue;
           float& value = slab[static_cast<size_t>(j) * nx_ + static_cast<size_t>(i)];
-          value = smooth_min(value, part.distance(p), field_.blend);
+          value = smooth_min(value, part.distance(p), part.blend);
         }
     }
   }
@@ -450,13 +455,9 @@ Result<Mesh> BodyMeshSettings::create(const Skeleton& skeleton) const {
   if (skeleton.bone_count() > 65535)
     return fail("skeleton", "has more bones than a mesh's joints can index (65535)");
   Field field;
-  field.blend = blend;
   Box extent;
-  // Beyond a part's surface the field still changes for `blend`, and the grid needs a cell of
-  // margin on each side for the surface to close.
-  const float reach = blend + 2.0f * cell;
   for (size_t p = 0; p < parts.size(); ++p) {
-    auto part = prepare(parts[p], "parts[" + std::to_string(p) + "]", skeleton, reach);
+    auto part = prepare(parts[p], "parts[" + std::to_string(p) + "]", skeleton, blend, cell);
     if (!part) return part.error();
     extent.add(part.value().box.low, 0.0f);
     extent.add(part.value().box.high, 0.0f);

@@ -54,6 +54,11 @@ BodyPartSettings cone(std::string bone, glm::vec3 from, glm::vec3 to, float radi
   return part;
 }
 
+BodyPartSettings melting(BodyPartSettings part, float blend) {
+  part.blend = blend;
+  return part;
+}
+
 BodyPartSettings box(std::string bone, glm::vec3 center, glm::vec3 half_size, float rounding) {
   BodyPartSettings part;
   part.bone = std::move(bone);
@@ -70,16 +75,20 @@ BodyMeshSettings humanoid_body_settings() {
   const Joints joint(*builtin_humanoid());
   BodyMeshSettings settings;
   settings.name = "humanoid body";
+  settings.blend = 0.045f;
   std::vector<BodyPartSettings>& parts = settings.parts;
-  // The trunk: pelvis, abdomen and chest as rounded boxes, wider than deep (metres).
+  // The trunk: the pelvis and the chest rounded boxes, wider than deep (metres), and between them
+  // the abdomen, an elliptic cylinder reaching into both so that they melt into one torso.
   parts.push_back(
-      box("Hips", joint("Hips") + glm::vec3(0, -0.02f, -0.005f), {0.15f, 0.095f, 0.1f}, 0.065f));
+      box("Hips", joint("Hips") + glm::vec3(0, -0.02f, -0.005f), {0.15f, 0.09f, 0.1f}, 0.07f));
+  parts.push_back(cone("Spine", joint("Spine") + glm::vec3(0, -0.03f, 0),
+                       joint("Chest") + glm::vec3(0, 0.04f, 0), 0.085f, 0.088f, {1, 0, 0}, 1.55f,
+                       1.12f));
   parts.push_back(
-      box("Spine", 0.5f * (joint("Spine") + joint("Chest")), {0.13f, 0.09f, 0.09f}, 0.075f));
-  parts.push_back(
-      box("Chest", joint("Chest") + glm::vec3(0, 0.09f, -0.005f), {0.15f, 0.12f, 0.1f}, 0.08f));
-  parts.push_back(cone("Neck", joint("Neck") + glm::vec3(0, -0.03f, -0.01f),
-                       joint("Head") + glm::vec3(0, 0.03f, 0), 0.052f, 0.046f));
+      box("Chest", joint("Chest") + glm::vec3(0, 0.09f, -0.005f), {0.15f, 0.12f, 0.1f}, 0.09f));
+  parts.push_back(melting(cone("Neck", joint("Neck") + glm::vec3(0, -0.03f, -0.01f),
+                               joint("Head") + glm::vec3(0, 0.03f, 0), 0.06f, 0.05f),
+                          0.03f));
   // The skull above the head joint, narrower than deep.
   parts.push_back(cone("Head", joint("Head") + glm::vec3(0, 0.085f, 0.012f),
                        joint("Head") + glm::vec3(0, 0.14f, 0.018f), 0.09f, 0.086f, {1, 0, 0}, 0.84f,
@@ -88,26 +97,38 @@ BodyMeshSettings humanoid_body_settings() {
     const std::string s = side;
     const float x = s == "Left" ? 1.0f : -1.0f;  // left is +X
     const glm::vec3 out(x, 0, 0), forward(0, 0, 1);
-    parts.push_back(cone(s + "Shoulder", joint(s + "Shoulder") + glm::vec3(0, 0.01f, -0.01f),
-                         joint(s + "Arm"), 0.05f, 0.052f));
-    parts.push_back(cone(s + "Arm", joint(s + "Arm"), joint(s + "ForeArm"), 0.052f, 0.04f));
+    // A limb's parts meet end to end and melt little (a large blend swells every joint); the
+    // shoulder melts into the chest as a deltoid does.
+    parts.push_back(
+        melting(cone(s + "Shoulder", joint(s + "Shoulder") + glm::vec3(0, 0.01f, -0.01f),
+                     joint(s + "Arm"), 0.055f, 0.056f),
+                0.035f));
+    parts.push_back(
+        melting(cone(s + "Arm", joint(s + "Arm"), joint(s + "ForeArm"), 0.052f, 0.04f), 0.012f));
     // Forearm and hand flatter than wide, the palm facing down in the rest pose.
-    parts.push_back(cone(s + "ForeArm", joint(s + "ForeArm"), joint(s + "Hand"), 0.042f, 0.03f,
-                         forward, 1.1f, 0.85f));
-    parts.push_back(cone(s + "Hand", joint(s + "Hand") + 0.01f * out,
-                         joint(s + "Hand") + 0.15f * out, 0.03f, 0.026f, forward, 1.35f, 0.55f));
+    parts.push_back(melting(cone(s + "ForeArm", joint(s + "ForeArm"), joint(s + "Hand"), 0.04f,
+                                 0.03f, forward, 1.1f, 0.85f),
+                            0.01f));
+    parts.push_back(
+        melting(cone(s + "Hand", joint(s + "Hand") + 0.01f * out, joint(s + "Hand") + 0.15f * out,
+                     0.03f, 0.026f, forward, 1.35f, 0.55f),
+                0.01f));
   }
   for (const char* side : {"Left", "Right"}) {
     const std::string s = side;
-    parts.push_back(cone(s + "UpLeg", joint(s + "UpLeg"), joint(s + "Leg"), 0.078f, 0.052f,
-                         {1, 0, 0}, 0.92f, 1.0f));
-    parts.push_back(cone(s + "Leg", joint(s + "Leg"), joint(s + "Foot"), 0.055f, 0.037f));
+    parts.push_back(melting(cone(s + "UpLeg", joint(s + "UpLeg"), joint(s + "Leg"), 0.078f, 0.052f,
+                                 {1, 0, 0}, 0.92f, 1.0f),
+                            0.03f));
+    parts.push_back(
+        melting(cone(s + "Leg", joint(s + "Leg"), joint(s + "Foot"), 0.052f, 0.037f), 0.012f));
     // Heel to the ball of the foot and on to the toes, flat soles near the ground.
     const glm::vec3 ball = joint(s + "Toe") + glm::vec3(0, 0.008f, -0.015f);
-    parts.push_back(cone(s + "Foot", joint(s + "Foot") + glm::vec3(0, -0.045f, -0.035f), ball,
-                         0.04f, 0.034f, {1, 0, 0}, 1.0f, 0.72f));
-    parts.push_back(cone(s + "Toe", ball, joint(s + "Toe") + glm::vec3(0, 0.004f, 0.05f), 0.032f,
-                         0.024f, {1, 0, 0}, 1.05f, 0.68f));
+    parts.push_back(melting(cone(s + "Foot", joint(s + "Foot") + glm::vec3(0, -0.045f, -0.035f),
+                                 ball, 0.04f, 0.034f, {1, 0, 0}, 1.0f, 0.72f),
+                            0.015f));
+    parts.push_back(melting(cone(s + "Toe", ball, joint(s + "Toe") + glm::vec3(0, 0.004f, 0.05f),
+                                 0.032f, 0.024f, {1, 0, 0}, 1.05f, 0.68f),
+                            0.01f));
   }
   return settings;
 }

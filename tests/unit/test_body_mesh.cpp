@@ -255,7 +255,8 @@ TEST(HumanoidBody, IsTheSameOnEveryRun) {
 
 // Two parts further apart than the blend stay two pieces; closer, they melt into one.
 TEST(BodyMesh, PartsMeltWithinTheBlend) {
-  auto piece_count = [](float gap) {
+  // part_blend: the second part's own blend (negative: the settings' 3 cm).
+  auto piece_count = [](float gap, float part_blend = -1.0f) {
     BodyMeshSettings settings;
     settings.cell = 0.01f;
     settings.blend = 0.03f;
@@ -267,6 +268,7 @@ TEST(BodyMesh, PartsMeltWithinTheBlend) {
     BodyPartSettings b = a;
     b.bone = "Spine";
     b.from.x = b.to.x = 0.1f + gap;
+    b.blend = part_blend;
     settings.parts = {a, b};
     auto made = settings.create(*builtin_humanoid());
     EXPECT_TRUE(made.ok());
@@ -289,6 +291,9 @@ TEST(BodyMesh, PartsMeltWithinTheBlend) {
   };
   EXPECT_EQ(piece_count(0.005f), 1u);  // 5 mm apart: one surface
   EXPECT_EQ(piece_count(0.06f), 2u);   // 6 cm apart: two
+  // A part's own blend replaces the settings': 2 cm apart melt with 5 cm, not with 5 mm.
+  EXPECT_EQ(piece_count(0.02f, 0.05f), 1u);
+  EXPECT_EQ(piece_count(0.02f, 0.005f), 2u);
 }
 
 TEST(BodyMesh, BadSettingsNameTheField) {
@@ -314,6 +319,9 @@ TEST(BodyMesh, BadSettingsNameTheField) {
   EXPECT_EQ(error_of(bad), "cell: expected a spacing from 0.001 to 0.5 m");
   bad.cell = 0.001f;  // 1 mm over a 1.8 m figure: billions of nodes
   EXPECT_NE(error_of(bad).find("cell: makes a grid of"), std::string::npos) << error_of(bad);
+  bad = settings;
+  bad.parts[2].blend = 2.0f;
+  EXPECT_EQ(error_of(bad), "parts[2].blend: expected at most 1 m");
   bad = settings;
   bad.parts.clear();
   EXPECT_EQ(error_of(bad), "parts: expected at least one part");

@@ -45,13 +45,17 @@ struct BodyPartSettings {
   glm::vec3 center{0.0f};
   glm::vec3 half_size{0.1f};
   float rounding = 0.02f;
+  // How far it melts into the parts before it, metres; negative: BodyMeshSettings::blend. Two
+  // parts melt by swelling where they meet (by a quarter of this): a limb's parts meet their
+  // neighbours in a line and want little, the torso's want much.
+  float blend = -1.0f;
 };
 
 struct BodyMeshSettings {
   std::string name = "body";
   std::vector<BodyPartSettings> parts;
   float cell = 0.01f;    // the grid's spacing, metres: the mesh's detail
-  float blend = 0.025f;  // parts closer than this melt into each other, metres
+  float blend = 0.025f;  // parts closer than this melt into each other, metres (see the parts')
   // How far (metres of distance to the nearest part) a neighbouring bone's weight reaches.
   float weight_reach = 0.03f;
   glm::vec4 color{0.78f, 0.66f, 0.56f, 1.0f};
