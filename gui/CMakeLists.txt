@@ -13,10 +13,12 @@ add_library(live_studio_core STATIC
   src/param_editor.cpp
   src/task_editor.cpp
   src/scene_tree.cpp
+  src/scene_renderer.cpp
   src/view3d.cpp
   src/order_box.cpp
   src/plugins_panel.cpp
   src/transport.cpp
+  src/filmstrip.cpp
   src/help.cpp
   src/main_window.cpp)
 target_include_directories(live_studio_core PUBLIC src)

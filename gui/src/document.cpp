@@ -26,6 +26,7 @@ std::shared_ptr<Character> clone_character(const Character& source) {
   copy->skeleton = source.skeleton;
   copy->rest_root_translation = source.rest_root_translation;
   copy->shape = source.shape;
+  copy->body = source.body;
   copy->bone_properties = source.bone_properties;
   copy->end_sites = source.end_sites;
   copy->warnings = source.warnings;
@@ -256,6 +257,17 @@ std::string Document::unique_id(const std::string& base) const {
   }
 }
 
+void Document::make_ids_unique(std::vector<TaskSpec>& tasks) const {
+  std::vector<std::string> taken;
+  for (TaskSpec& task : tasks) {
+    std::string id = unique_id(task.id);
+    for (int n = 2; std::find(taken.begin(), taken.end(), id) != taken.end(); ++n)
+      id = unique_id(task.id + "_" + std::to_string(n));
+    task.id = id;
+    taken.push_back(id);
+  }
+}
+
 int Document::index_of(const std::string& id) const {
   for (size_t i = 0; i < file_.tasks.size(); ++i)
     if (file_.tasks[i].id == id) return static_cast<int>(i);
@@ -481,7 +493,15 @@ Result<std::vector<std::string>> Document::order_patterns(const std::string& uni
 
 Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order,
                                         OrderPlacement placement) const {
-  if (normalize_order(order).empty()) return Error{"the order is empty"};
+  return run_orders(unit, {order}, placement);
+}
+
+Result<OrderResult> Document::run_orders(const std::string& unit,
+                                         const std::vector<std::string>& orders,
+                                         OrderPlacement placement) const {
+  if (orders.empty()) return Error{"no order was given"};
+  for (const std::string& order : orders)
+    if (normalize_order(order).empty()) return Error{"the order is empty"};
   const std::vector<size_t> earlier = unfinished_order_tasks();
   const double now = time();
   std::vector<TaskSpec> tasks = file_.tasks;
@@ -527,7 +547,8 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
     }
   }
   OrderQueue queue(decision);
-  queue.push(order);
+  for (const std::string& order : orders)
+    queue.push(order);
   // The orders after the first start when the one before is over: run the copy until then.
   while (true) {
     auto started = queue.update(next_time());
@@ -538,7 +559,7 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
   for (const OrderOutcome& outcome : queue.history())
     for (const TaskSpec& task : outcome.tasks)
       result.tasks.push_back(task);
-  if (result.tasks.empty()) return Error{"the order \"" + order + "\" made no task"};
+  if (result.tasks.empty()) return Error{"the order \"" + orders.front() + "\" made no task"};
   // The kills the scripts sent, as the host reports them (by the session's task id, at their
   // exact time): on the order's own tasks they go into their kill_at; on tasks of the list
   // they are part of the edit.

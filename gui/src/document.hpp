@@ -95,6 +95,8 @@ class Document : public QObject {
   Status check_task(const TaskSpec& spec) const;
   // An id no task has: `base`, else base_2, base_3, ...
   std::string unique_id(const std::string& base) const;
+  // New tasks' ids made unique among the list's and each other's (base_2, base_3, ...).
+  void make_ids_unique(std::vector<TaskSpec>& tasks) const;
   int index_of(const std::string& id) const;  // -1 when absent
 
   // Edits, for the undo commands: each rebuilds the session at the current time.
@@ -145,6 +147,9 @@ class Document : public QObject {
   // times; replacing adds the kills of the earlier order tasks (see OrderResult).
   Result<OrderResult> run_order(const std::string& unit, const std::string& order,
                                 OrderPlacement placement = OrderPlacement::after_earlier) const;
+  // Several orders, one after the other, as `live run --order A --order B` gives them.
+  Result<OrderResult> run_orders(const std::string& unit, const std::vector<std::string>& orders,
+                                 OrderPlacement placement = OrderPlacement::after_earlier) const;
   // The patterns the unit understands ("walk to <object>"), as `live orders` lists them, with
   // the order scripts loaded.
   Result<std::vector<std::string>> order_patterns(const std::string& unit) const;

@@ -338,6 +338,14 @@ void MainWindow::build_actions() {
         if (view_ != nullptr) view_->set_show_skeleton(on);
       });
   skeleton->setCheckable(true);
+  QAction* capsules =
+      make(view, "Show the &capsules", "show_capsules", QKeySequence("B"), [this](bool on) {
+        if (view_ != nullptr) view_->set_show_capsules(on);
+      });
+  capsules->setCheckable(true);
+  capsules->setToolTip(
+      "The shape layer's capsules and boxes (the solids dynamics uses) instead "
+      "of the body");
   make(view, "&Frame the selection", "frame_selection", QKeySequence("F"), [this] {
     if (view_ != nullptr) view_->frame_selection();
   });
@@ -570,11 +578,10 @@ bool MainWindow::send_order(const QString& unit, const QString& order) {
     show_error(message);
     return false;
   }
+  document_->make_ids_unique(result.value().tasks);
   QStringList ids;
-  for (TaskSpec& task : result.value().tasks) {
-    task.id = document_->unique_id(task.id);
+  for (const TaskSpec& task : result.value().tasks)
     ids << QString::fromStdString(task.id);
-  }
   for (const OrderResult::Kill& kill : result.value().kills)
     ids << QString("kills %1").arg(QString::fromStdString(kill.task_id));
   push(new AddTasksCommand(*document_, std::move(result.value().tasks),

@@ -58,9 +58,14 @@ void PluginsPanel::rebuild() {
                                       QString::fromStdString(plugin.reason)});
     item->setToolTip(1, QString::fromStdString(plugin.file.string() + ": " + plugin.reason));
   }
+  // The folders in the detail column, so that a long path does not widen the names.
   auto* searched = new QTreeWidgetItem(this, {"Searched"});
-  for (const auto& path : plugins_.searched())
-    new QTreeWidgetItem(searched, {QString::fromStdString(path.string())});
+  int order = 0;
+  for (const auto& path : plugins_.searched()) {
+    auto* item = new QTreeWidgetItem(
+        searched, {QString("folder %1").arg(++order), QString::fromStdString(path.string())});
+    item->setToolTip(1, QString::fromStdString(path.string()));
+  }
   loaded->setExpanded(true);
   skipped->setExpanded(true);
 }

@@ -1,6 +1,7 @@
-// The 3D view: the characters' shape layers (the built-in humanoid's bone meshes, skinned glTF
-// meshes skinned on the CPU), the skeleton on demand, the scene's objects and the ground. Left
-// drag orbits, right or middle drag pans, the wheel zooms, F frames the selection.
+// The 3D view: the characters (the built-in humanoid's body, or its capsules on demand; a loaded
+// model's meshes), the skeleton on demand, the scene's objects and the ground, drawn by
+// SceneRenderer. Left drag orbits, right or middle drag pans, the wheel zooms, F frames the
+// selection.
 //
 // It is a QOpenGLWindow shown through QWidget::createWindowContainer, not a QOpenGLWidget: a
 // QOpenGLWidget makes Qt compose the whole top-level window with OpenGL on every flush (the
@@ -11,16 +12,13 @@
 #define LIVE_STUDIO_VIEW3D_HPP
 
 #include <QImage>
-#include <QOpenGLBuffer>
-#include <QOpenGLFunctions>
-#include <QOpenGLShaderProgram>
 #include <QOpenGLWindow>
 #include <QSurfaceFormat>
 
 #include <memory>
-#include <vector>
 
 #include "document.hpp"
+#include "scene_renderer.hpp"
 
 namespace live::studio {
 
@@ -28,7 +26,7 @@ namespace live::studio {
 // fragments a software rasteriser shades).
 QSurfaceFormat view_surface_format();
 
-class View3D : public QOpenGLWindow, protected QOpenGLFunctions {
+class View3D : public QOpenGLWindow {
   Q_OBJECT
 
  public:
@@ -36,11 +34,15 @@ class View3D : public QOpenGLWindow, protected QOpenGLFunctions {
   ~View3D() override;
 
   void set_show_skeleton(bool show);
-  bool show_skeleton() const { return show_skeleton_; }
+  bool show_skeleton() const { return options_.show_skeleton; }
+  // The shape layer's capsules and boxes (the solids dynamics uses) instead of the body.
+  void set_show_capsules(bool show);
+  bool show_capsules() const { return options_.show_capsules; }
   void set_selected_bone(int character, int bone);
   void set_selected_object(int object);
   // Points the camera at the selected bone or object, else at every character.
   void frame_selection();
+  Camera& camera() { return camera_; }
   // How long the last paintGL took, milliseconds (the benchmark reads it).
   double last_paint_ms() const { return last_paint_ms_; }
   // How many times paintGL ran (the benchmark checks each frame painted the view once).
@@ -53,7 +55,6 @@ class View3D : public QOpenGLWindow, protected QOpenGLFunctions {
 
  protected:
   void initializeGL() override;
-  void resizeGL(int width, int height) override;
   void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
@@ -61,43 +62,14 @@ class View3D : public QOpenGLWindow, protected QOpenGLFunctions {
   void keyPressEvent(QKeyEvent* event) override;
 
  private:
-  struct GpuMesh {
-    QOpenGLBuffer vertices{QOpenGLBuffer::VertexBuffer};
-    QOpenGLBuffer indices{QOpenGLBuffer::IndexBuffer};
-    int index_count = 0;
-    int character = -1;
-    bool closed = false;         // a closed, outward-wound mesh: back faces can be culled
-    const Mesh* mesh = nullptr;  // in the document's scene
-    std::vector<float> skinned;  // scratch for CPU skinning, reused every frame
-  };
-  void upload_scene();
-  void release_scene();
-  static void fill(QOpenGLBuffer& buffer, const void* data, int bytes);
-  void draw(GpuMesh& mesh, const float* model, const float* color, bool lit);
-  glm::mat4 view_matrix() const;
-  glm::vec3 eye() const;
-
   Document& document_;
-  std::unique_ptr<QOpenGLShaderProgram> program_;
-  std::vector<std::unique_ptr<GpuMesh>> meshes_;
-  std::unique_ptr<GpuMesh> cube_, sphere_, grid_, lines_;
+  SceneRenderer renderer_;
+  RenderOptions options_;
+  Camera camera_;
   bool scene_dirty_ = true;
-  bool show_skeleton_ = false;
-  int selected_character_ = -1;
-  int selected_bone_ = -1;
-  int selected_object_ = -1;
-  glm::vec3 target_{0.0f, 0.9f, 0.0f};
-  float distance_ = 5.0f;
-  float yaw_ = 0.6f;
-  float pitch_ = 0.35f;
   QPoint last_mouse_;
-  glm::mat4 projection_{1.0f};
   double last_paint_ms_ = 0.0;
   uint64_t paint_count_ = 0;
-  std::vector<float> line_scratch_;
-  bool cull_enabled_ = false;
-  int model_location_ = -1, color_location_ = -1, lit_location_ = -1;
-  int view_projection_location_ = -1;
 };
 
 }  // namespace live::studio

@@ -8,12 +8,15 @@ endif()
 
 set(_plugins live_plugin_pose live_plugin_playback live_plugin_ik live_plugin_livescript
              live_plugin_lua)
+# live_studio_test(name SOURCES...) builds a suite with the plugins, the artefacts' folder and
+# the program (LIVE_PLUGIN_DIR, LIVE_ARTEFACT_DIR, LIVE_STUDIO_PROGRAM).
 function(live_studio_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE live_studio_core Qt6::Test)
   live_path_definitions(${name} PRIVATE
     LIVE_PLUGIN_DIR "${LIVE_PLUGIN_OUTPUT_DIRECTORY}"
-    LIVE_ARTEFACT_DIR "${CMAKE_BINARY_DIR}/artefacts")
+    LIVE_ARTEFACT_DIR "${CMAKE_BINARY_DIR}/artefacts"
+    LIVE_STUDIO_PROGRAM "$<TARGET_FILE:live-studio>")
   foreach(_plugin IN LISTS _plugins)
     if(TARGET ${_plugin})
       add_dependencies(${name} ${_plugin})
@@ -50,6 +53,14 @@ add_test(NAME gui_test_window_gl
   COMMAND ${LIVE_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:gui_test_window_gl>)
 # Under ASan, Mesa and libdbus leak at exit; that is theirs, not ours.
 set_tests_properties(gui_test_window_gl PROPERTIES
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
+
+# The filmstrip (live-studio --render) and what it shows of the humanoid's body, under Xvfb.
+live_studio_test(gui_test_filmstrip test_filmstrip.cpp)
+add_dependencies(gui_test_filmstrip live-studio)
+add_test(NAME gui_test_filmstrip
+  COMMAND ${LIVE_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:gui_test_filmstrip>)
+set_tests_properties(gui_test_filmstrip PROPERTIES
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
 
 live_studio_test(gui_bench_frame bench_frame.cpp)

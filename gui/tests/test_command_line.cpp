@@ -77,6 +77,48 @@ class TestCommandLine : public QObject {
     QCOMPARE(two.exit_code, 2);
     QVERIFY2(two.err.contains("at most one task file"), qPrintable(two.err));
   }
+
+  // --render's options are checked before anything is loaded or drawn, so without a display:
+  // each mistake exits with 2, names the option and what it expected; no PNG is written.
+  void a_bad_render_option_exits_with_2_and_says_what_was_expected() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString png = dir.filePath("strip.png");
+    const struct {
+      QStringList arguments;
+      const char* said;
+    } cases[] = {
+        {{"--render", png}, "either --at TIMES"},
+        {{"--render", png, "--at", "0", "--frames", "3"}, "either --at TIMES"},
+        {{"--render", png, "--at", "0,,2"}, "--at: expected seconds"},
+        {{"--render", png, "--at", "-1"}, "found \"-1\""},
+        {{"--render", png, "--frames", "0"}, "--frames: expected a number of frames from 1 to 64"},
+        {{"--render", png, "--at", "0", "--size", "big"}, "--size: expected a frame's width"},
+        {{"--render", png, "--at", "0", "--view", "sideways"}, "--view: expected front-right"},
+        {{"--render", png, "--at", "0", "--fps", "0"}, "--fps: expected frames per second"},
+        {{"--render", png, "--at", "0", "--order", " "}, "--order: expected an order"},
+        {{"--render", dir.filePath("strip.jpg"), "--at", "0"}, "expected a .png file name"},
+        {{"--render", png, "--at", "0", "tasks.json"}, "--tasks FILE"},
+        {{"--at", "0"}, "--at is an option of --render"},
+    };
+    for (const auto& [arguments, said] : cases) {
+      const Outcome outcome = run(arguments);
+      const QString what = arguments.join(' ') + ": " + outcome.err;
+      QCOMPARE(outcome.status, QProcess::NormalExit);
+      QVERIFY2(outcome.exit_code == 2, qPrintable(what));
+      QVERIFY2(outcome.err.contains(said), qPrintable(what));
+    }
+    QVERIFY(QDir(dir.path()).isEmpty());
+  }
+
+  // Valid options but no display: exit 1 with what is needed, not Qt's abort.
+  void render_without_a_display_says_to_use_xvfb() {
+    QTemporaryDir dir;
+    const Outcome outcome = run({"--render", dir.filePath("strip.png"), "--at", "0"});
+    QCOMPARE(outcome.status, QProcess::NormalExit);
+    QCOMPARE(outcome.exit_code, 1);
+    QVERIFY2(outcome.err.contains("xvfb-run -a"), qPrintable(outcome.err));
+  }
 };
 
 QTEST_GUILESS_MAIN(TestCommandLine)

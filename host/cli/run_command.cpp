@@ -49,9 +49,6 @@ struct RunOptions {
   bool quiet = false;
 };
 
-// With neither tasks nor orders, `live run` runs the demo orders on the scene (docs/orders.md).
-const std::vector<std::string> kDefaultOrders = {"walk to the red box", "grasp the red box"};
-
 // How long a run with orders may go on by itself when no --duration bounds it.
 constexpr double kMaxOrderRun = 600.0;
 
@@ -218,7 +215,8 @@ int run_command(const std::vector<std::string>& args) {
       options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene, loaders);
   if (!scene) return fail(scene.error().message);
 
-  if (options.tasks.empty() && options.orders.empty()) options.orders = kDefaultOrders;
+  // With neither tasks nor orders, the default run (live/host/demo.hpp).
+  if (options.tasks.empty() && options.orders.empty()) options.orders = default_orders();
   // builtin:demo is the paper's Figure 5 demo embedded in the program (assets/demo/tasks.json).
   Result<TaskFile> tasks = options.tasks.empty()
                                ? Result<TaskFile>(TaskFile{"<no task file>", {}, {}, {}, {}})
