@@ -26,7 +26,10 @@ add_library(live_host STATIC
   src/humanoid_body.cpp
   src/humanoid_clips.cpp
   src/math.cpp
+  src/motion_metrics.cpp
+  src/motion_report.cpp
   src/params.cpp
+  src/plugin_calls.cpp
   src/plugins.cpp
   src/pose_csv.cpp
   src/orders.cpp
@@ -41,6 +44,7 @@ add_library(live_host STATIC
   src/task_file.cpp
   src/timeline.cpp
   src/validator.cpp
+  src/validator_units.cpp
   src/weight.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_demo.cpp)
 add_library(Live::host ALIAS live_host)
@@ -59,6 +63,7 @@ add_executable(live
   cli/common.cpp
   cli/devices_command.cpp
   cli/main.cpp
+  cli/metrics_command.cpp
   cli/orders_command.cpp
   cli/plugins_command.cpp
   cli/run_command.cpp

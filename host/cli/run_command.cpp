@@ -12,7 +12,9 @@
 #include "commands.hpp"
 #include "live/host/demo.hpp"
 #include "live/host/files.hpp"
+#include "live/host/motion_report.hpp"
 #include "live/host/orders.hpp"
+#include "live/host/plugin_calls.hpp"
 #include "live/host/pose_csv.hpp"
 #include "live/host/scene.hpp"
 #include "live/host/session.hpp"
@@ -39,6 +41,7 @@ struct RunOptions {
   std::string output = "live-output";
   std::string dump_poses;
   std::string timeline;
+  std::string metrics;
   std::vector<std::string> plugin_paths;
   std::string glb;                  // --out: the run as binary glTF
   std::string bvh;                  // --bvh: the run as BVH
@@ -118,38 +121,48 @@ Status write_text(const fs::path& file, const std::string& text) {
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
+  report_plugin_crashes();
   RunOptions options;
-  po::options_description described("Usage: live run [options]\n\nOptions");
-  described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
-                                                 "scene file (JSON); default: the embedded scene "
-                                                 "(built-in humanoid, red box, chair)")(
-      "tasks", po::value(&options.tasks),
-      "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
-      "the orders \"walk to the red box\" then \"grasp the red box\" run")(
-      "order", po::value(&options.orders)->composing(),
-      "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
-      "the tasks of the one before have ended")(
-      "decision", po::value(&options.decision)->default_value("livescript"),
-      "the decision unit (script language) that runs the orders: livescript or lua")(
-      "script", po::value(&options.scripts)->composing(),
-      "an order library of the decision unit's language, loaded after its own; repeatable")(
-      "duration", po::value(&options.duration),
-      "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
-      "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
-      "blend-mode", po::value(&options.blend_mode),
-      "quaternion or euler; default: the task file's, else quaternion")(
-      "output,o", po::value(&options.output)->default_value("live-output"),
-      "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt")(
-      "dump-poses", po::value(&options.dump_poses), "write the per-frame poses (CSV) here instead")(
-      "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
-      "plugin-path", po::value(&options.plugin_paths)->composing(),
-      "a folder (or file) of plugins, searched first; repeatable")(
-      "out", po::value(&options.glb),
-      "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
-      "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
-      "character", po::value(&options.character),
-      "the character --out and --bvh write; default: the scene's first")(
-      "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+  // --help names the loaded decision units, so the description is made again once they are.
+  const auto describe = [&options](const std::string& decision_text) {
+    po::options_description described("Usage: live run [options]\n\nOptions");
+    described.add_options()("help,h", "this help")("scene", po::value(&options.scene),
+                                                   "scene file (JSON); default: the embedded scene "
+                                                   "(built-in humanoid, red box, chair)")(
+        "tasks", po::value(&options.tasks),
+        "task file (JSON), or builtin:demo (the paper's Figure 5); with neither tasks nor orders, "
+        "the orders \"walk to the red box\" then \"grasp the red box\" run")(
+        "order", po::value(&options.orders)->composing(),
+        "an order for the decision unit (\"walk to the red box\"); repeatable: each runs when "
+        "the tasks of the one before have ended")(
+        "decision", po::value(&options.decision)->default_value("livescript"),
+        decision_text.c_str())(
+        "script", po::value(&options.scripts)->composing(),
+        "an order library of the decision unit's language, loaded after its own; repeatable")(
+        "duration", po::value(&options.duration),
+        "seconds to run; default: the last task's end + 2 s (with orders: until they are done, "
+        "+ 2 s)")("fps", po::value(&options.fps)->default_value(30.0), "frames per second")(
+        "blend-mode", po::value(&options.blend_mode),
+        "quaternion or euler; default: the task file's, else quaternion")(
+        "output,o", po::value(&options.output)->default_value("live-output"),
+        "folder for the outputs: poses.csv, timeline.json, timeline.svg, summary.txt, "
+        "metrics.json")("dump-poses", po::value(&options.dump_poses),
+                        "write the per-frame poses (CSV) here instead")(
+        "timeline", po::value(&options.timeline), "write the timeline (JSON) here instead")(
+        "metrics", po::value(&options.metrics),
+        "write the motion report (JSON: foot slide, depth, joint limits, angular speed, task "
+        "figures) here instead")("plugin-path", po::value(&options.plugin_paths)->composing(),
+                                 "a folder (or file) of plugins, searched first; repeatable")(
+        "out", po::value(&options.glb),
+        "also write the run as binary glTF (.glb): the character's mesh and skin, animated")(
+        "bvh", po::value(&options.bvh), "also write the run as BVH (.bvh)")(
+        "character", po::value(&options.character),
+        "the character --out and --bvh write; default: the scene's first")(
+        "quiet,q", po::bool_switch(&options.quiet), "print only where the outputs are");
+    return described;
+  };
+  const po::options_description described =
+      describe("the decision unit that runs the orders, by id (--help lists the loaded ones)");
   po::variables_map values;
   try {
     const po::parsed_options parsed = po::command_line_parser(args).options(described).run();
@@ -172,7 +185,9 @@ int run_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (values.count("help")) {
-    std::cout << described << "\n";
+    PluginRegistry plugins;
+    load_plugins(plugins, options.plugin_paths, false);
+    std::cout << describe(decision_help(plugins)) << "\n";
     return kExitOk;
   }
   if (!(options.fps > 0.0 && options.fps <= kMaxFps)) {
@@ -208,11 +223,7 @@ int run_command(const std::vector<std::string>& args) {
   PluginRegistry plugins;
   load_plugins(plugins, options.plugin_paths, true);
 
-  SceneLoaders loaders;
-  loaders.character = [](const std::string& model) { return io::load_character(model); };
-  loaders.clips = [](const fs::path& file) { return io::load_clips(file); };
-  Result<Scene> scene =
-      options.scene.empty() ? Result<Scene>(default_scene()) : load_scene(options.scene, loaders);
+  Result<Scene> scene = load_scene_file(options.scene);
   if (!scene) return fail(scene.error().message);
 
   // With neither tasks nor orders, the default run (live/host/demo.hpp).
@@ -298,9 +309,11 @@ int run_command(const std::vector<std::string>& args) {
       options.timeline.empty() ? output_dir / "timeline.json" : fs::path(options.timeline);
   const fs::path svg_path = output_dir / "timeline.svg";
   const fs::path summary_path = output_dir / "summary.txt";
+  const fs::path metrics_path =
+      options.metrics.empty() ? output_dir / "metrics.json" : fs::path(options.metrics);
   OutputFiles outputs;
   std::vector<fs::path> temporary;
-  for (const fs::path& path : {poses_path, timeline_path, svg_path, summary_path}) {
+  for (const fs::path& path : {poses_path, timeline_path, svg_path, summary_path, metrics_path}) {
     auto added_output = outputs.add(path);
     if (!added_output) return fail(added_output.error().message);
     temporary.push_back(added_output.value());
@@ -327,12 +340,14 @@ int run_command(const std::vector<std::string>& args) {
   if (Status opened = poses.open(temporary[0]); !opened) return fail(opened.error().message);
 
   TimelineRecorder timeline(session);
+  MotionRecorder motion(session, frames);
   ProgressBar progress(frames, ::isatty(STDERR_FILENO) && frames > 300);
   std::string order_error;
   double orders_done_at = -1.0;
   for (uint64_t frame = 0; frame < frames; ++frame) {
     session.step();
     timeline.record();
+    motion.record();
     poses.write_frame(session);
     progress.update(frame + 1);
     if (!orders || !order_error.empty()) continue;
@@ -364,12 +379,16 @@ int run_command(const std::vector<std::string>& args) {
   }
   timeline.finish(session.time());
   if (Status closed = poses.close(); !closed) return fail(closed.error().message);
+  const std::vector<const BoneTimeline*> driven = timeline.driven_bones();
+  Result<MotionReport> report = make_motion_report(session.scene(), options.fps,
+                                                   motion.characters(), timeline.tasks(), driven);
+  if (!report) return fail(report.error().message);
 
   std::string order_summary;
   if (orders) {
     order_summary = "Orders (" + options.decision + "):\n";
     for (const OrderOutcome& outcome : orders->history()) {
-      order_summary += "  \"" + outcome.order + "\":";
+      order_summary += "  " + order_for_message(outcome.text) + ":";
       for (const TaskSpec& task : outcome.tasks)
         order_summary += " " + task.id;
       if (outcome.tasks.empty()) order_summary += " no task";
@@ -383,10 +402,11 @@ int run_command(const std::vector<std::string>& args) {
       order_summary + std::to_string(frames) + " frames at " + sdk::format_number(options.fps) +
       " fps (" + sdk::format_number(session.time()) + " s), " +
       blend_mode_name(settings.blend_mode) + " blending\n" +
-      run_summary(timeline, settings.euler_order);
+      run_summary(timeline, settings.euler_order) + motion_summary(report.value());
   for (auto [path, text] :
        {std::pair{temporary[1], timeline.to_json()}, std::pair{temporary[2], timeline.to_svg()},
-        std::pair{temporary[3], summary}}) {
+        std::pair{temporary[3], summary},
+        std::pair{temporary[4], motion_report_json(report.value())}}) {
     if (Status written = write_text(path, text); !written) return fail(written.error().message);
   }
   for (const ClipOutput& output : clip_outputs) {
@@ -404,7 +424,7 @@ int run_command(const std::vector<std::string>& args) {
 
   if (!options.quiet) std::cout << summary;
   std::cout << "Outputs: " << poses_path.string() << ", " << timeline_path.string() << ", "
-            << svg_path.string() << ", " << summary_path.string();
+            << svg_path.string() << ", " << summary_path.string() << ", " << metrics_path.string();
   for (const ClipOutput& output : clip_outputs)
     std::cout << ", " << output.final_path.string();
   std::cout << "\n";

@@ -13,7 +13,7 @@ namespace live::test {
 namespace {
 
 // docs/orders.md.
-constexpr double kReach = 0.4, kWalkFade = 0.3;
+constexpr double kReach = 0.4, kWalkFade = 0.3, kWalkBound = 6.0;
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 class LuaHostTest : public ::testing::Test {
@@ -125,24 +125,20 @@ TEST_F(LuaHostTest, WalkToAndGoToAreTheContractsWalkThenStand) {
       ASSERT_EQ(scene().get_clip_summary(session_->host(), 0, "walk", &walk), LIVE_OK);
       const live_vec3 d = walk.root_displacement;
       const double speed = std::sqrt(double(d.x) * d.x + double(d.z) * d.z) / walk.duration;
-      const double walk_time = (distance - kReach) / speed;
-      const double walk_end = walk_time + kWalkFade / 2;
+      const double walk_bound = kWalkBound + 2 * distance / speed;
       ASSERT_GT(distance - kReach, 0.0);
 
       const TaskSpec& w = outcome.tasks[0];
-      expect_task(w, "walk", "playback", {"lower_body", "arms"}, now, now + walk_end,
-                  LIVE_PRIORITY_MEDIUM, 0.0, kWalkFade);
-      ParamSet walk_params = defaults("playback");
-      walk_params.find("clip")->text = "walk";
-      walk_params.find("cyclic")->number = 1;
-      walk_params.find("init_time")->number = 0.4;
-      walk_params.find("root_motion")->number = 1;
-      walk_params.find("heading_object")->text = object_name;
+      expect_task(w, "walk", "locomotion", {"all"}, now, now + walk_bound, LIVE_PRIORITY_MEDIUM,
+                  0.0, kWalkFade);
+      ParamSet walk_params = defaults("locomotion");
+      walk_params.find("goal_object")->text = object_name;
+      walk_params.find("stop_distance")->number = kReach;
       expect_params(w, walk_params);
 
       const TaskSpec& s = outcome.tasks[1];
-      expect_task(s, "stand", "playback", {"legs", "upper_body"}, now + walk_end - kWalkFade,
-                  kOpenEnd, LIVE_PRIORITY_LOW, kWalkFade, 0.0);
+      expect_task(s, "stand", "playback", {"legs", "upper_body"}, now, kOpenEnd, LIVE_PRIORITY_LOW,
+                  0.0, 0.0);
       ParamSet stand_params = defaults("playback");
       stand_params.find("clip")->text = "stand";
       expect_params(s, stand_params);
@@ -165,34 +161,32 @@ TEST_F(LuaHostTest, AWalkWithinReachMakesNoTaskAndSaysSo) {
   EXPECT_EQ(std::filesystem::path(outcome.diagnostics[0].file).filename(), "orders.lua");
 }
 
-TEST_F(LuaHostTest, GraspIsAReachThenAnIkGrasp) {
+TEST_F(LuaHostTest, GraspPutsThePalmOnTheSurfaceWithIk) {
   const OrderOutcome outcome = run("grasp the red box", 2.0);
-  ASSERT_EQ(outcome.tasks.size(), 2u);
-  expect_task(outcome.tasks[0], "reach", "playback", {"right_arm"}, 2.0, 5.0, LIVE_PRIORITY_MEDIUM,
-              0.0, 0.5);
-  ParamSet reach = defaults("playback");
-  reach.find("clip")->text = "reach";
-  reach.find("init_time")->number = 0.5;
-  expect_params(outcome.tasks[0], reach);
-  expect_task(outcome.tasks[1], "grasp", "ik", {"right_arm"}, 2.5, 5.0, LIVE_PRIORITY_HIGH, 0.5,
-              0.5);
+  ASSERT_EQ(outcome.tasks.size(), 1u);
+  expect_task(outcome.tasks[0], "grasp", "ik", {"spine", "right_arm"}, 2.0, 5.0, LIVE_PRIORITY_HIGH,
+              0.5, 0.5);
   ParamSet grasp = defaults("ik");
-  grasp.find("chain")->texts = {"right_arm"};
+  grasp.find("chain")->texts = {"Spine", "RightHand"};
   grasp.find("goal_object")->text = "red box";
-  grasp.find("effector_offset")->numbers = {-0.08, 0, 0};
-  grasp.find("threshold")->number = 0.01;
-  expect_params(outcome.tasks[1], grasp);
+  grasp.find("contact")->text = "surface";
+  grasp.find("effector_offset")->numbers = {-0.085, 0, 0};
+  grasp.find("joint_weights")->numbers = {0.1, 0.2, 0.5, 1, 1, 1};
+  grasp.find("threshold")->number = 0.005;
+  expect_params(outcome.tasks[0], grasp);
 }
 
-TEST_F(LuaHostTest, LookAtTurnsTheHead) {
+TEST_F(LuaHostTest, LookAtAimsTheHead) {
   const OrderOutcome outcome = run("look at the chair", 0.0);
   ASSERT_EQ(outcome.tasks.size(), 1u);
-  expect_task(outcome.tasks[0], "look", "ik", {"head"}, 0.0, 3.0, LIVE_PRIORITY_HIGH, 0.5, 0.5);
+  expect_task(outcome.tasks[0], "look", "ik", {"Chest", "head"}, 0.0, 3.0, LIVE_PRIORITY_HIGH, 0.5,
+              0.5);
   ParamSet look = defaults("ik");
-  look.find("chain")->texts = {"head"};
+  look.find("chain")->texts = {"Chest", "Head"};
   look.find("goal_object")->text = "chair";
-  look.find("effector_offset")->numbers = {0, 0, 1};
-  look.find("threshold")->number = 0.01;
+  look.find("aim_axis")->numbers = {0, 0, 1};
+  look.find("effector_offset")->numbers = {0, 0.1, 0.05};
+  look.find("joint_weights")->numbers = {0.2, 0.5, 1};
   expect_params(outcome.tasks[0], look);
 }
 
@@ -230,15 +224,13 @@ TEST_F(LuaHostTest, WaveIsACyclicWaveOfTheRightArm) {
   expect_params(outcome.tasks[0], wave);
 }
 
-TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheLibrarysPlace) {
-  auto outcome = unit_->handle("walk to the teapot", 0.0);
+// The same words as livescript's (the SDK's message), and no place in the order library.
+TEST_F(LuaHostTest, AMissingObjectIsNamedWithTheScenesObjectsAndTheClosest) {
+  auto outcome = unit_->handle("walk to the Blue Box", 0.0);
   ASSERT_FALSE(outcome);
-  const std::string& message = outcome.error().message;
-  EXPECT_NE(message.find("orders.lua:"), std::string::npos) << message;
-  EXPECT_NE(message.find("expected an object of the scene (stand, red box, chair) for 'walk to "
-                         "<object>', found 'teapot'"),
-            std::string::npos)
-      << message;
+  EXPECT_EQ(outcome.error().message,
+            "order \"walk to the Blue Box\": expected an object of the scene (stand, red box, "
+            "chair), found \"blue box\": did you mean \"red box\"?");
 }
 
 TEST_F(LuaHostTest, ABadScriptFailsItsOrderAndTheHostRunsOn) {
@@ -280,7 +272,10 @@ TEST_F(LuaCliTest, LiveRunsOrdersThroughTheLuaUnit) {
   const ProcessResult bad = live({"run", "-q", "--decision", "lua", "--order", "walk to the teapot",
                                   "--duration", "1", "-o", "out2"});
   EXPECT_EQ(bad.exit_code, 1) << bad.describe();
-  EXPECT_NE(bad.stderr_text.find("found 'teapot'"), std::string::npos) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("error: order \"walk to the teapot\": expected an object of the "
+                                 "scene (stand, red box, chair), found \"teapot\"\n"),
+            std::string::npos)
+      << bad.stderr_text;
 }
 
 TEST_F(LuaCliTest, LuaPluginPassesTheValidator) {

@@ -45,6 +45,10 @@ inline const std::vector<BrokenPlugin>& broken_plugins() {
        "(expected a value in [0, 10] m/s, found 20)"},
       {"bad_param_choice_without_choices",
        "MCM 'bad_param_choice_without_choices': parameter 'style': is a choice without choices"},
+      {"unit_retired_factory",
+       "it offers decision units through live.decision-factory/1, which this host no longer "
+       "takes (live.decision-factory/2 hands orders as written and normalised): rebuild it "
+       "against this SDK"},
   };
   return kBroken;
 }
@@ -63,6 +67,7 @@ inline const std::vector<SoundPlugin>& sound_plugins() {
       {"crash_in_evaluate", "org.live.test.crash-in-evaluate", "crash_in_evaluate"},
       {"duplicate_mcm_id", "org.live.test.duplicate-mcm-id", "pose"},
       {"duplicate_plugin_id", "org.live.pose", "duplicate_plugin_id"},
+      {"follow_underlying", "org.live.test.follow-underlying", "follow_underlying"},
       {"good_c", "org.live.test.good-c", "good_c"},
       {"hang_in_start", "org.live.test.hang-in-start", "hang_in_start"},
       {"nan_in_evaluate", "org.live.test.nan-in-evaluate", "nan_in_evaluate"},

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "live/host/motion_report.hpp"
 #include "live/host/session.hpp"
 #include "live_test.hpp"
 
@@ -60,6 +61,32 @@ TEST(NoAllocation, SteppingAllocatesNothingOnceTheTasksHaveStarted) {
   }
 }
 
+// live.host.underlying-pose/2: the blend of the others before a tracking task, its forward
+// kinematics and the task's reads of it (get, get_pose) allocate nothing after the task's start.
+TEST(NoAllocation, TrackingAnUnderlyingPoseAllocatesNothingOnceTheTaskHasStarted) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  plugins.load_path(test::test_plugin_dir(), true);
+  ASSERT_NE(plugins.find_mcm("follow_underlying").descriptor, nullptr);
+  Session session(default_scene(), plugins, SessionSettings{});
+  TaskSpec base = test::pose_task(plugins, "base", {"all"}, 0, 20, LIVE_PRIORITY_LOW, {5, 10, 0});
+  TaskSpec arms =
+      test::pose_task(plugins, "arms", {"arms"}, 0, 20, LIVE_PRIORITY_MEDIUM, {0, 40, 0});
+  arms.fade_in = 1.0;
+  TaskSpec follow = test::follow_task(plugins, "follow", {"right_arm"}, LIVE_PRIORITY_HIGH);
+  for (const TaskSpec* spec : {&base, &arms, &follow}) {
+    auto added = session.add_task(*spec);
+    ASSERT_TRUE(added) << added.error().message;
+  }
+  session.step();  // frame 0: the tasks start, track, and report their first figures
+  const long before = g_allocations.load();
+  for (int frame = 1; frame < 120; ++frame)
+    session.step();
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(session.scheduler(0).tracking_order().size(), 1u);
+  EXPECT_EQ(session.scheduler(0).task_state(2), LIVE_TASK_RUN) << "the follower ran throughout";
+}
+
 // live.host.task-metric/1: a generator may report a figure every frame; only the first report of
 // a name allocates.
 TEST(NoAllocation, ReportingATaskMetricAgainAllocatesNothing) {
@@ -82,6 +109,31 @@ TEST(NoAllocation, ReportingATaskMetricAgainAllocatesNothing) {
   ASSERT_NE(metrics, nullptr);
   ASSERT_EQ(metrics->size(), 1u);
   EXPECT_DOUBLE_EQ((*metrics)[0].second, 0.099);
+}
+
+// The motion report keeps every frame of a run: within the frames it reserved, recording one
+// allocates nothing.
+TEST(NoAllocation, RecordingTheFramesOfTheMotionReportAllocatesNothing) {
+  PluginRegistry plugins;
+  test::load_real_plugins(plugins);
+  Scene scene = default_scene();
+  scene.characters.push_back(scene.characters[0]);
+  scene.characters[1].name = "second";
+  Session session(std::move(scene), plugins, SessionSettings{});
+  auto added = session.add_task(
+      test::pose_task(plugins, "held", {"arms"}, 0, 20, LIVE_PRIORITY_LOW, {0, 10, 0}));
+  ASSERT_TRUE(added) << added.error().message;
+  MotionRecorder recorder(session, 300);
+  session.step();
+  const long before = g_allocations.load();
+  recorder.record();
+  for (int frame = 1; frame < 300; ++frame) {
+    session.step();
+    recorder.record();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  ASSERT_EQ(recorder.characters().size(), 2u);
+  EXPECT_EQ(recorder.characters()[1].frame_count(), 300u);
 }
 
 }  // namespace
