@@ -20,6 +20,7 @@
 #include <QStatusBar>
 #include <QTableView>
 #include <QTextBrowser>
+#include <QTimer>
 
 #include <cmath>
 
@@ -136,12 +137,21 @@ void MainWindow::showEvent(QShowEvent* event) {
   // The first run explains itself: the Getting started page, once per user. A window that
   // remembers nothing (tests, benchmarks) shows it only when asked.
   if (!settings_) return;
-  if (!settings_->value("help/getting_started_seen", false).toBool()) show_getting_started();
+  if (!settings_->value("help/getting_started_seen", false).toBool()) {
+    show_getting_started();
+    // A tabbed dock is raised through its tab bar, which the window makes when it lays its
+    // docks out: raised before that, the page stayed behind the editor's tab.
+    QTimer::singleShot(0, this, &MainWindow::show_getting_started);
+  }
   settings_->setValue("help/getting_started_seen", true);
 }
 
 void MainWindow::show_getting_started() {
   help_dock_->show();
+  // raise() does nothing to a widget already last among its siblings, and a dock brings its
+  // tab forward only when raised: lowered first, so that F1 works while the page is behind
+  // another tab.
+  help_dock_->lower();
   help_dock_->raise();
 }
 
@@ -215,12 +225,13 @@ void MainWindow::build_docks() {
   help->setHtml(getting_started_html());
   help->setOpenExternalLinks(true);
   help_dock_ = dock("Getting started", "help_dock", help, Qt::RightDockWidgetArea);
+  // Split before tabifying: a dock split from a tabbed one becomes one more tab.
+  splitDockWidget(editor_dock, orders_dock, Qt::Vertical);
   tabifyDockWidget(editor_dock, tasks_dock);
   tabifyDockWidget(editor_dock, help_dock_);
   // Hidden until asked for, or the first run.
   help_dock_->hide();
   editor_dock->raise();
-  splitDockWidget(editor_dock, orders_dock, Qt::Vertical);
   tabifyDockWidget(findChild<QDockWidget*>("scene_dock"), plugins_dock);
   findChild<QDockWidget*>("scene_dock")->raise();
 

@@ -6,8 +6,8 @@ if(NOT LIVE_XVFB_RUN)
                       "-DLIVE_BUILD_GUI=OFF")
 endif()
 
-set(_plugins live_plugin_pose live_plugin_playback live_plugin_ik live_plugin_livescript
-             live_plugin_lua)
+set(_plugins live_plugin_pose live_plugin_playback live_plugin_ik live_plugin_locomotion
+             live_plugin_livescript live_plugin_lua)
 # live_studio_test(name SOURCES...) builds a suite with the plugins, the artefacts' folder and
 # the program (LIVE_PLUGIN_DIR, LIVE_ARTEFACT_DIR, LIVE_STUDIO_PROGRAM).
 function(live_studio_test name)
@@ -64,3 +64,11 @@ set_tests_properties(gui_test_filmstrip PROPERTIES
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
 
 live_studio_test(gui_bench_frame bench_frame.cpp)
+
+# Pictures of the first run, the editor after undo, the Orders panel and the body mid-walk,
+# under Xvfb, into the artefacts' folder (gui/README.md says which the docs show).
+live_studio_test(gui_test_screenshots test_screenshots.cpp)
+add_test(NAME gui_test_screenshots
+  COMMAND ${LIVE_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:gui_test_screenshots>)
+set_tests_properties(gui_test_screenshots PROPERTIES
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)

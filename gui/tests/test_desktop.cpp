@@ -60,6 +60,7 @@ class TestDesktop : public QObject {
       auto window = open_window();
       QDockWidget* help = window->getting_started_dock();
       QVERIFY(help->isVisible());
+      QTRY_VERIFY(!help->visibleRegion().isEmpty());  // its tab raised over the editor's
       auto* page = help->findChild<QTextBrowser*>("getting_started");
       QVERIFY(page != nullptr);
       const QString text = page->toPlainText();
@@ -77,6 +78,11 @@ class TestDesktop : public QObject {
     action->trigger();
     QVERIFY(help->isVisible());
     QVERIFY(!help->visibleRegion().isEmpty());  // raised over the editor's tab
+    // Open but behind the editor's tab: F1 brings it forward again.
+    window->findChild<QDockWidget*>("editor_dock")->raise();
+    QTRY_VERIFY(help->visibleRegion().isEmpty());
+    action->trigger();
+    QTRY_VERIFY(!help->visibleRegion().isEmpty());
     window->close();
   }
 
