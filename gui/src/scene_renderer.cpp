@@ -27,6 +27,28 @@ void main() {
 }
 )";
 
+// The same, skinned on the GPU: each vertex blends up to four of the joints' matrices (world *
+// inverse bind, made once per joint per frame), so a frame uploads the matrices, not the mesh.
+constexpr const char* kSkinnedVertexShader = R"(
+#version 120
+attribute vec3 position;
+attribute vec3 normal;
+attribute vec4 joints;
+attribute vec4 weights;
+uniform mat4 view_projection;
+uniform mat4 joint_matrices[JOINTS];
+varying vec3 world_normal;
+varying vec3 world_position;
+void main() {
+  mat4 skin = weights.x * joint_matrices[int(joints.x)] + weights.y * joint_matrices[int(joints.y)]
+            + weights.z * joint_matrices[int(joints.z)] + weights.w * joint_matrices[int(joints.w)];
+  world_normal = mat3(skin) * normal;
+  vec4 world = skin * vec4(position, 1.0);
+  world_position = world.xyz;
+  gl_Position = view_projection * world;
+}
+)";
+
 // A light that comes with the camera (from above it), so the side in view is always lit, a sun
 // from above in front of the humanoid for the forms, sky-and-ground ambient and a faint rim:
 // smooth normals read as rounded forms from any side. Back faces (open meshes) are lit as front
@@ -157,6 +179,7 @@ bool SceneRenderer::initialize(QString* error) {
     program_.reset();
     return false;
   }
+  initialize_skinning();
   model_location_ = program_->uniformLocation("model");
   color_location_ = program_->uniformLocation("color");
   lit_location_ = program_->uniformLocation("lit");
@@ -188,7 +211,38 @@ bool SceneRenderer::initialize(QString* error) {
   return true;
 }
 
+void SceneRenderer::initialize_skinning() {
+  // As many joints as the vertex stage's uniforms hold beside the other uniforms, at most 128;
+  // a mesh with more is skinned on the CPU.
+  GLint components = 0;
+  glGetIntegerv(GL_MAX_VERTEX_UNIFORM_COMPONENTS, &components);
+  const int joints = std::min(128, (static_cast<int>(components) - 64) / 16);
+  if (joints < 24) return;
+  auto program = std::make_unique<QOpenGLShaderProgram>();
+  const QString source = QString(kSkinnedVertexShader).replace("JOINTS", QString::number(joints));
+  program->addShaderFromSourceCode(QOpenGLShader::Vertex, source);
+  program->addShaderFromSourceCode(QOpenGLShader::Fragment, kFragmentShader);
+  program->bindAttributeLocation("position", 0);
+  program->bindAttributeLocation("normal", 1);
+  program->bindAttributeLocation("joints", 2);
+  program->bindAttributeLocation("weights", 3);
+  if (!program->link()) return;  // the CPU skins them all
+  skinned_.program = std::move(program);
+  skinned_.joint_limit = joints;
+  skinned_.color = skinned_.program->uniformLocation("color");
+  skinned_.lit = skinned_.program->uniformLocation("lit");
+  skinned_.view_projection = skinned_.program->uniformLocation("view_projection");
+  skinned_.eye = skinned_.program->uniformLocation("eye");
+  skinned_.joints = skinned_.program->uniformLocation("joint_matrices");
+}
+
+int SceneRenderer::gpu_skinned_meshes() const {
+  return static_cast<int>(std::count_if(meshes_.begin(), meshes_.end(),
+                                        [](const auto& mesh) { return mesh->gpu_skinned; }));
+}
+
 void SceneRenderer::release() {
+  skinned_.program.reset();
   meshes_.clear();
   skins_.clear();
   cube_.reset();
@@ -204,6 +258,32 @@ void SceneRenderer::upload(const Mesh& mesh, int character, bool closed, bool bo
   gpu->mesh = &mesh;
   gpu->closed = closed;
   gpu->body = body;
+  if (mesh.skinned() && skinned_.program) {
+    uint32_t highest = 0;
+    for (const glm::u16vec4& j : mesh.joints)
+      highest = std::max({highest, uint32_t(j.x), uint32_t(j.y), uint32_t(j.z), uint32_t(j.w)});
+    gpu->gpu_skinned = mesh.joints.size() == mesh.positions.size() &&
+                       mesh.weights.size() == mesh.positions.size() &&
+                       highest < static_cast<uint32_t>(skinned_.joint_limit);
+  }
+  if (gpu->gpu_skinned) {
+    std::vector<float> vertices;
+    vertices.reserve(mesh.positions.size() * 14);
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const glm::vec3 p = mesh.positions[v];
+      const glm::vec3 n = v < mesh.normals.size() ? mesh.normals[v] : glm::vec3(0, 1, 0);
+      const glm::vec4 j(mesh.joints[v]), w = mesh.weights[v];
+      vertices.insert(vertices.end(),
+                      {p.x, p.y, p.z, n.x, n.y, n.z, j.x, j.y, j.z, j.w, w.x, w.y, w.z, w.w});
+    }
+    gpu->vertices.setUsagePattern(QOpenGLBuffer::StaticDraw);
+    fill(gpu->vertices, vertices.data(), static_cast<int>(vertices.size() * sizeof(float)));
+    fill(gpu->indices, mesh.indices.data(),
+         static_cast<int>(mesh.indices.size() * sizeof(uint32_t)));
+    gpu->index_count = static_cast<int>(mesh.indices.size());
+    meshes_.push_back(std::move(gpu));
+    return;
+  }
   std::vector<float> vertices;
   vertices.reserve(mesh.positions.size() * 6);
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -243,18 +323,21 @@ void SceneRenderer::set_scene(const Scene& scene) {
   }
 }
 
+void SceneRenderer::set_culling(bool closed) {
+  // Culling halves the triangles the software rasteriser sets up and shades.
+  if (closed == cull_enabled_) return;
+  if (closed)
+    glEnable(GL_CULL_FACE);
+  else
+    glDisable(GL_CULL_FACE);
+  cull_enabled_ = closed;
+}
+
 void SceneRenderer::draw(GpuMesh& mesh, const float* model, const float* color, bool lit) {
   glUniformMatrix4fv(model_location_, 1, GL_FALSE, model);
   glUniform4fv(color_location_, 1, color);
   program_->setUniformValue(lit_location_, lit ? 1.0f : 0.0f);
-  // Culling halves the triangles the software rasteriser sets up and shades.
-  if (mesh.closed != cull_enabled_) {
-    if (mesh.closed)
-      glEnable(GL_CULL_FACE);
-    else
-      glDisable(GL_CULL_FACE);
-    cull_enabled_ = mesh.closed;
-  }
+  set_culling(mesh.closed);
   mesh.vertices.bind();
   program_->enableAttributeArray(0);
   program_->enableAttributeArray(1);
@@ -355,9 +438,41 @@ void SceneRenderer::draw_characters(const Session& session, const RenderOptions&
       draw(*gpu, glm::value_ptr(model), glm::value_ptr(color), true);
       continue;
     }
+    if (gpu->gpu_skinned) {
+      draw_skinned(*gpu, skins_[c], mesh.base_color);
+      continue;
+    }
     skin(*gpu, skins_[c]);
     draw(*gpu, glm::value_ptr(identity), glm::value_ptr(mesh.base_color), true);
   }
+}
+
+void SceneRenderer::draw_skinned(GpuMesh& mesh, const Skin& skin, const glm::vec4& color) {
+  QOpenGLShaderProgram& program = *skinned_.program;
+  program.bind();
+  glUniformMatrix4fv(skinned_.view_projection, 1, GL_FALSE, glm::value_ptr(view_projection_));
+  glUniform3f(skinned_.eye, eye_.x, eye_.y, eye_.z);
+  const int joints = std::min(static_cast<int>(skin.matrices.size()), skinned_.joint_limit);
+  if (joints > 0)
+    glUniformMatrix4fv(skinned_.joints, joints, GL_FALSE, glm::value_ptr(skin.matrices[0]));
+  glUniform4fv(skinned_.color, 1, glm::value_ptr(color));
+  program.setUniformValue(skinned_.lit, 1.0f);
+  set_culling(mesh.closed);
+  constexpr int kStride = 14 * sizeof(float);
+  mesh.vertices.bind();
+  for (int a = 0; a < 4; ++a)
+    program.enableAttributeArray(a);
+  program.setAttributeBuffer(0, GL_FLOAT, 0, 3, kStride);
+  program.setAttributeBuffer(1, GL_FLOAT, 3 * sizeof(float), 3, kStride);
+  program.setAttributeBuffer(2, GL_FLOAT, 6 * sizeof(float), 4, kStride);
+  program.setAttributeBuffer(3, GL_FLOAT, 10 * sizeof(float), 4, kStride);
+  mesh.indices.bind();
+  glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+  mesh.indices.release();
+  mesh.vertices.release();
+  program.disableAttributeArray(2);
+  program.disableAttributeArray(3);
+  program_->bind();
 }
 
 void SceneRenderer::draw_skeletons(const Session& session, const RenderOptions& options) {
@@ -414,10 +529,10 @@ void SceneRenderer::render(const Scene& scene, const Session& session, double ti
   cull_enabled_ = false;
   if (!program_) return;
   program_->bind();
-  const glm::mat4 view_projection = camera.projection(pixels) * camera.view();
-  glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, glm::value_ptr(view_projection));
-  const glm::vec3 eye = camera.eye();
-  glUniform3f(eye_location_, eye.x, eye.y, eye.z);
+  view_projection_ = camera.projection(pixels) * camera.view();
+  glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, glm::value_ptr(view_projection_));
+  eye_ = camera.eye();
+  glUniform3f(eye_location_, eye_.x, eye_.y, eye_.z);
   draw_ground();
   draw_objects(scene, time, options);
   draw_characters(session, options);

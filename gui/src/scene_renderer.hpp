@@ -1,5 +1,7 @@
 // Draws a scene as a run poses it: the ground, the objects, each character's body (or its shape
-// layer's capsules, or a loaded model's meshes, skinned on the CPU) and, on demand, its skeleton.
+// layer's capsules, or a loaded model's meshes) and, on demand, its skeleton. Skinned meshes are
+// skinned by the vertex shader from one matrix per joint per frame (on the CPU when a mesh has
+// more joints than the shader's uniforms hold).
 // It only draws, into whatever framebuffer is bound with a current OpenGL context: the window's
 // 3D view (View3D) and the offscreen filmstrip (filmstrip.hpp) share it.
 #ifndef LIVE_STUDIO_SCENE_RENDERER_HPP
@@ -53,6 +55,8 @@ class SceneRenderer : protected QOpenGLFunctions {
   // shaders do not link.
   bool initialize(QString* error = nullptr);
   bool initialized() const { return program_ != nullptr; }
+  // How many uploaded meshes the vertex shader skins (the others are rigid or CPU-skinned).
+  int gpu_skinned_meshes() const;
   // The characters' meshes of `scene` uploaded again (after the scene changed).
   void set_scene(const Scene& scene);
   // Frees what it uploaded; the context must be current.
@@ -71,6 +75,7 @@ class SceneRenderer : protected QOpenGLFunctions {
     int character = -1;
     bool closed = false;         // a closed, outward-wound mesh: back faces can be culled
     bool body = false;           // the character's body, drawn unless the capsules are asked for
+    bool gpu_skinned = false;    // position, normal, joints, weights: skinned by the shader
     const Mesh* mesh = nullptr;  // in the scene's character
     std::vector<float> skinned;  // scratch for CPU skinning, reused every frame
   };
@@ -86,8 +91,19 @@ class SceneRenderer : protected QOpenGLFunctions {
   void draw_characters(const Session& session, const RenderOptions& options);
   void draw_skeletons(const Session& session, const RenderOptions& options);
   void skin(GpuMesh& gpu, const Skin& skin);
+  void initialize_skinning();
+  void set_culling(bool closed);  // back faces culled for a closed mesh
+  void draw_skinned(GpuMesh& mesh, const Skin& skin, const glm::vec4& color);
 
   std::unique_ptr<QOpenGLShaderProgram> program_;
+  // The skinning shader and its uniforms; no program: every skinned mesh is skinned on the CPU.
+  struct SkinnedProgram {
+    std::unique_ptr<QOpenGLShaderProgram> program;
+    int joint_limit = 0;
+    int color = -1, lit = -1, view_projection = -1, eye = -1, joints = -1;
+  } skinned_;
+  glm::mat4 view_projection_{1.0f};  // this frame's
+  glm::vec3 eye_{0.0f};
   std::vector<std::unique_ptr<GpuMesh>> meshes_;
   std::vector<Skin> skins_;  // per character
   std::unique_ptr<GpuMesh> cube_, sphere_, grid_, lines_;

@@ -43,6 +43,7 @@ class View3D : public QOpenGLWindow {
   // Points the camera at the selected bone or object, else at every character.
   void frame_selection();
   Camera& camera() { return camera_; }
+  const SceneRenderer& renderer() const { return renderer_; }
   // How long the last paintGL took, milliseconds (the benchmark reads it).
   double last_paint_ms() const { return last_paint_ms_; }
   // How many times paintGL ran (the benchmark checks each frame painted the view once).

@@ -1,6 +1,7 @@
 // Frame time of live-studio with ten characters playing the demo: a host step, the timeline's
 // paint and the 3D view's paint, each measured over a few hundred frames. Run under Xvfb:
-//   xvfb-run -a -s "-screen 0 1280x800x24" build/.../bin/gui_bench_frame
+//   xvfb-run -a -s "-screen 0 1280x800x24" build/.../bin/gui_bench_frame [--capsules]
+// --capsules draws the humanoids' capsules instead of their bodies.
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QOpenGLContext>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "main_window.hpp"
@@ -50,6 +52,8 @@ int main(int argc, char** argv) {
   window.show();
   if (!QTest::qWaitForWindowExposed(&window)) return 1;
   window.view()->frame_selection();
+  for (int a = 1; a < argc; ++a)
+    if (std::string(argv[a]) == "--capsules") window.action("show_capsules")->trigger();
 
   constexpr int kFrames = 300;
   std::vector<double> step_ms, timeline_ms, view_ms, paint_gl_ms, frame_ms;

@@ -138,6 +138,7 @@ class TestScreenshots : public QObject {
     view.camera().yaw = 1.3f;  // from the figure's left: the stand is not between
     view.camera().distance *= 0.7f;
     const QImage body = view.render_image();
+    QCOMPARE(view.renderer().gpu_skinned_meshes(), 1);  // the body, skinned by the shader
     window().action("show_capsules")->trigger();
     const QImage capsules = view.render_image();
     window().action("show_capsules")->trigger();

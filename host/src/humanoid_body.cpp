@@ -76,6 +76,9 @@ BodyMeshSettings humanoid_body_settings() {
   BodyMeshSettings settings;
   settings.name = "humanoid body";
   settings.blend = 0.045f;
+  // 1.6 cm: 8,400 vertices, smooth enough at a viewer's distance; the 1 cm grid's 22,000 made
+  // ten humanoids' bodies cost live-studio's software renderer 8 times their capsules.
+  settings.cell = 0.016f;
   std::vector<BodyPartSettings>& parts = settings.parts;
   // The trunk: the pelvis and the chest rounded boxes, wider than deep (metres), and between them
   // the abdomen, an elliptic cylinder reaching into both so that they melt into one torso.

@@ -147,7 +147,9 @@ TEST(HumanoidBody, HasAPersonsSizeAndEnclosesTheSkeleton) {
   EXPECT_GT(high.y, 1.70f);
   EXPECT_LT(high.y, 1.80f);
   EXPECT_NEAR(high.x - low.x, 1.75f, 0.1f);  // the T-pose's span
-  EXPECT_NEAR(high.x, -low.x, 1e-3f);        // symmetric
+  // Symmetric, to within what the grid samples of each fingertip (they lie at different offsets
+  // from its nodes).
+  EXPECT_NEAR(high.x, -low.x, 0.15f * humanoid_body_settings().cell);
   // At the chest (y = 1.25 m, within 2 cm of the axis' plane), the torso's half width and
   // depth.
   float half_width = 0.0f, front = -1.0f, back = 1.0f;
