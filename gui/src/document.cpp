@@ -27,6 +27,7 @@ std::shared_ptr<Character> clone_character(const Character& source) {
   copy->skeleton = source.skeleton;
   copy->rest_root_translation = source.rest_root_translation;
   copy->shape = source.shape;
+  copy->body = source.body;
   copy->bone_properties = source.bone_properties;
   copy->end_sites = source.end_sites;
   copy->warnings = source.warnings;
@@ -133,6 +134,7 @@ Status Document::open_task_file(const fs::path& file) {
 
 void Document::set_task_file(TaskFile file, fs::path path) {
   file_ = std::move(file);
+  order_of_.clear();
   task_file_path_ = std::move(path);
   timeline_.reset();
   session_.reset();
@@ -168,6 +170,70 @@ Status Document::save_task_file(const fs::path& file) {
   file_.source = file.string();
   task_file_path_ = file;
   set_modified(false);
+  // The recordings' files go with the task file, as `live run --tasks` would write them; their
+  // errors come through recording_saved, the task file itself is saved.
+  (void)bake_recordings();
+  return success();
+}
+
+fs::path Document::recording_file(const TaskFile::Record& record) {
+  std::error_code ignored;
+  const fs::path file(record.save);
+  return file.is_absolute() ? file : fs::absolute(file, ignored);
+}
+
+bool Document::write_recording_file(const TaskFile::Record& record, const Session& session,
+                                    size_t recording) {
+  const Clip* clip = session.recorded_clip(recording);
+  if (clip == nullptr) return false;
+  const fs::path file = recording_file(record);
+  const QString name = QString::fromStdString(file.string());
+  const Character& character =
+      *session.scene().characters[session.recording_character(recording)].character;
+  auto bytes = io::format_clip_file(file, character, *clip);
+  if (!bytes) {
+    emit recording_saved(name, QString::fromStdString(bytes.error().message));
+    return true;
+  }
+  const size_t hash = std::hash<std::string_view>{}(
+      std::string_view(reinterpret_cast<const char*>(bytes.value().data()), bytes.value().size()));
+  std::error_code ignored;
+  const auto known = written_hashes_.find(file.string());
+  if (known != written_hashes_.end() && known->second == hash && fs::exists(file, ignored))
+    return true;
+  if (Status saved = io::save_clip_file(file, character, *clip); !saved) {
+    emit recording_saved(name, QString::fromStdString(saved.error().message));
+    return true;
+  }
+  written_hashes_[file.string()] = hash;
+  emit recording_saved(name, QString());
+  return true;
+}
+
+void Document::save_finished_recordings() {
+  for (size_t r = 0; r < file_.records.size() && r < recordings_.size(); ++r) {
+    if (recording_written_[r] || file_.records[r].save.empty() || !recordings_[r]) continue;
+    recording_written_[r] = write_recording_file(file_.records[r], *session_, *recordings_[r]);
+  }
+}
+
+Status Document::bake_recordings() {
+  double last = -1.0;
+  for (const TaskFile::Record& record : file_.records)
+    if (!record.save.empty()) last = std::max(last, record.spec.end);
+  if (last < 0.0) return success();
+  Run run = build_run(file_.tasks, true);
+  Session& session = *run.session;
+  // An open recording ends with the run: the tasks' duration then.
+  const uint64_t frames = frame_at(std::isfinite(last) ? last : duration(), fps_) + 1;
+  for (uint64_t f = 0; f < frames; ++f)
+    session.step();
+  session.finish();
+  for (size_t r = 0; r < file_.records.size(); ++r) {
+    if (file_.records[r].save.empty() || !run.recordings[r]) continue;
+    if (!write_recording_file(file_.records[r], session, *run.recordings[r]))
+      return Error{recording_file(file_.records[r]).string() + ": the recording kept no frame"};
+  }
   return success();
 }
 
@@ -190,6 +256,17 @@ std::string Document::unique_id(const std::string& base) const {
   for (int n = 2;; ++n) {
     std::string id = base + "_" + std::to_string(n);
     if (index_of(id) < 0) return id;
+  }
+}
+
+void Document::make_ids_unique(std::vector<TaskSpec>& tasks) const {
+  std::vector<std::string> taken;
+  for (TaskSpec& task : tasks) {
+    std::string id = unique_id(task.id);
+    for (int n = 2; std::find(taken.begin(), taken.end(), id) != taken.end(); ++n)
+      id = unique_id(task.id + "_" + std::to_string(n));
+    task.id = id;
+    taken.push_back(id);
   }
 }
 
@@ -292,8 +369,10 @@ Document::Run Document::build_run(const std::vector<TaskSpec>& tasks, bool with_
     }
   }
   if (with_records) {
-    for (const TaskFile::Record& record : file_.records)
-      (void)run.session->add_recording(record.spec);
+    for (const TaskFile::Record& record : file_.records) {
+      auto added = run.session->add_recording(record.spec);
+      run.recordings.push_back(added ? std::optional<size_t>(added.value()) : std::nullopt);
+    }
   }
   // The idle under the list's tasks, as `live run` keeps it.
   if (file_.idle) {
@@ -311,6 +390,8 @@ void Document::rebuild() {
   refs_ = std::move(run.refs);
   refusals_ = std::move(run.refusals);
   idle_refusal_ = std::move(run.idle_refusal);
+  recordings_ = std::move(run.recordings);
+  recording_written_.assign(recordings_.size(), false);
   timeline_ = std::make_unique<TimelineRecorder>(*session_);
   ++run_generation_;
   do {
@@ -325,12 +406,14 @@ void Document::rebuild() {
       if (rows[r].id == file_.tasks[i].id) timeline_rows_[i] = static_cast<int>(r);
     }
   }
+  save_finished_recordings();
   emit time_changed();
 }
 
 void Document::step() {
   session_->step();
   timeline_->record();
+  save_finished_recordings();
   emit time_changed();
 }
 
@@ -347,6 +430,7 @@ void Document::seek(double time) {
     session_->step();
     timeline_->record();
   }
+  save_finished_recordings();
   emit time_changed();
 }
 
@@ -383,9 +467,61 @@ std::vector<std::string> Document::decision_units() const {
   return units;
 }
 
-Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order) const {
-  if (normalize_order(order).empty()) return Error{"the order is empty"};
-  Run run = build_run(file_.tasks, false);
+const std::string* Document::order_of(const std::string& task_id) const {
+  const auto found = order_of_.find(task_id);
+  return found == order_of_.end() ? nullptr : &found->second;
+}
+
+void Document::set_order_of(const std::string& task_id, const std::string& order) {
+  order_of_[task_id] = order;
+}
+
+void Document::forget_order_of(const std::string& task_id) {
+  order_of_.erase(task_id);
+}
+
+std::vector<size_t> Document::unfinished_order_tasks() const {
+  std::vector<size_t> unfinished;
+  for (size_t i = 0; i < file_.tasks.size(); ++i)
+    if (order_of(file_.tasks[i].id) != nullptr && refs_[i] && task_state(i) != LIVE_TASK_KILL)
+      unfinished.push_back(i);
+  return unfinished;
+}
+
+Result<std::vector<std::string>> Document::order_patterns(const std::string& unit) const {
+  Session probe(clone_scene(scene_), plugins_, SessionSettings{fps_, BlendMode::quaternion, {}},
+                [](live_log_level, const std::string&) {});
+  auto created = DecisionUnit::create(probe, plugins_, unit);
+  if (!created) return created.error();
+  for (const fs::path& script : order_scripts_) {
+    if (Status loaded = created.value()->load_script_file(script); !loaded) return loaded.error();
+  }
+  return created.value()->orders();
+}
+
+Result<OrderResult> Document::run_order(const std::string& unit, const std::string& order,
+                                        OrderPlacement placement) const {
+  return run_orders(unit, {order}, placement);
+}
+
+Result<OrderResult> Document::run_orders(const std::string& unit,
+                                         const std::vector<std::string>& orders,
+                                         OrderPlacement placement) const {
+  if (orders.empty()) return Error{"no order was given"};
+  for (const std::string& order : orders)
+    if (normalize_order(order).empty()) return Error{"the order is empty"};
+  const std::vector<size_t> earlier = unfinished_order_tasks();
+  const double now = time();
+  std::vector<TaskSpec> tasks = file_.tasks;
+  OrderResult result;
+  if (placement == OrderPlacement::replace_earlier) {
+    // Killed now in the copy too, so that the order sees the character as they leave it.
+    for (size_t index : earlier) {
+      tasks[index].kill_at = std::min(tasks[index].kill_at, now);
+      result.kills.push_back({tasks[index].id, now});
+    }
+  }
+  Run run = build_run(tasks, false);
   Session& session = *run.session;
   const uint64_t now_frame = session_->frame();
   do {
@@ -397,10 +533,30 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
   for (const fs::path& script : order_scripts_) {
     if (Status loaded = decision.load_script_file(script); !loaded) return loaded.error();
   }
-  OrderQueue queue(decision);
-  queue.push(order);
   auto next_time = [&] { return static_cast<double>(session.frame() + 1) / fps_; };
   const double give_up = next_time() + kMaxOrderRun;
+  if (placement == OrderPlacement::after_earlier) {
+    // As OrderQueue chains orders: the earlier ones' tasks with an end are over first.
+    auto earlier_running = [&] {
+      for (size_t index : earlier) {
+        if (!std::isfinite(tasks[index].end) && !std::isfinite(tasks[index].kill_at)) continue;
+        if (!run.refs[index]) continue;
+        const TaskRef ref = *run.refs[index];
+        if (session.scheduler(ref.character).task_state(ref.task) != LIVE_TASK_KILL) return true;
+      }
+      return false;
+    };
+    while (earlier_running()) {
+      if (next_time() > give_up)
+        return Error{"the earlier orders' tasks were still running " +
+                     std::to_string(static_cast<int>(kMaxOrderRun)) +
+                     " s from now; replace them instead"};
+      session.step();
+    }
+  }
+  OrderQueue queue(decision);
+  for (const std::string& order : orders)
+    queue.push(order);
   // The orders after the first start when the one before is over: run the copy until then.
   while (true) {
     auto started = queue.update(next_time());
@@ -408,11 +564,10 @@ Result<OrderResult> Document::run_order(const std::string& unit, const std::stri
     if (queue.done() || next_time() > give_up) break;
     session.step();
   }
-  OrderResult result;
   for (const OrderOutcome& outcome : queue.history())
     for (const TaskSpec& task : outcome.tasks)
       result.tasks.push_back(task);
-  if (result.tasks.empty()) return Error{"the order \"" + order + "\" made no task"};
+  if (result.tasks.empty()) return Error{"the order \"" + orders.front() + "\" made no task"};
   // The kills the scripts sent, as the host reports them (by the session's task id, at their
   // exact time): on the order's own tasks they go into their kill_at; on tasks of the list
   // they are part of the edit.

@@ -9,6 +9,7 @@
 #include <QString>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,6 +52,15 @@ struct OrderResult {
   std::vector<Kill> kills;
 };
 
+// Where an order goes when tasks of earlier orders have not ended yet.
+enum class OrderPlacement {
+  // It starts once every earlier order task with an end is over (as `live run` chains orders;
+  // open-ended ones, such as standing, go on).
+  after_earlier,
+  // The earlier order tasks still to run are killed now (fading out), and it starts now.
+  replace_earlier,
+};
+
 class Document : public QObject {
   Q_OBJECT
 
@@ -85,6 +95,8 @@ class Document : public QObject {
   Status check_task(const TaskSpec& spec) const;
   // An id no task has: `base`, else base_2, base_3, ...
   std::string unique_id(const std::string& base) const;
+  // New tasks' ids made unique among the list's and each other's (base_2, base_3, ...).
+  void make_ids_unique(std::vector<TaskSpec>& tasks) const;
   int index_of(const std::string& id) const;  // -1 when absent
 
   // Edits, for the undo commands: each rebuilds the session at the current time.
@@ -131,16 +143,39 @@ class Document : public QObject {
   // --- orders -----------------------------------------------------------------------------
   // The decision units of the loaded plugins.
   std::vector<std::string> decision_units() const;
-  // Runs `order` (split at " and " / ", then " as `live run` does) with the unit at the current
-  // time on a copy of the run, and returns the tasks it made, ready to add. Nothing is changed.
-  // The kills the scripts sent are those the host reports in each OrderOutcome, at their exact
-  // times; see OrderResult.
-  Result<OrderResult> run_order(const std::string& unit, const std::string& order) const;
+  // Runs `order` (split at " and " / ", then " as `live run` does) with the unit on a copy of
+  // the run, from the current time or, with tasks of earlier orders still to run, as
+  // `placement` says, and returns the tasks it made, ready to add. Nothing is changed. The
+  // kills the scripts sent are those the host reports in each OrderOutcome, at their exact
+  // times; replacing adds the kills of the earlier order tasks (see OrderResult).
+  Result<OrderResult> run_order(const std::string& unit, const std::string& order,
+                                OrderPlacement placement = OrderPlacement::after_earlier) const;
+  // Several orders, one after the other, as `live run --order A --order B` gives them.
+  Result<OrderResult> run_orders(const std::string& unit, const std::vector<std::string>& orders,
+                                 OrderPlacement placement = OrderPlacement::after_earlier) const;
+  // The patterns the unit understands ("walk to <object>"), as `live orders` lists them, with
+  // the order scripts loaded.
+  Result<std::vector<std::string>> order_patterns(const std::string& unit) const;
+  // Which tasks an order made (kept while the list is edited, not in task files): the order's
+  // text, or null for a task made otherwise.
+  const std::string* order_of(const std::string& task_id) const;
+  void set_order_of(const std::string& task_id, const std::string& order);
+  void forget_order_of(const std::string& task_id);
+  // The tasks of orders that are not over at the current time (waiting, running, or fading
+  // out), by index in the list.
+  std::vector<size_t> unfinished_order_tasks() const;
   // Order scripts loaded into every decision unit after its own (as `live run --script`).
   void set_order_scripts(std::vector<std::filesystem::path> scripts) {
     order_scripts_ = std::move(scripts);
+    emit order_scripts_changed();
   }
   const std::vector<std::filesystem::path>& order_scripts() const { return order_scripts_; }
+
+  // --- recordings' files --------------------------------------------------------------------
+  // A record entry's `save` (relative to the current directory, as `live run` reads it) is
+  // written when the run passes the recording's end, again whenever an edit changes what it
+  // holds, and on save_task_file(). The file as it will be written.
+  static std::filesystem::path recording_file(const TaskFile::Record& record);
 
   // --- export -----------------------------------------------------------------------------
   // Bakes the run from 0 to duration() for `character` and writes binary glTF.
@@ -151,6 +186,9 @@ class Document : public QObject {
   void tasks_changed();  // the list or a task changed; the session was rebuilt
   void time_changed();   // a frame was computed
   void modified_changed(bool modified);
+  void order_scripts_changed();
+  // A recording's file was written (error empty) or could not be (error says why).
+  void recording_saved(const QString& file, const QString& error);
 
  private:
   struct Run {
@@ -158,10 +196,19 @@ class Document : public QObject {
     std::vector<std::optional<TaskRef>> refs;
     std::vector<std::string> refusals;
     std::string idle_refusal;
+    std::vector<std::optional<size_t>> recordings;  // per record entry, the session's
   };
   // A session over a copy of the scene with the list's tasks (refused ones left out).
   Run build_run(const std::vector<TaskSpec>& tasks, bool with_records) const;
   void touch();
+  // Writes a record's file from the session's recording, unless the file already holds those
+  // bytes; false while the recording has no clip yet. Errors come through recording_saved.
+  bool write_recording_file(const TaskFile::Record& record, const Session& session,
+                            size_t recording);
+  // Writes the files of the live run's finished recordings not written in this run yet.
+  void save_finished_recordings();
+  // Runs a copy to the last recording's end and writes every record's file.
+  Status bake_recordings();
 
   const PluginRegistry& plugins_;
   Scene scene_;
@@ -177,8 +224,12 @@ class Document : public QObject {
   std::vector<std::string> refusals_;
   std::string idle_refusal_;
   std::vector<int> timeline_rows_;
+  std::vector<std::optional<size_t>> recordings_;  // per record entry, in session_
+  std::vector<bool> recording_written_;            // per record entry, in this run
+  std::map<std::string, size_t> written_hashes_;   // per file, the bytes last written
   uint64_t run_generation_ = 0;
   std::vector<std::filesystem::path> order_scripts_;
+  std::map<std::string, std::string> order_of_;  // task id: the order that made it
 };
 
 }  // namespace live::studio

@@ -5,9 +5,11 @@
 #include <QCloseEvent>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -17,14 +19,18 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
+#include <QTextBrowser>
+#include <QTimer>
 
 #include <cmath>
 
 #include "commands.hpp"
+#include "help.hpp"
 #include "order_box.hpp"
 #include "plugins_panel.hpp"
 #include "scene_tree.hpp"
 #include "task_editor.hpp"
+#include "task_file_writer.hpp"
 #include "task_list_model.hpp"
 #include "timeline_widget.hpp"
 #include "transport.hpp"
@@ -37,7 +43,17 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxRecent = 8;
+// saveState's version: a layout saved by an older window of other docks is not restored.
+constexpr int kLayoutVersion = 1;
+constexpr int kStatusMilliseconds = 6000;
 constexpr const char* kTaskFilter = "Task files (*.json);;All files (*)";
+
+// What a save dialog gives, with `suffix` added when the name has none ("my-tasks" becomes
+// "my-tasks.json"), as QFileDialog::setDefaultSuffix does, so that File > Open's filter shows it.
+QString with_default_suffix(const QString& name, const QString& suffix) {
+  if (name.isEmpty() || suffix.isEmpty() || !QFileInfo(name).suffix().isEmpty()) return name;
+  return name + "." + suffix;
+}
 
 QString path_text(const fs::path& path) {
   return QString::fromStdString(path.string());
@@ -70,10 +86,15 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
     placeholder->setAlignment(Qt::AlignCenter);
     setCentralWidget(placeholder);
   }
-  build_docks();
-  build_actions();
+  if (options_.remember) {
+    settings_ = options_.settings_file.isEmpty()
+                    ? std::make_unique<QSettings>("LIVE", "live-studio")
+                    : std::make_unique<QSettings>(options_.settings_file, QSettings::IniFormat);
+  }
   transport_ = new TransportBar(*document_, *player_, this);
   addToolBar(Qt::TopToolBarArea, transport_);
+  build_docks();
+  build_actions();
   connect(&undo_, &QUndoStack::cleanChanged, this,
           [this](bool clean) { document_->set_modified(!clean); });
   connect(document_.get(), &Document::modified_changed, this, &MainWindow::refresh_title);
@@ -83,11 +104,67 @@ MainWindow::MainWindow(const PluginRegistry& plugins, StudioOptions options, QWi
     if (!document_->idle_refusal().empty())
       statusBar()->showMessage(QString::fromStdString(document_->idle_refusal()), 10000);
   });
+  connect(document_.get(), &Document::recording_saved, this,
+          [this](const QString& file, const QString& error) {
+            if (!error.isEmpty()) return show_error(error);
+            show_status("Recording written to " + file);
+          });
   refresh_title();
   statusBar()->showMessage(QString("%1 plugins loaded, %2 skipped")
                                .arg(plugins.loaded().size())
                                .arg(plugins.skipped().size()));
   resize(1500, 950);
+  default_layout_ = saveState(kLayoutVersion);
+  restore_layout();
+}
+
+void MainWindow::save_layout() {
+  if (!settings_) return;
+  settings_->setValue("window/geometry", saveGeometry());
+  settings_->setValue("window/state", saveState(kLayoutVersion));
+  settings_->sync();
+}
+
+void MainWindow::restore_layout() {
+  if (!settings_) return;
+  const QByteArray geometry = settings_->value("window/geometry").toByteArray();
+  if (!geometry.isEmpty()) restoreGeometry(geometry);
+  const QByteArray state = settings_->value("window/state").toByteArray();
+  if (!state.isEmpty()) restoreState(state, kLayoutVersion);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (shown_once_) return;
+  shown_once_ = true;
+  // The first run explains itself: the Getting started page, once per user. A window that
+  // remembers nothing (tests, benchmarks) shows it only when asked.
+  if (!settings_) return;
+  if (!settings_->value("help/getting_started_seen", false).toBool()) {
+    show_getting_started();
+    // A tabbed dock is raised through its tab bar, which the window makes when it lays its
+    // docks out: raised before that, the page stayed behind the editor's tab.
+    QTimer::singleShot(0, this, &MainWindow::show_getting_started);
+  }
+  settings_->setValue("help/getting_started_seen", true);
+}
+
+void MainWindow::show_getting_started() {
+  help_dock_->show();
+  // raise() does nothing to a widget already last among its siblings, and a dock brings its
+  // tab forward only when raised: lowered first, so that F1 works while the page is behind
+  // another tab.
+  help_dock_->lower();
+  help_dock_->raise();
+}
+
+void MainWindow::show_about() {
+  auto* box = new QMessageBox(QMessageBox::Information, "About live-studio", about_html(),
+                              QMessageBox::Close, this);
+  box->setObjectName("about_box");
+  box->setTextFormat(Qt::RichText);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
 }
 
 MainWindow::~MainWindow() {
@@ -146,9 +223,18 @@ void MainWindow::build_docks() {
   plugins_panel_ = new PluginsPanel(document_->plugins(), this);
   QDockWidget* plugins_dock =
       dock("Plugins", "plugins_dock", plugins_panel_, Qt::LeftDockWidgetArea);
-  tabifyDockWidget(editor_dock, tasks_dock);
-  editor_dock->raise();
+  auto* help = new QTextBrowser(this);
+  help->setObjectName("getting_started");
+  help->setHtml(getting_started_html());
+  help->setOpenExternalLinks(true);
+  help_dock_ = dock("Getting started", "help_dock", help, Qt::RightDockWidgetArea);
+  // Split before tabifying: a dock split from a tabbed one becomes one more tab.
   splitDockWidget(editor_dock, orders_dock, Qt::Vertical);
+  tabifyDockWidget(editor_dock, tasks_dock);
+  tabifyDockWidget(editor_dock, help_dock_);
+  // Hidden until asked for, or the first run.
+  help_dock_->hide();
+  editor_dock->raise();
   tabifyDockWidget(findChild<QDockWidget*>("scene_dock"), plugins_dock);
   findChild<QDockWidget*>("scene_dock")->raise();
 
@@ -207,22 +293,23 @@ void MainWindow::build_actions() {
     if (!name.isEmpty()) open_task_file(to_path(name));
   });
   recent_menu_ = file->addMenu("Open &recent");
+  recent_menu_->setObjectName("recent_menu");
   rebuild_recent_menu();
   make(file, "&Save task file", "save_tasks", QKeySequence::Save, [this] {
     fs::path path = document_->task_file_path();
     if (path.empty()) {
-      const QString name = ask_file("Save task file", kTaskFilter, true);
+      const QString name = ask_file("Save task file", kTaskFilter, true, "json");
       if (name.isEmpty()) return;
       path = to_path(name);
     }
     save_task_file(path);
   });
   make(file, "Save task file &as…", "save_tasks_as", QKeySequence::SaveAs, [this] {
-    const QString name = ask_file("Save task file", kTaskFilter, true);
+    const QString name = ask_file("Save task file", kTaskFilter, true, "json");
     if (!name.isEmpty()) save_task_file(to_path(name));
   });
   make(file, "&Export glTF…", "export_glb", QKeySequence("Ctrl+E"), [this] {
-    const QString name = ask_file("Export binary glTF", "Binary glTF (*.glb)", true);
+    const QString name = ask_file("Export binary glTF", "Binary glTF (*.glb)", true, "glb");
     if (!name.isEmpty()) export_glb(to_path(name));
   });
   file->addSeparator();
@@ -265,6 +352,14 @@ void MainWindow::build_actions() {
         if (view_ != nullptr) view_->set_show_skeleton(on);
       });
   skeleton->setCheckable(true);
+  QAction* capsules =
+      make(view, "Show the &capsules", "show_capsules", QKeySequence("B"), [this](bool on) {
+        if (view_ != nullptr) view_->set_show_capsules(on);
+      });
+  capsules->setCheckable(true);
+  capsules->setToolTip(
+      "The shape layer's capsules and boxes (the solids dynamics uses) instead "
+      "of the body");
   make(view, "&Frame the selection", "frame_selection", QKeySequence("F"), [this] {
     if (view_ != nullptr) view_->frame_selection();
   });
@@ -274,19 +369,64 @@ void MainWindow::build_actions() {
   for (QDockWidget* dock : findChildren<QDockWidget*>())
     view->addAction(dock->toggleViewAction());
 
+  view->addAction(transport_->toggleViewAction());
+  view->addSeparator();
+  make(view, "Reset the &layout", "reset_layout", QKeySequence(),
+       [this] { restoreState(default_layout_, kLayoutVersion); });
+
+  // The transport's actions here too, so that the menu lists their shortcuts.
   QMenu* play = menuBar()->addMenu("&Playback");
+  play->addAction(transport_->play_action());
+  play->addAction(transport_->step_action());
+  play->addAction(transport_->rewind_action());
+  play->addSeparator();
   make(play, "&Record bones…", "record", QKeySequence("Ctrl+R"), [this] { record_dialog(); });
+
+  build_help_menu();
 }
 
-QString MainWindow::ask_file(const QString& caption, const QString& filter, bool save) {
-  if (file_handler) return file_handler(caption, filter, save);
-  return save ? QFileDialog::getSaveFileName(this, caption, QString(), filter)
-              : QFileDialog::getOpenFileName(this, caption, QString(), filter);
+void MainWindow::build_help_menu() {
+  QMenu* help = menuBar()->addMenu("&Help");
+  QAction* start = help->addAction("&Getting started", this, &MainWindow::show_getting_started);
+  start->setObjectName("getting_started");
+  start->setShortcut(QKeySequence::HelpContents);
+  help->addSeparator();
+  QAction* about = help->addAction("&About live-studio", this, &MainWindow::show_about);
+  about->setObjectName("about");
+  about->setMenuRole(QAction::AboutRole);
+  QAction* about_qt = help->addAction("About &Qt", qApp, &QApplication::aboutQt);
+  about_qt->setObjectName("about_qt");
+  about_qt->setMenuRole(QAction::AboutQtRole);
+}
+
+QString MainWindow::ask_file(const QString& caption, const QString& filter, bool save,
+                             const QString& default_suffix) {
+  if (file_handler) return with_default_suffix(file_handler(caption, filter, save), default_suffix);
+  QFileDialog dialog(this, caption, QString(), filter);
+  dialog.setAcceptMode(save ? QFileDialog::AcceptSave : QFileDialog::AcceptOpen);
+  dialog.setFileMode(save ? QFileDialog::AnyFile : QFileDialog::ExistingFile);
+  // The dialog adds it before it asks about overwriting, so the file it asks about is the one
+  // written.
+  dialog.setDefaultSuffix(default_suffix);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty()) return {};
+  return with_default_suffix(dialog.selectedFiles().front(), default_suffix);
+}
+
+void MainWindow::push(QUndoCommand* command) {
+  const QString text = command->text();
+  undo_.push(command);
+  // A success replaces an earlier error in the status bar, which would otherwise still say
+  // that something failed.
+  show_status(text);
+}
+
+void MainWindow::show_status(const QString& message) {
+  statusBar()->showMessage(message, kStatusMilliseconds);
 }
 
 void MainWindow::show_error(const QString& message) {
   last_error_ = message;
-  statusBar()->showMessage(message, 10000);
+  statusBar()->showMessage(message, 2 * kStatusMilliseconds);
   if (error_handler) {
     error_handler(message);
     return;
@@ -313,8 +453,8 @@ bool MainWindow::add_task(const TaskSpec& spec) {
                                                           : error.where + ": " + error.message));
     return false;
   }
-  undo_.push(new AddTasksCommand(*document_, {spec},
-                                 QString("Add task %1").arg(QString::fromStdString(spec.id))));
+  push(new AddTasksCommand(*document_, {spec},
+                           QString("Add task %1").arg(QString::fromStdString(spec.id))));
   select_task(static_cast<int>(document_->tasks().size()) - 1);
   return true;
 }
@@ -333,8 +473,14 @@ bool MainWindow::apply_task(int index, const TaskSpec& spec) {
                                                           : error.where + ": " + error.message));
     return false;
   }
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Edit task %1").arg(QString::fromStdString(spec.id))));
+  if (same_task(document_->tasks()[static_cast<size_t>(index)], spec, document_->plugins())) {
+    // Nothing to undo later: an edit that changes nothing is no step.
+    show_status(
+        QString("Task %1 already is as the editor shows it").arg(QString::fromStdString(spec.id)));
+    return true;
+  }
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           QString("Edit task %1").arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -346,10 +492,16 @@ bool MainWindow::set_task_times(int index, double start, double end) {
     show_error("end: expected an end after the start");
     return false;
   }
+  // Both ends shifted alike: the task moved (its planned kill with it); else one end moved.
+  const bool moved =
+      start != spec.start && (std::abs((end - spec.end) - (start - spec.start)) < 1e-9 ||
+                              (!std::isfinite(end) && !std::isfinite(spec.end)));
+  if (moved && std::isfinite(spec.kill_at)) spec.kill_at += start - spec.start;
   spec.start = start;
   spec.end = end;
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Move task %1").arg(QString::fromStdString(spec.id))));
+  const QString what = moved ? "Move task %1" : "Resize task %1";
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           what.arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -368,8 +520,8 @@ bool MainWindow::kill_task(int index) {
   }
   // Kept in the task as a kill command, so the kill replays with every rebuild and is saved.
   spec.kill_at = std::min(spec.kill_at, document_->time());
-  undo_.push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
-                                 QString("Kill task %1").arg(QString::fromStdString(spec.id))));
+  push(new EditTaskCommand(*document_, static_cast<size_t>(index), spec,
+                           QString("Kill task %1").arg(QString::fromStdString(spec.id))));
   select_task(index);
   return true;
 }
@@ -379,12 +531,23 @@ bool MainWindow::remove_task(int index) {
     show_error("Select a task to remove.");
     return false;
   }
-  undo_.push(new RemoveTaskCommand(*document_, static_cast<size_t>(index)));
+  push(new RemoveTaskCommand(*document_, static_cast<size_t>(index)));
   select_task(-1);
   return true;
 }
 
-bool MainWindow::add_record(const TaskFile::Record& record) {
+bool MainWindow::add_record(const TaskFile::Record& given) {
+  TaskFile::Record record = given;
+  if (!record.save.empty()) {
+    // As task files name it: a .glb (the default, added to a bare name) or a .bvh file.
+    record.save = with_default_suffix(QString::fromStdString(record.save), "glb").toStdString();
+    const QString suffix = QFileInfo(QString::fromStdString(record.save)).suffix();
+    if (suffix != "glb" && suffix != "bvh") {
+      show_error(QString("save: expected a .glb or .bvh file name, found \"%1\"")
+                     .arg(QString::fromStdString(record.save)));
+      return false;
+    }
+  }
   if (record.spec.clip.empty()) {
     show_error("clip: expected a name for the recorded clip");
     return false;
@@ -416,29 +579,31 @@ bool MainWindow::add_record(const TaskFile::Record& record) {
       return false;
     }
   }
-  undo_.push(new AddRecordCommand(*document_, record));
+  push(new AddRecordCommand(*document_, record));
   return true;
 }
 
 bool MainWindow::send_order(const QString& unit, const QString& order) {
-  auto result = document_->run_order(unit.toStdString(), order.toStdString());
+  auto result =
+      document_->run_order(unit.toStdString(), order.toStdString(), order_box_->placement());
   if (!result) {
     const QString message = QString::fromStdString(result.error().message);
     order_box_->set_result(message, true);
     show_error(message);
     return false;
   }
+  document_->make_ids_unique(result.value().tasks);
   QStringList ids;
-  for (TaskSpec& task : result.value().tasks) {
-    task.id = document_->unique_id(task.id);
+  for (const TaskSpec& task : result.value().tasks)
     ids << QString::fromStdString(task.id);
-  }
   for (const OrderResult::Kill& kill : result.value().kills)
     ids << QString("kills %1").arg(QString::fromStdString(kill.task_id));
-  undo_.push(new AddTasksCommand(*document_, std::move(result.value().tasks),
-                                 QString("Order \"%1\"").arg(order),
-                                 std::move(result.value().kills)));
-  order_box_->set_result(QString("\"%1\": %2").arg(order, ids.join(", ")), false);
+  push(new AddTasksCommand(*document_, std::move(result.value().tasks),
+                           QString("Order \"%1\"").arg(order), std::move(result.value().kills),
+                           normalize_order(order.toStdString())));
+  const QString done = QString("\"%1\": %2").arg(order, ids.join(", "));
+  order_box_->set_result(done, false);
+  show_status("Order " + done);
   return true;
 }
 
@@ -459,10 +624,12 @@ bool MainWindow::open_task_file(const fs::path& file) {
     return false;
   }
   undo_.clear();
+  clear_bone_filter();
   select_task(-1);
   timeline_->set_view(0.0, std::max(1.0, document_->duration()));
   add_recent("tasks", file);
   refresh_title();
+  show_status("Opened " + path_text(file));
   return true;
 }
 
@@ -475,6 +642,7 @@ bool MainWindow::save_task_file(const fs::path& file) {
   document_->set_modified(false);
   add_recent("tasks", file);
   refresh_title();
+  show_status("Saved " + path_text(file));
   return true;
 }
 
@@ -484,19 +652,25 @@ bool MainWindow::open_scene(const fs::path& file) {
     show_error(QString::fromStdString(opened.error().message));
     return false;
   }
+  clear_bone_filter();
   select_task(-1);
   add_recent("scene", file);
   if (view_ != nullptr) view_->frame_selection();
+  show_status("Opened the scene " + path_text(file));
   return true;
 }
 
 bool MainWindow::export_glb(const fs::path& file) {
+  if (QFileInfo(path_text(file)).suffix().compare("glb", Qt::CaseInsensitive) != 0) {
+    show_error(path_text(file) + ": expected a .glb file name (the export is binary glTF)");
+    return false;
+  }
   if (Status exported = document_->export_glb(file, static_cast<uint32_t>(selected_character_));
       !exported) {
     show_error(QString::fromStdString(exported.error().message));
     return false;
   }
-  statusBar()->showMessage("Exported " + path_text(file), 5000);
+  show_status("Exported " + path_text(file));
   return true;
 }
 
@@ -512,11 +686,25 @@ bool MainWindow::maybe_save() {
   if (answer == QMessageBox::Discard) return true;
   fs::path path = document_->task_file_path();
   if (path.empty()) {
-    const QString name = ask_file("Save task file", kTaskFilter, true);
+    const QString name = ask_file("Save task file", kTaskFilter, true, "json");
     if (name.isEmpty()) return false;
     path = to_path(name);
   }
   return save_task_file(path);
+}
+
+void MainWindow::clear_bone_filter() {
+  // A filter kept over another list (or another skeleton's bone indices) would hide tasks with
+  // nothing on screen to say why.
+  {
+    const QSignalBlocker block(scene_tree_);
+    scene_tree_->clearSelection();
+  }
+  timeline_->set_bone_filter(-1, -1);
+  if (view_ != nullptr) {
+    view_->set_selected_bone(-1, -1);
+    view_->set_selected_object(-1);
+  }
 }
 
 void MainWindow::new_document() {
@@ -524,6 +712,7 @@ void MainWindow::new_document() {
   player_->pause();
   document_->set_task_file(TaskFile{});
   undo_.clear();
+  clear_bone_filter();
   select_task(-1);
   refresh_title();
 }
@@ -531,6 +720,7 @@ void MainWindow::new_document() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (maybe_save()) {
     player_->pause();
+    save_layout();
     event->accept();
   } else {
     event->ignore();
@@ -538,12 +728,12 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 QStringList MainWindow::recent_files() const {
-  if (!options_.remember_recent) return {};
-  return QSettings("LIVE", "live-studio").value("recent").toStringList();
+  if (!settings_) return {};
+  return settings_->value("recent").toStringList();
 }
 
 void MainWindow::add_recent(const QString& kind, const fs::path& file) {
-  if (!options_.remember_recent) return;
+  if (!settings_) return;
   std::error_code ignored;
   const QString entry = kind + ":" + path_text(fs::absolute(file, ignored));
   QStringList recent = recent_files();
@@ -551,7 +741,7 @@ void MainWindow::add_recent(const QString& kind, const fs::path& file) {
   recent.prepend(entry);
   while (recent.size() > kMaxRecent)
     recent.removeLast();
-  QSettings("LIVE", "live-studio").setValue("recent", recent);
+  settings_->setValue("recent", recent);
   rebuild_recent_menu();
 }
 
@@ -559,17 +749,30 @@ void MainWindow::rebuild_recent_menu() {
   recent_menu_->clear();
   const QStringList recent = recent_files();
   recent_menu_->setEnabled(!recent.isEmpty());
+  int number = 0;
   for (const QString& entry : recent) {
     const QString kind = entry.section(':', 0, 0);
     const QString file = entry.section(':', 1);
-    recent_menu_->addAction(QString("%1 (%2)").arg(file, kind), this, [this, kind, file] {
-      if (kind == "scene") {
-        open_scene(to_path(file));
-      } else if (maybe_save()) {
-        open_task_file(to_path(file));
-      }
-    });
+    // Numbered for the keyboard, the name first, the folder in the tooltip.
+    QAction* action = recent_menu_->addAction(
+        QString("&%1 %2 (%3)").arg(++number).arg(QFileInfo(file).fileName(), kind), this,
+        [this, kind, file] {
+          if (kind == "scene") {
+            open_scene(to_path(file));
+          } else if (maybe_save()) {
+            open_task_file(to_path(file));
+          }
+        });
+    action->setToolTip(file);
+    action->setStatusTip(file);
   }
+  if (recent.isEmpty()) return;
+  recent_menu_->addSeparator();
+  QAction* clear = recent_menu_->addAction("&Clear the list", this, [this] {
+    if (settings_) settings_->remove("recent");
+    rebuild_recent_menu();
+  });
+  clear->setObjectName("clear_recent");
 }
 
 void MainWindow::record_dialog() {
@@ -588,7 +791,11 @@ void MainWindow::record_dialog() {
   start->setValue(document_->time());
   end->setValue(document_->time() + 5.0);
   auto* save = new QLineEdit(&dialog);
-  save->setPlaceholderText("optional .glb or .bvh file, written by `live run`");
+  save->setPlaceholderText("optional .glb or .bvh file, in " +
+                           QDir::toNativeSeparators(QDir::currentPath()) + " unless absolute");
+  save->setToolTip(
+      "Written when the run passes the recording's end, after each edit that changes it, and "
+      "when the task file is saved (as `live run --tasks` writes it).");
   form->addRow("Clip", clip);
   form->addRow("Bones", bones);
   form->addRow("Start", start);

@@ -13,6 +13,8 @@
 
 #include "document.hpp"
 
+class QDockWidget;
+class QSettings;
 class QTableView;
 
 namespace live::studio {
@@ -31,8 +33,11 @@ struct StudioOptions {
   // The 3D view needs OpenGL; without it (QT_QPA_PLATFORM=offscreen cannot run one) the centre
   // shows a placeholder.
   bool gl_view = true;
-  // Remember recent files in the user's settings.
-  bool remember_recent = true;
+  // Keep recent files, the window's layout and whether Getting started was shown between
+  // starts: in `settings_file` (an INI file; tests point it at a temporary folder) when set,
+  // else in the user's settings (QSettings "LIVE" / "live-studio"). False: read and write none.
+  bool remember = true;
+  QString settings_file;
 };
 
 class MainWindow : public QMainWindow {
@@ -68,7 +73,7 @@ class MainWindow : public QMainWindow {
   bool set_task_times(int index, double start, double end);
   bool kill_task(int index);
   bool remove_task(int index);
-  bool add_record(const TaskFile::Record& record);
+  bool add_record(const TaskFile::Record& record);  // a bare `save` name gets .glb
   bool send_order(const QString& unit, const QString& order);
   void select_task(int index);
   int selected_task() const { return selected_; }
@@ -86,20 +91,38 @@ class MainWindow : public QMainWindow {
   std::function<QString(const QString& caption, const QString& filter, bool save)> file_handler;
   const QString& last_error() const { return last_error_; }
   QStringList recent_files() const;
+  // Help > Getting started: shows and raises its dock.
+  void show_getting_started();
+  QDockWidget* getting_started_dock() const { return help_dock_; }
+  // Help > About: a box that does not block (tests find it among the window's children).
+  void show_about();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   void build_actions();
   void build_docks();
   void show_error(const QString& message);
+  // A success in the status bar, in place of any earlier error.
+  void show_status(const QString& message);
+  // Every edit goes through here: pushed onto the undo stack, and said in the status bar.
+  void push(QUndoCommand* command);
   void add_recent(const QString& kind, const std::filesystem::path& file);
   void rebuild_recent_menu();
   void refresh_title();
   void record_dialog();
+  void build_help_menu();
+  // The window's geometry and the docks' and toolbars' places, in the settings.
+  void save_layout();
+  void restore_layout();
   void new_document();
-  QString ask_file(const QString& caption, const QString& filter, bool save);
+  void clear_bone_filter();
+  // A file from the user (or file_handler); a name to save gets `default_suffix` when it has
+  // none.
+  QString ask_file(const QString& caption, const QString& filter, bool save,
+                   const QString& default_suffix = {});
 
   StudioOptions options_;
   std::unique_ptr<Document> document_;
@@ -119,6 +142,10 @@ class MainWindow : public QMainWindow {
   int selected_ = -1;
   int selected_character_ = 0;
   QString last_error_;
+  std::unique_ptr<QSettings> settings_;  // null when options_.remember is false
+  QDockWidget* help_dock_ = nullptr;
+  QByteArray default_layout_;  // as built, for View > Reset layout
+  bool shown_once_ = false;
 };
 
 }  // namespace live::studio

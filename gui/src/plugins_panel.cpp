@@ -1,6 +1,10 @@
 #include "plugins_panel.hpp"
 
 #include <QHeaderView>
+#include <QStyle>
+#include <QTreeWidgetItemIterator>
+
+#include <algorithm>
 
 namespace live::studio {
 
@@ -9,6 +13,21 @@ PluginsPanel::PluginsPanel(const PluginRegistry& plugins, QWidget* parent)
   setHeaderLabels({"Plugin", "Detail"});
   header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
   rebuild();
+}
+
+QSize PluginsPanel::sizeHint() const {
+  constexpr int kDetailCharacters = 28;
+  int names = 0;
+  for (QTreeWidgetItemIterator it(const_cast<PluginsPanel*>(this)); *it; ++it) {
+    int depth = 1;  // root items are indented by their decoration
+    for (QTreeWidgetItem* up = (*it)->parent(); up != nullptr; up = up->parent())
+      ++depth;
+    names =
+        std::max(names, depth * indentation() + fontMetrics().horizontalAdvance((*it)->text(0)));
+  }
+  const int details = fontMetrics().horizontalAdvance(QString(kDetailCharacters, 'n'));
+  const int scrollbar = style()->pixelMetric(QStyle::PM_ScrollBarExtent);
+  return {names + 16 + details + scrollbar + 2 * frameWidth(), QTreeWidget::sizeHint().height()};
 }
 
 void PluginsPanel::rebuild() {
@@ -39,9 +58,14 @@ void PluginsPanel::rebuild() {
                                       QString::fromStdString(plugin.reason)});
     item->setToolTip(1, QString::fromStdString(plugin.file.string() + ": " + plugin.reason));
   }
+  // The folders in the detail column, so that a long path does not widen the names.
   auto* searched = new QTreeWidgetItem(this, {"Searched"});
-  for (const auto& path : plugins_.searched())
-    new QTreeWidgetItem(searched, {QString::fromStdString(path.string())});
+  int order = 0;
+  for (const auto& path : plugins_.searched()) {
+    auto* item = new QTreeWidgetItem(
+        searched, {QString("folder %1").arg(++order), QString::fromStdString(path.string())});
+    item->setToolTip(1, QString::fromStdString(path.string()));
+  }
   loaded->setExpanded(true);
   skipped->setExpanded(true);
 }

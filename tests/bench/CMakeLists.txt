@@ -38,6 +38,13 @@ add_test(NAME bench_dynamics_guards COMMAND bench_dynamics --benchmark_min_time=
 set_tests_properties(bench_dynamics_guards PROPERTIES
   FAIL_REGULAR_EXPRESSION "ERROR OCCURRED" TIMEOUT 300)
 
+# The built-in humanoid's body mesh, made once per process.
+add_executable(bench_body bench_body.cpp)
+target_link_libraries(bench_body PRIVATE live_host benchmark::benchmark_main)
+add_test(NAME bench_body_guards COMMAND bench_body --benchmark_min_time=0.01)
+set_tests_properties(bench_body_guards PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+                                                  TIMEOUT 300)
+
 # The locomotion MCM per frame, against playback of the same walk (both through a session).
 add_executable(bench_locomotion bench_locomotion.cpp)
 target_link_libraries(bench_locomotion PRIVATE live_locomotion_test_support benchmark::benchmark_main)
