@@ -24,6 +24,11 @@ constexpr double kCatchUpSpeed = 2.5;
 constexpr double kLandingTime = 0.05;
 // Closer than this (m) is there.
 constexpr double kSettled = 1e-4;
+// A planted joint whose motion has come to rest (slower than kRestingSpeed, m/s) farther than
+// kStepDistance (m) from its lock steps there: the stance after a walk, which the stand under the
+// planter takes with feet that never leave the ground.
+constexpr double kRestingSpeed = 0.05;
+constexpr double kStepDistance = 0.08;
 // The time constant of the joints' speeds (s).
 constexpr double kSpeedTime = 0.05;
 // A knee this far off the line from hip to ankle (a share of the leg's reach, about 2 degrees of
@@ -117,9 +122,20 @@ void LegPlanter::update_contact(Joint& joint, double height, double standing, do
                                 bool speed_known, const glm::dvec3& shown, double dt,
                                 LegStatus& status) {
   if (joint.planted) {
-    if (height > plant_.release_height || (speed_known && speed > plant_.release_speed))
+    const glm::dvec3& under = &joint == &heel_ ? under_.ankle : under_.toe;
+    if (height > plant_.release_height || (speed_known && speed > plant_.release_speed)) {
       begin_release(joint, ReleaseReason::lifted, status);
+    } else if (may_step_ && speed_known && speed < kRestingSpeed &&
+               horizontal_length(under - joint.lock) > kStepDistance) {
+      begin_release(joint, ReleaseReason::moved_on, status);
+      joint.stepping = joint.weight > 0.0;
+    }
     return;
+  }
+  if (joint.stepping) {
+    // Until the lock has eased out, the joint is on its way: a contact now would stop it halfway.
+    if (joint.weight > 0.0) return;
+    joint.stepping = false;
   }
   if (joint.must_lift && height > plant_.release_height) joint.must_lift = false;
   if (joint.must_lift || !speed_known) return;
@@ -447,8 +463,9 @@ void LegPlanter::solve_leg(const FootPose& foot, const glm::dvec3& target, LegFr
   shown_ = FootPose{ankle, rotation, toe};
 }
 
-LegStatus LegPlanter::step(double dt, LegFrame& frame) {
+LegStatus LegPlanter::step(double dt, LegFrame& frame, bool may_step) {
   LegStatus status;
+  may_step_ = may_step;
   under_ = underlying_foot(frame);
   const FootPose& under = under_;
   const bool speed_known = has_previous_ && dt > 0.0;
@@ -511,6 +528,7 @@ LegStatus LegPlanter::step(double dt, LegFrame& frame) {
   status.toe = shown_.toe;
   status.heel_planted = heel_.planted;
   status.toe_planted = toe_.planted;
+  status.stepping = heel_.stepping || toe_.stepping;
   return status;
 }
 

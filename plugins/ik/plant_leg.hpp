@@ -69,7 +69,9 @@ struct LegSettings {
 };
 
 // Why a lock let go.
-enum class ReleaseReason : uint8_t { none, lifted, unreachable };
+// moved_on: the motion under the planter came to rest with the joint elsewhere (a stance taken
+// after a walk): the foot steps there, one foot at a time.
+enum class ReleaseReason : uint8_t { none, lifted, unreachable, moved_on };
 
 struct LegFrame {
   ChainBase base;  // the hip joint's world position and its parent bone's world rotation
@@ -84,8 +86,9 @@ struct LegStatus {
   double lock_error = 0.0;  // m: the largest distance of a fully locked joint from its lock
   uint32_t new_contacts = 0;
   ReleaseReason released = ReleaseReason::none;  // a lock that let go this frame, and why
-  bool solved = false;   // whether the leg was changed (false: the motion under it, as it came)
-  glm::dvec3 heel{0.0};  // where the ankle and toe joints ended, world
+  bool solved = false;    // whether the leg was changed (false: the motion under it, as it came)
+  bool stepping = false;  // a joint of the foot is on its way to where the motion rests
+  glm::dvec3 heel{0.0};   // where the ankle and toe joints ended, world
   glm::dvec3 toe{0.0};
 };
 
@@ -94,8 +97,9 @@ class LegPlanter {
   LegPlanter(const PlantSettings& plant, const LegSettings& leg);
 
   // One frame, `dt` seconds after the previous one (0 or less: the first frame, when no contact
-  // can start, since no speed is known). Allocates nothing.
-  LegStatus step(double dt, LegFrame& frame);
+  // can start, since no speed is known). `may_step`: the foot may leave a lock to step to where the
+  // motion has come to rest (false while the other foot steps). Allocates nothing.
+  LegStatus step(double dt, LegFrame& frame, bool may_step = true);
 
   // Forgets every contact: the next step is a first frame.
   void reset();
@@ -107,6 +111,7 @@ class LegPlanter {
   struct Joint {
     bool planted = false;
     bool must_lift = false;        // released as unreachable: no new contact until the motion lifts
+    bool stepping = false;         // released as moved_on: no new contact until it has arrived
     glm::dvec3 lock{0.0};          // the locked position (x and z are used)
     double weight = 0.0;           // how much the lock holds, 1 while planted
     double release_phase = 1.0;    // 0 to 1 over release_time once the release eases
@@ -162,6 +167,7 @@ class LegPlanter {
   Joint heel_, toe_;
   bool has_previous_ = false;
   bool first_speed_ = true;  // no speed known yet: the next one is not smoothed
+  bool may_step_ = true;     // this frame's: a lock may let go to step where the motion rests
   FootPose previous_underlying_;
   FootPose under_;         // this frame's
   FootPose shown_;         // the foot as the planter's output had it last frame

@@ -210,6 +210,7 @@ struct PlantedLeg {
   glm::dvec3 hip_offset{0.0};
   uint32_t slots[3] = {0, 0, 0};  // hip, knee, heel in the task's bones
   LegPlanter planter;
+  bool stepping = false;  // as of its last frame
 };
 
 class PlantTask final : public sdk::Task {
@@ -271,8 +272,10 @@ class PlantTask final : public sdk::Task {
 
  private:
   void forget() {
-    for (PlantedLeg& leg : legs_)
+    for (PlantedLeg& leg : legs_) {
       leg.planter.reset();
+      leg.stepping = false;
+    }
     first_ = true;
   }
 
@@ -283,7 +286,12 @@ class PlantTask final : public sdk::Task {
     frame.base.parent_rotation = base.rotation;
     for (int j = 0; j < 3; ++j)
       frame.rotations[j] = under_.rotation(leg.slots[j]);
-    const LegStatus status = leg.planter.step(dt, frame);
+    // One foot steps at a time: a foot may leave its lock only while no other is stepping.
+    bool other_stepping = false;
+    for (const PlantedLeg& other : legs_)
+      other_stepping = other_stepping || (&other != &leg && other.stepping);
+    const LegStatus status = leg.planter.step(dt, frame, !other_stepping);
+    leg.stepping = status.stepping;
     contacts_ += status.new_contacts;
     lock_error_ = std::max(lock_error_, status.lock_error);
     if (!status.solved) return;

@@ -188,6 +188,16 @@ TEST_F(CliTest, TheDefaultDemosFeetStayWhereTheyLand) {
     EXPECT_LT(feet["slide"][kind]["max_m"].get<double>(), 0.03) << kind;
   }
   EXPECT_LT(feet["worst_contact"]["slide_m"].get<double>(), 0.03);
+  // The walk stops mid-stride and the stand under it wants the feet side by side: the plant lets
+  // each foot step there, one after the other, so the run ends standing as at its start (the
+  // heels 18 cm apart), not with a leg held back where the walk left it.
+  const long last = poses.last_frame();
+  const auto heel = [&](long frame, const char* bone) {
+    const glm::dvec3 p = poses.at(frame, bone).p;
+    return glm::dvec2(p.x, p.z);
+  };
+  EXPECT_NEAR(glm::distance(heel(0, "LeftFoot"), heel(0, "RightFoot")), 0.18, 1e-3);
+  EXPECT_NEAR(glm::distance(heel(last, "LeftFoot"), heel(last, "RightFoot")), 0.18, 0.03);
   // No foot joint goes a centimetre below its standing height, and every task is listed.
   EXPECT_LT(humanoid["ground"]["deepest_foot_joint"]["below_standing_m"].get<double>(), 0.01);
   std::vector<std::string> ids, timeline_ids;
