@@ -8,6 +8,9 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -205,6 +208,15 @@ std::vector<Clip> make_humanoid_clips() {
   clips.push_back(reach_clip());
   clips.push_back(wave_clip());
   return clips;
+}
+
+std::shared_ptr<Character> make_humanoid_with_clips(const std::string& name) {
+  std::shared_ptr<Character> character = make_humanoid_character(name);
+  for (Clip& clip : make_humanoid_clips()) {
+    if (Status added = character->library.add(std::move(clip)); !added)
+      throw std::logic_error("built-in humanoid clip: " + added.error().message);
+  }
+  return character;
 }
 
 }  // namespace live

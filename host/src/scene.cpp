@@ -32,12 +32,7 @@ SceneCharacter scene_character(std::string name, std::string model,
 // The built-in humanoid of a scene comes with its own clips, so that the orders of the default
 // order library (walk, sit, reach, wave) work on any scene that uses it.
 SceneCharacter humanoid_character(std::string name, glm::vec3 position) {
-  std::shared_ptr<Character> character = make_humanoid_character();
-  for (Clip& clip : make_humanoid_clips()) {
-    if (Status added = character->library.add(std::move(clip)); !added)
-      throw std::logic_error("built-in humanoid clip: " + added.error().message);
-  }
-  return scene_character(std::move(name), kBuiltinHumanoid, std::move(character), position);
+  return scene_character(std::move(name), kBuiltinHumanoid, make_humanoid_with_clips(), position);
 }
 
 SceneObject object(std::string name, live_shape shape, glm::vec3 size, glm::vec4 color,
@@ -196,7 +191,8 @@ Result<Scene> parse_scene(std::string_view text, const std::string& source,
     std::string model_name = model.get<std::string>();
     std::shared_ptr<Character> character;
     if (model_name == kBuiltinHumanoid) {
-      character = make_humanoid_character();
+      // With its clips, as in the default scene: the orders need them.
+      character = make_humanoid_with_clips();
     } else {
       if (!loaders.character)
         return reader.expected(model_path,

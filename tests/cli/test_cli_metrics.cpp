@@ -266,7 +266,8 @@ TEST_F(CliTest, APoseDumpAndItsTimelineGiveTheRunsReportByteForByte) {
 }
 
 TEST_F(CliTest, TwoCharactersAreReportedApartFromTheirDumpToo) {
-  live_ok({"run", "-q", "--scene", scene_fixture("two_characters.json"), "--tasks",
+  // Without the host's idle, so that only bob's task moves anything.
+  live_ok({"run", "-q", "--no-idle", "--scene", scene_fixture("two_characters.json"), "--tasks",
            task_fixture("bob_waves.json"), "--duration", "2"});
   const nlohmann::json report = read_json(work() / "live-output/metrics.json");
   ASSERT_EQ(report["characters"].size(), 2u);

@@ -176,11 +176,30 @@ TEST_F(CliTest, DurationDefaultsToTheLastEndPlusTwoSeconds) {
   EXPECT_EQ(late["states"].back()["from"].get<double>(), 2.0);
 }
 
+TEST_F(CliTest, AScenesBuiltinHumanoidHasItsClipsSoTheOrdersWork) {
+  // The README's scene format: a humanoid by "model": "builtin:humanoid" has the same library as
+  // the default scene's (before, every order failed there: no clip "walk"), and so its idle.
+  write_file(work() / "box.scene.json", R"({
+    "characters": [ { "name": "humanoid", "model": "builtin:humanoid" } ],
+    "objects": [ { "name": "red box", "shape": "box", "size": [0.2, 0.2, 0.2],
+                   "position": [0.5, 0.9, 2.0] } ] })");
+  live_ok({"run", "-q", "--scene", "box.scene.json", "--order", "walk to the red box"});
+  const nlohmann::json timeline = read_json(work() / "live-output/timeline.json");
+  std::vector<std::string> ids;
+  for (const nlohmann::json& task : timeline["tasks"])
+    ids.push_back(task["id"]);
+  EXPECT_EQ(ids, (std::vector<std::string>{"idle", "walk", "stand", "plant"})) << timeline.dump();
+  const std::string info = live_ok({"clip", "info", "builtin:humanoid"}).stdout_text;
+  EXPECT_TRUE(contains(info, "clips: 5")) << info;
+  for (const char* clip : {"walk", "stand", "sit", "reach", "wave"})
+    EXPECT_TRUE(contains(info, clip)) << clip << "\n" << info;
+}
+
 TEST_F(CliTest, SceneWithTwoCharactersWritesBothAndPlacesThem) {
   const fs::path scene = scene_fixture("two_characters.json");
   const ProcessResult result =
-      live_ok({"run", "-q", "--scene", scene, "--tasks", task_fixture("bob_waves.json"),
-               "--duration", "1", "--fps", "10", "-o", "out"});
+      live_ok({"run", "-q", "--no-idle", "--scene", scene, "--tasks",
+               task_fixture("bob_waves.json"), "--duration", "1", "--fps", "10", "-o", "out"});
   const PoseTable poses = read_poses(work() / "out/poses.csv");
   ASSERT_EQ(poses.rows.size(), 11u * 2 * kHumanoidBones);
   // Characters in the scene's order, each with its bones, in every frame.

@@ -21,9 +21,10 @@ class PlantWalk : public CliTest {
   // Runs the walk of `tasks` for 5.9 s at 60 fps; its poses and report go to `name`.csv and
   // `name`/.
   PoseTable run(const std::string& tasks, const std::string& name) {
-    live_ok({"run", "-q", "--scene", plant_fixture("keyed_walk_scene.json").string(), "--tasks",
-             plant_fixture(tasks).string(), "--duration", "5.9", "--fps", "60", "--dump-poses",
-             name + ".csv", "-o", name});
+    // Without the host's idle: the walk and the plant alone, so that what moves is theirs.
+    live_ok({"run", "-q", "--no-idle", "--scene", plant_fixture("keyed_walk_scene.json").string(),
+             "--tasks", plant_fixture(tasks).string(), "--duration", "5.9", "--fps", "60",
+             "--dump-poses", name + ".csv", "-o", name});
     return read_poses(work() / (name + ".csv"));
   }
   nlohmann::json report(const std::string& name) {

@@ -50,7 +50,7 @@ Result<ImportedModel> import_model(const std::filesystem::path& file,
 
 Result<std::shared_ptr<Character>> load_character(const std::string& model,
                                                   const LoadCharacterOptions& options) {
-  if (model == "builtin:humanoid") return make_humanoid_character();
+  if (model == "builtin:humanoid") return make_humanoid_with_clips();
   const std::filesystem::path file(model);
   if (format_of(file) == Format::unknown) return unknown_format(file);
 

@@ -37,6 +37,10 @@ BodyMeshSettings humanoid_body_settings();
 // onto a seat 0.45 m high), "reach" (the right arm forward) and "wave" (a closed cycle).
 std::vector<Clip> make_humanoid_clips();
 
+// The built-in humanoid as every scene and command has it: make_humanoid_character() with
+// make_humanoid_clips() in its library, so that the orders work on any scene that uses it.
+std::shared_ptr<Character> make_humanoid_with_clips(const std::string& name = "humanoid");
+
 // Where the humanoid's root stands at rest.
 inline constexpr glm::vec3 kHumanoidRootHeight{0.0f, 0.95f, 0.0f};
 
