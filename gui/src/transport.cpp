@@ -127,6 +127,13 @@ TransportBar::TransportBar(Document& document, Player& player, QWidget* parent)
   refresh_time();
 }
 
+TransportBar::~TransportBar() {
+  // While Qt takes the bar down, its children lose focus and the frame-rate box says its editing
+  // finished; by then this is no TransportBar any more (UBSan caught the lambda reading it), so
+  // the box must no longer call into it.
+  disconnect(fps_, nullptr, this, nullptr);
+}
+
 void TransportBar::refresh_time() {
   time_->setText(QString(" t = %1 s  (frame %2)")
                      .arg(document_.time(), 0, 'f', 2)

@@ -57,6 +57,7 @@ class TransportBar : public QToolBar {
 
  public:
   TransportBar(Document& document, Player& player, QWidget* parent = nullptr);
+  ~TransportBar() override;
 
   QAction* play_action() const { return play_; }
   QAction* step_action() const { return step_; }
