@@ -40,6 +40,26 @@ std::vector<glm::vec3> rest_joints() {
 }
 
 // How many times a ray from `origin` along +Z crosses the mesh (Möller-Trumbore).
+// How many separate pieces the mesh's triangles make (vertices joined by a triangle are one
+// piece; union-find with path halving).
+size_t connected_pieces(const Mesh& mesh) {
+  std::vector<uint32_t> root(mesh.positions.size());
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](uint32_t v) {
+    while (root[v] != v)
+      v = root[v] = root[root[v]];
+    return v;
+  };
+  for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+    root[find(mesh.indices[t + 1])] = find(mesh.indices[t]);
+    root[find(mesh.indices[t + 2])] = find(mesh.indices[t]);
+  }
+  std::set<uint32_t> pieces;
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v)
+    pieces.insert(find(v));
+  return pieces.size();
+}
+
 int crossings(const Mesh& mesh, glm::vec3 origin) {
   const glm::vec3 direction(0.0f, 0.0f, 1.0f);
   int count = 0;
@@ -106,21 +126,7 @@ TEST(HumanoidBody, IsClosedConnectedAndOutward) {
   }
   EXPECT_EQ(borders, 0u);
 
-  std::vector<uint32_t> root(mesh.positions.size());
-  std::iota(root.begin(), root.end(), 0u);
-  auto find = [&](uint32_t v) {
-    while (root[v] != v)
-      v = root[v] = root[root[v]];
-    return v;
-  };
-  for (size_t t = 0; t < mesh.indices.size(); t += 3) {
-    root[find(mesh.indices[t + 1])] = find(mesh.indices[t]);
-    root[find(mesh.indices[t + 2])] = find(mesh.indices[t]);
-  }
-  std::set<uint32_t> pieces;
-  for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-    pieces.insert(find(v));
-  EXPECT_EQ(pieces.size(), 1u);
+  EXPECT_EQ(connected_pieces(mesh), 1u);
 
   double volume = 0.0;
   for (size_t t = 0; t < mesh.indices.size(); t += 3) {
@@ -274,22 +280,7 @@ TEST(BodyMesh, PartsMeltWithinTheBlend) {
     settings.parts = {a, b};
     auto made = settings.create(*builtin_humanoid());
     EXPECT_TRUE(made.ok());
-    const Mesh& mesh = made.value();
-    std::vector<uint32_t> root(mesh.positions.size());
-    std::iota(root.begin(), root.end(), 0u);
-    auto find = [&](uint32_t v) {
-      while (root[v] != v)
-        v = root[v] = root[root[v]];
-      return v;
-    };
-    for (size_t t = 0; t < mesh.indices.size(); t += 3) {
-      root[find(mesh.indices[t + 1])] = find(mesh.indices[t]);
-      root[find(mesh.indices[t + 2])] = find(mesh.indices[t]);
-    }
-    std::set<uint32_t> pieces;
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-      pieces.insert(find(v));
-    return pieces.size();
+    return connected_pieces(made.value());
   };
   EXPECT_EQ(piece_count(0.005f), 1u);  // 5 mm apart: one surface
   EXPECT_EQ(piece_count(0.06f), 2u);   // 6 cm apart: two
